@@ -1,0 +1,93 @@
+cmake_minimum_required(VERSION 3.20)
+project(ipack VERSION 0.1.0 LANGUAGES CXX)
+
+# Packs irregular closed meshes into a container mesh (paper: "Packing
+# Irregular Objects in 3D Space via Hybrid Optimization") and certifies layouts.
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+option(IPACK_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+# Order matters (see ../shared/PLATFORM.md): TBB before OpenVDB, CONFIG mode
+# for everything found after CGAL so CGAL's Find modules do not win.
+find_package(TBB CONFIG REQUIRED)
+list(APPEND CMAKE_MODULE_PATH "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB")
+find_package(OpenVDB REQUIRED)
+find_package(CGAL 5.5 REQUIRED)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+include(CGAL_Eigen3_support)
+include(CGAL_TBB_support)
+find_package(OpenMesh CONFIG REQUIRED)
+find_package(NLopt CONFIG REQUIRED)
+find_package(nlohmann_json 3 CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIB3MF REQUIRED IMPORTED_TARGET lib3MF)
+find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
+find_library(TETGEN_LIBRARY tet REQUIRED)
+add_library(TetGen::tet UNKNOWN IMPORTED)
+set_target_properties(TetGen::tet PROPERTIES IMPORTED_LOCATION "${TETGEN_LIBRARY}"
+  INTERFACE_INCLUDE_DIRECTORIES "${TETGEN_INCLUDE_DIR}" INTERFACE_COMPILE_DEFINITIONS TETLIBRARY)
+
+# FindOpenVDB flips BUILD_SHARED_LIBS on: every library below says STATIC.
+set(IPACK_WARNINGS -Wall -Wextra -Wno-maybe-uninitialized -Wno-unused-parameter)
+
+# Sources are globbed per module so that adding a file needs no CMake edit.
+file(GLOB_RECURSE IPACK_GEOMETRY_SOURCES CONFIGURE_DEPENDS geometry/*.cpp)
+add_library(ipack_geometry STATIC ${IPACK_GEOMETRY_SOURCES})
+add_library(ipack::geometry ALIAS ipack_geometry)
+target_include_directories(ipack_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ipack_geometry
+  PUBLIC Eigen3::Eigen TBB::tbb
+  PRIVATE CGAL::CGAL CGAL::Eigen3_support CGAL::TBB_support OpenMeshCore TetGen::tet PkgConfig::LIB3MF)
+target_compile_options(ipack_geometry PRIVATE ${IPACK_WARNINGS})
+
+file(GLOB_RECURSE IPACK_VDB_SOURCES CONFIGURE_DEPENDS vdb/*.cpp)
+add_library(ipack_vdb STATIC ${IPACK_VDB_SOURCES} )
+add_library(ipack::vdb ALIAS ipack_vdb)
+target_link_libraries(ipack_vdb PUBLIC ipack::geometry PRIVATE OpenVDB::openvdb)
+target_compile_options(ipack_vdb PRIVATE ${IPACK_WARNINGS})
+
+file(GLOB_RECURSE IPACK_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
+add_library(ipack_engine STATIC ${IPACK_ENGINE_SOURCES})
+add_library(ipack::engine ALIAS ipack_engine)
+target_link_libraries(ipack_engine
+  PUBLIC ipack::geometry ipack::vdb
+  PRIVATE NLopt::nlopt nlohmann_json::nlohmann_json CGAL::CGAL)
+target_compile_options(ipack_engine PRIVATE ${IPACK_WARNINGS})
+
+file(GLOB IPACK_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
+add_executable(ipack ${IPACK_APP_SOURCES})
+target_link_libraries(ipack PRIVATE ipack::engine CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_compile_options(ipack PRIVATE ${IPACK_WARNINGS})
+
+if(IPACK_BUILD_TESTS)
+  find_package(Catch2 2 REQUIRED)
+  enable_testing()
+  include(Catch)
+  file(GLOB_RECURSE IPACK_TEST_SUPPORT CONFIGURE_DEPENDS tests/support/*.cpp)
+  add_library(ipack_test_support STATIC ${IPACK_TEST_SUPPORT})
+  target_include_directories(ipack_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_link_libraries(ipack_test_support PUBLIC ipack::engine Catch2::Catch2)
+  target_compile_definitions(ipack_test_support PUBLIC
+    IPACK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" IPACK_BINARY="$<TARGET_FILE:ipack>")
+  # One test binary per module, so a change in one module relinks one binary.
+  foreach(module geometry vdb engine apps)
+    file(GLOB_RECURSE tests CONFIGURE_DEPENDS tests/${module}/*_test.cpp)
+    if(tests)
+      add_executable(ipack_${module}_tests ${tests})
+      target_link_libraries(ipack_${module}_tests PRIVATE ipack_test_support nlohmann_json::nlohmann_json)
+      add_dependencies(ipack_${module}_tests ipack)
+      catch_discover_tests(ipack_${module}_tests TEST_PREFIX "${module}: ")
+    endif()
+  endforeach()
+endif()

@@ -1,0 +1,18 @@
+#pragma once
+// The subcommands of `ipack`. Each parses its own arguments (CLI11) and
+// returns the process exit code: 0 success, 1 violations found (validate),
+// 2 bad input or usage.
+
+namespace ipack::apps {
+
+int run_info(int argc, char** argv);
+int run_shapes(int argc, char** argv);
+int run_validate(int argc, char** argv);
+int run_pack(int argc, char** argv);
+int run_grow(int argc, char** argv);
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitViolations = 1;
+inline constexpr int kExitBadInput = 2;
+
+}  // namespace ipack::apps

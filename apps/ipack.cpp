@@ -1,0 +1,61 @@
+// ipack: the subcommand table. Every command lives in its own cmd_*.cpp.
+
+#include "apps/commands.h"
+
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+
+namespace {
+
+struct Command {
+  const char* name;
+  int (*run)(int, char**);
+  const char* summary;
+};
+
+constexpr Command kCommands[] = {
+    {"pack", ipack::apps::run_pack, "pack objects into a container and certify the layout"},
+    {"validate", ipack::apps::run_validate, "certify a layout: no overlaps, inside the container (exact)"},
+    {"grow", ipack::apps::run_grow, "largest scale at which one object fits in a container"},
+    {"info", ipack::apps::run_info, "check meshes and print their size, volume and defects"},
+    {"shapes", ipack::apps::run_shapes, "write procedural test shapes (cube, sphere, torus, L-pieces ...)"},
+};
+
+void print_usage() {
+  std::printf(
+      "ipack - pack irregular 3D objects into a container mesh and certify the result\n\n"
+      "usage: ipack <command> [options]     (ipack <command> --help for details)\n\ncommands:\n");
+  for (const Command& c : kCommands) std::printf("  %-9s %s\n", c.name, c.summary);
+  std::printf(
+      "\nexample:\n"
+      "  ipack shapes cube --size 0.5 --out cube.off\n"
+      "  ipack pack --container data/scenes/box.off --object cube.off:20 --out result\n"
+      "  ipack validate result/layout.json\n\n"
+      "exit codes: 0 success, 1 layout has violations, 2 bad input\n");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2 || !std::strcmp(argv[1], "--help") || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "help")) {
+    print_usage();
+    return argc < 2 ? ipack::apps::kExitBadInput : ipack::apps::kExitOk;
+  }
+  if (!std::strcmp(argv[1], "--version")) {
+    std::printf("ipack 0.1.0\n");
+    return 0;
+  }
+  for (const Command& c : kCommands) {
+    if (std::strcmp(argv[1], c.name) != 0) continue;
+    try {
+      return c.run(argc - 1, argv + 1);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "ipack %s: internal error: %s\n", c.name, e.what());
+      return ipack::apps::kExitBadInput;
+    }
+  }
+  std::fprintf(stderr, "ipack: unknown command '%s' (try ipack --help)\n", argv[1]);
+  return ipack::apps::kExitBadInput;
+}

@@ -1,0 +1,43 @@
+#pragma once
+// Algorithm settings with the paper's defaults (STYLE.md rule 6). File paths
+// and output choices live in apps/, not here.
+
+#include <cstdint>
+#include <vector>
+
+namespace ipack::engine {
+
+struct PlacementParams {
+  double initial_coverage = 0.3;    ///< r: select objects until Σ V(B) would pass r·V(C) (§4.1)
+  double initial_scale = 0.1;       ///< objects start shrunk to this scale (§4.1, "10 %")
+  int samples_per_object = 200;     ///< interior points of the discrete power diagram per object
+  int lloyd_rounds = 30;            ///< centroid (Lloyd) steps of the power diagram
+  double capacity_tolerance = 0.03; ///< relative error allowed on each cell's capacity
+};
+
+struct GrowthParams {
+  double barrier_step = 0.1;          ///< interval between scale barriers b_i (§4.2)
+  int iterations_per_barrier = 4;     ///< itn_max: growth iterations per barrier
+  double max_rotation = 0.2617993877991494;  ///< |θ_k| bound per step, π/12 (§4.2.2)
+  int max_nlp_evaluations = 200;      ///< NLopt evaluation cap per object and step
+  int backoff_halvings = 6;           ///< step halvings before an overlapping step is undone
+  double sample_spacing = 0.08;       ///< surface sample spacing, times the object's bounding radius
+  double container_sample_spacing = 0.5; ///< container sample spacing, times the mean object sample spacing at current scale
+  double jitter = 1e-7;               ///< relative jitter of tetrahedralization sites
+};
+
+struct LodParams {
+  double alpha = 0.05;   ///< α of ρ(k) (§4.2.3)
+  double beta = 0.5;     ///< β of ρ(k)
+  std::vector<double> edge_ratios = {0.05, 0.07, 0.1, 0.16, 0.22, 0.35, 0.5, 0.75};  ///< precomputed levels besides the original
+};
+
+struct Params {
+  PlacementParams placement;
+  GrowthParams growth;
+  LodParams lod;
+  std::uint64_t seed = 1;  ///< every random choice derives from it
+  int threads = 0;         ///< 0 = all cores (TBB default)
+};
+
+}  // namespace ipack::engine

@@ -1,0 +1,54 @@
+#pragma once
+// The packing problem: checked container and shapes, built once and read by
+// every stage.
+
+#include "engine/params.h"
+#include "geometry/exact_intersect.h"
+#include "geometry/lod.h"
+#include "geometry/result.h"
+
+#include <memory>
+#include <string>
+
+namespace ipack::engine {
+
+using geometry::Mat3;
+using geometry::Mesh;
+using geometry::Vec3;
+
+/// One input shape (several candidates may share it).
+struct Shape {
+  std::string source;           ///< path as given (written to the layout)
+  Mesh mesh;                    ///< checked original mesh
+  double volume = 0.0;
+  Vec3 centroid = Vec3::Zero(); ///< volume centroid: the pivot of every pose
+  double radius = 0.0;          ///< max distance of a vertex from the centroid
+  std::vector<geometry::LodLevel> lods;  ///< coarsest first, original last
+  /// Surface samples (rest coordinates) of each LOD level, vertices first.
+  std::vector<std::vector<Vec3>> lod_samples;
+};
+
+struct Problem {
+  std::string container_source;
+  Mesh container;
+  double container_volume = 0.0;
+  geometry::Box3 container_box;
+  std::unique_ptr<geometry::PlacedMesh> container_placed;  ///< identity placement
+  std::unique_ptr<geometry::MeshQuery> container_query;    ///< exact side/intersection queries
+  std::vector<Shape> shapes;
+  std::vector<int> candidates;  ///< shape index of every candidate object
+};
+
+/// A shape and how many candidates of it to consider.
+struct ShapeInput {
+  std::string path;  ///< for messages and the layout
+  Mesh mesh;         ///< already read and checked
+  int count = 1;
+};
+
+/// Builds LOD chains and samples. Fails on a container or shape that the
+/// solver cannot use (zero volume, shape larger than the container).
+Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh container,
+                                               std::vector<ShapeInput> shapes, const Params& params);
+
+}  // namespace ipack::engine

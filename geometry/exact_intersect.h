@@ -1,0 +1,69 @@
+#pragma once
+// Exact intersection and containment of placed triangle meshes. The
+// coordinates are taken exactly as the doubles given; the predicates are
+// exact (CGAL Epick), only distances are approximate. CGAL stays in the .cpp.
+
+#include "geometry/mesh.h"
+
+#include <memory>
+#include <optional>
+
+namespace ipack::geometry {
+
+/// A mesh in world coordinates: its own copy of the points, the faces of the
+/// source mesh (which must outlive it) and the bounding box of the points.
+struct PlacedMesh {
+  std::vector<Vec3> points;
+  const std::vector<Face>* faces = nullptr;
+  Box3 box;
+};
+
+/// Places `mesh` with points already in world coordinates (same order as mesh.vertices).
+PlacedMesh make_placed_mesh(const Mesh& mesh, std::vector<Vec3> world_points);
+
+/// A pair of intersecting triangles, by face index in each mesh.
+struct TrianglePair {
+  int face_a = -1;
+  int face_b = -1;
+};
+
+/// First pair of closed triangles of `a` and `b` that share a point (touching
+/// counts as intersecting), or nothing. Broad phase over triangle boxes
+/// (CGAL box_intersection_d), so the cost follows the close triangle pairs.
+std::optional<TrianglePair> first_surface_intersection(const PlacedMesh& a, const PlacedMesh& b);
+
+/// True when first_surface_intersection finds a pair.
+inline bool surfaces_intersect(const PlacedMesh& a, const PlacedMesh& b) {
+  return first_surface_intersection(a, b).has_value();
+}
+
+/// Where a point lies relative to a closed mesh.
+enum class Side { kInside, kOnBoundary, kOutside };
+
+/// Reusable exact queries against one closed placed mesh (an AABB tree inside).
+/// Build once, query from many threads.
+class MeshQuery {
+ public:
+  /// `mesh` must stay alive and unchanged while the query is used.
+  explicit MeshQuery(const PlacedMesh& mesh);
+  ~MeshQuery();
+  MeshQuery(MeshQuery&&) noexcept;
+  MeshQuery& operator=(MeshQuery&&) noexcept;
+
+  /// Exact side of p (robust ray parity, CGAL Side_of_triangle_mesh).
+  Side side(const Vec3& p) const;
+  /// Unsigned distance from p to the surface (double precision).
+  double distance(const Vec3& p) const;
+  /// True when any triangle of `other` meets a triangle of this mesh (exact).
+  bool intersects(const PlacedMesh& other) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Smallest distance between the surfaces of a and b, considering only
+/// triangle pairs whose boxes are within `cutoff`; returns +inf when none is.
+double surface_distance(const PlacedMesh& a, const PlacedMesh& b, double cutoff);
+
+}  // namespace ipack::geometry

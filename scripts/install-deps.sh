@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs ipack's build and test dependencies from Debian 12 packages.
+# Idempotent: skips apt-get when every package is already installed.
+set -euo pipefail
+packages=(
+  build-essential cmake ninja-build pkg-config ccache
+  libopenvdb-dev libboost-iostreams-dev libtbb-dev libblosc-dev
+  libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev
+  libtet1.5-dev tetgen libnlopt-dev libnlopt-cxx-dev libopenmesh-dev catch2
+  libcli11-dev nlohmann-json3-dev lib3mf-dev libzip-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO="sudo"
+$SUDO apt-get update -q
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

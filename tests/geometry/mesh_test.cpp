@@ -1,0 +1,39 @@
+#include "geometry/mesh.h"
+#include "geometry/transform.h"
+
+#include <catch2/catch.hpp>
+
+using namespace ipack::geometry;
+
+namespace {
+Mesh unit_cube() {
+  Mesh m;
+  for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+  m.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
+             {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
+  return m;
+}
+}  // namespace
+
+TEST_CASE("volume, centroid and axes of a translated cube", "[mesh]") {
+  Mesh m = unit_cube();
+  for (Vec3& v : m.vertices) v = Vec3(2.0 * v.x(), v.y(), 0.5 * v.z()) + Vec3(10, -3, 7);
+  CHECK(signed_volume(m) == Approx(1.0).epsilon(1e-12));
+  CHECK((volume_centroid(m) - Vec3(11, -2.5, 7.25)).norm() < 1e-12);
+  const Mat3 axes = principal_axes(m);
+  CHECK(std::abs(axes.col(0).x()) == Approx(1.0));  // longest extent first
+  CHECK(std::abs(axes.col(2).z()) == Approx(1.0));
+  CHECK(axes.determinant() == Approx(1.0));
+  flip_orientation(m);
+  CHECK(signed_volume(m) == Approx(-1.0));
+}
+
+TEST_CASE("paper rotation is proper and orthonormalize repairs drift", "[transform]") {
+  const Mat3 r = paper_rotation(Vec3(0.3, -0.2, 0.1));
+  CHECK(is_proper_rotation(r));
+  Mat3 drifted = r;
+  drifted(0, 1) += 1e-6;
+  CHECK_FALSE(is_proper_rotation(drifted));
+  CHECK(is_proper_rotation(orthonormalize(drifted)));
+  CHECK_FALSE(is_proper_rotation(-Mat3::Identity()));
+}
