@@ -1,0 +1,38 @@
+#pragma once
+// Scene description for `ipack pack`, from a JSON file or from the
+// --container/--object flags. Format (paths relative to the scene file):
+//   {"container": "box.off",
+//    "objects": [{"mesh": "cube.off", "count": 40}, {"mesh": "bunny.off", "count": 5}],
+//    "seed": 1, "time_limit": 120,
+//    "params": {"initial_coverage": 0.3, "iterations_per_barrier": 4}}
+// "params" keys are the long flag names with '_' for '-'; a flag given on the
+// command line wins over the scene's value.
+
+#include "engine/params.h"
+#include "geometry/result.h"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace ipack::apps {
+
+struct SceneObject {
+  std::string mesh;
+  int count = 1;
+};
+
+struct Scene {
+  std::string container;
+  std::vector<SceneObject> objects;
+};
+
+/// Parses MESH[:COUNT] arguments (a Windows-style "C:\..." drive is not split).
+Result<Scene> scene_from_arguments(const std::string& container, const std::vector<std::string>& objects);
+
+/// Reads a scene file. Settings it holds are applied to `params` and
+/// `time_limit` unless `given(flag)` says the flag was on the command line.
+Result<Scene> read_scene(const std::string& path, engine::Params& params, double* time_limit,
+                         const std::function<bool(const std::string&)>& given);
+
+}  // namespace ipack::apps

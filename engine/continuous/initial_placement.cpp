@@ -1,0 +1,213 @@
+#include "engine/continuous/initial_placement.h"
+
+#include "engine/object_geometry.h"
+
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <numeric>
+#include <random>
+
+namespace ipack::engine {
+
+namespace {
+
+// At most this many diagram points in all: the assignment costs points × sites
+// per weight update, and 20k points already resolve each cell to 1 % or so.
+constexpr int kMaxDiagramPoints = 20000;
+constexpr int kWeightIterations = 12;
+constexpr int kMaxShrinkSteps = 8;
+
+Mat3 random_rotation(std::mt19937_64& rng) {
+  std::normal_distribution<double> normal;
+  Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
+  q.normalize();
+  return q.toRotationMatrix();
+}
+
+// Power cell of every point: argmin_j |x − p_j|² − w_j.
+void assign_cells(const std::vector<Vec3>& points, const std::vector<Vec3>& sites, const std::vector<double>& weights,
+                  std::vector<int>& cell) {
+  cell.resize(points.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, points.size(), 512), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i < r.end(); ++i) {
+      int best = 0;
+      double best_d = std::numeric_limits<double>::infinity();
+      for (size_t j = 0; j < sites.size(); ++j) {
+        const double d = (points[i] - sites[j]).squaredNorm() - weights[j];
+        if (d < best_d) best_d = d, best = int(j);
+      }
+      cell[i] = best;
+    }
+  });
+}
+
+double worst_relative_error(const std::vector<int>& counts, const std::vector<double>& capacities) {
+  double worst = 0.0;
+  for (size_t j = 0; j < counts.size(); ++j) worst = std::max(worst, std::abs(counts[j] - capacities[j]) / capacities[j]);
+  return worst;
+}
+
+// The object at its start pose touches nothing: not the wall, not another
+// object (already accepted), and does not sit inside one.
+bool start_pose_is_free(const Problem& problem, const State& state, size_t j) {
+  const geometry::PlacedMesh mine = placed_object(problem, state.objects[j]);
+  if (problem.container_query->intersects(mine)) return false;
+  if (problem.container_query->side(state.objects[j].pose.position) != geometry::Side::kInside) return false;
+  for (size_t k = 0; k < j; ++k) {
+    const geometry::PlacedMesh other = placed_object(problem, state.objects[k]);
+    if (!mine.box.overlaps(other.box)) continue;
+    if (geometry::surfaces_intersect(mine, other)) return false;
+    const geometry::MeshQuery other_query(other);
+    if (other_query.side(mine.points.front()) != geometry::Side::kOutside) return false;
+    const geometry::MeshQuery my_query(mine);
+    if (my_query.side(other.points.front()) != geometry::Side::kOutside) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+std::vector<Vec3> interior_samples(const Problem& problem, int count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const geometry::Box3& box = problem.container_box;
+  std::uniform_real_distribution<double> ux(box.lo.x(), box.hi.x()), uy(box.lo.y(), box.hi.y()),
+      uz(box.lo.z(), box.hi.z());
+  std::vector<Vec3> points;
+  points.reserve(count);
+  // Candidates in batches, side tests in parallel; a container filling 1 % of
+  // its box would need ~100 batches: bounded so a degenerate one cannot hang.
+  for (int batch = 0; batch < 400 && int(points.size()) < count; ++batch) {
+    std::vector<Vec3> candidates(std::max(1024, count));
+    for (Vec3& c : candidates) c = Vec3(ux(rng), uy(rng), uz(rng));
+    std::vector<char> inside(candidates.size());
+    tbb::parallel_for(size_t(0), candidates.size(), [&](size_t i) {
+      inside[i] = problem.container_query->side(candidates[i]) == geometry::Side::kInside;
+    });
+    for (size_t i = 0; i < candidates.size() && int(points.size()) < count; ++i)
+      if (inside[i]) points.push_back(candidates[i]);
+  }
+  return points;
+}
+
+std::vector<Vec3> capacity_power_diagram(const std::vector<Vec3>& points, const std::vector<double>& capacities,
+                                         std::vector<Vec3> sites, const PlacementParams& params,
+                                         std::vector<int>* assignment, double* worst_error) {
+  const size_t m = sites.size();
+  std::vector<double> weights(m, 0.0);
+  std::vector<int> cell;
+  std::vector<int> counts(m);
+  // Weights are squared lengths: step them in units of a typical cell's size.
+  geometry::Box3 box;
+  for (const Vec3& p : points) box.extend(p);
+  const double cell_length = std::cbrt(box.size().prod() / double(m));
+  const double step = 0.5 * cell_length * cell_length;
+
+  auto count_cells = [&] {
+    assign_cells(points, sites, weights, cell);
+    std::fill(counts.begin(), counts.end(), 0);
+    for (int c : cell) ++counts[c];
+  };
+  for (int round = 0; round < params.lloyd_rounds; ++round) {
+    // Capacity: raise the weight of cells that hold too few points.
+    for (int it = 0; it < kWeightIterations; ++it) {
+      count_cells();
+      if (worst_relative_error(counts, capacities) <= params.capacity_tolerance) break;
+      for (size_t j = 0; j < m; ++j) weights[j] += step * (capacities[j] - counts[j]) / capacities[j];
+    }
+    // Centroidal: move every site to the centroid of its cell.
+    std::vector<Vec3> sum(m, Vec3::Zero());
+    for (size_t i = 0; i < points.size(); ++i) sum[cell[i]] += points[i];
+    for (size_t j = 0; j < m; ++j)
+      if (counts[j] > 0) sites[j] = sum[j] / counts[j];
+  }
+  count_cells();
+  if (worst_error) *worst_error = worst_relative_error(counts, capacities);
+  if (assignment) *assignment = cell;
+  return sites;
+}
+
+State initial_placement(const Problem& problem, const Params& params, Observer& observer, PlacementStats* stats) {
+  std::mt19937_64 rng(params.seed);
+  State state;
+
+  // Random selection until the next object would pass r·V(C).
+  std::vector<int> order(problem.candidates.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::shuffle(order.begin(), order.end(), rng);
+  const double budget = params.placement.initial_coverage * problem.container_volume;
+  double selected_volume = 0.0;
+  std::vector<int> selected;
+  for (int candidate : order) {
+    const double v = problem.shapes[problem.candidates[candidate]].volume;
+    if (selected_volume + v <= budget) {
+      selected.push_back(candidate);
+      selected_volume += v;
+    } else {
+      state.unplaced.push_back(candidate);
+    }
+  }
+  if (selected.empty() && !order.empty()) {  // r too small for even one object: take the first anyway
+    selected.push_back(order.front());
+    state.unplaced.erase(state.unplaced.begin());
+  }
+  std::sort(state.unplaced.begin(), state.unplaced.end());
+  if (selected.empty()) return state;
+
+  // Power diagram over interior samples, capacities ∝ object volume.
+  const int point_count =
+      std::min(kMaxDiagramPoints, std::max(64, params.placement.samples_per_object * int(selected.size())));
+  const std::vector<Vec3> points = interior_samples(problem, point_count, params.seed ^ 0x9e3779b97f4a7c15ull);
+  std::vector<double> capacities;
+  for (int c : selected) capacities.push_back(problem.shapes[problem.candidates[c]].volume / selected_volume * points.size());
+  std::vector<Vec3> sites;
+  {
+    std::vector<size_t> pick(points.size());
+    std::iota(pick.begin(), pick.end(), 0);
+    std::shuffle(pick.begin(), pick.end(), rng);
+    for (size_t j = 0; j < selected.size(); ++j) sites.push_back(points[pick[j % pick.size()]]);
+  }
+  std::vector<int> assignment;
+  double worst_error = 0.0;
+  sites = capacity_power_diagram(points, capacities, std::move(sites), params.placement, &assignment, &worst_error);
+
+  // A non-convex container's cell centroid may lie outside: snap it to the
+  // nearest sample of the same cell (samples are inside by construction).
+  for (size_t j = 0; j < sites.size(); ++j) {
+    if (problem.container_query->side(sites[j]) == geometry::Side::kInside) continue;
+    double best = std::numeric_limits<double>::infinity();
+    for (size_t i = 0; i < points.size(); ++i)
+      if (assignment[i] == int(j) && (points[i] - sites[j]).squaredNorm() < best)
+        best = (points[i] - sites[j]).squaredNorm(), sites[j] = points[i];
+  }
+
+  int shrunk = 0;
+  for (size_t j = 0; j < selected.size(); ++j) {
+    ObjectState object;
+    object.candidate = selected[j];
+    object.shape = problem.candidates[selected[j]];
+    object.pose.scale = params.placement.initial_scale;
+    object.pose.rotation = random_rotation(rng);
+    object.pose.position = sites[j];
+    state.objects.push_back(object);
+    // Cells ignore shape: shrink until the start pose touches nothing.
+    int steps = 0;
+    while (!start_pose_is_free(problem, state, state.objects.size() - 1) && steps < kMaxShrinkSteps) {
+      state.objects.back().pose.scale *= 0.5;
+      ++steps;
+    }
+    if (steps == kMaxShrinkSteps) {
+      state.unplaced.push_back(state.objects.back().candidate);
+      state.objects.pop_back();
+    }
+    shrunk += steps > 0;
+  }
+  std::sort(state.unplaced.begin(), state.unplaced.end());
+  if (stats) *stats = {int(selected.size()), int(points.size()), worst_error, shrunk};
+  observer.on_progress({"initial placement", 0.0, 0, count_full_size(state), int(state.objects.size()),
+                        coverage(problem, state), observer.seconds()});
+  return state;
+}
+
+}  // namespace ipack::engine

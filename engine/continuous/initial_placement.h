@@ -1,0 +1,42 @@
+#pragma once
+// Paper §4.1: random selection up to r·V(C), then a capacity-constrained
+// centroidal power diagram of the container gives each object a region whose
+// volume is proportional to the object's; objects start at the regions'
+// centroids, randomly oriented and shrunk.
+
+#include "engine/observer.h"
+#include "engine/params.h"
+#include "engine/problem.h"
+#include "engine/state.h"
+
+namespace ipack::engine {
+
+/// Statistics of the power diagram, for the report and tests.
+struct PlacementStats {
+  int selected = 0;               ///< objects selected
+  int interior_samples = 0;       ///< points of the discrete diagram
+  double worst_capacity_error = 0.0;  ///< max_j |cell_j − c_j| / c_j after the last round
+  int shrunk = 0;                 ///< objects shrunk below the initial scale to start free of overlaps
+};
+
+/// Discrete capacity-constrained power diagram over `points`: sites move to
+/// their cells' centroids (Lloyd), weights are solved so that cell j holds
+/// about capacities[j] points. Returns the site of every cell; `assignment`
+/// (optional) receives each point's cell.
+/// @param points     interior samples of the region
+/// @param capacities wanted point count per cell (sums to points.size())
+/// @param sites      initial sites, updated in place
+std::vector<Vec3> capacity_power_diagram(const std::vector<Vec3>& points, const std::vector<double>& capacities,
+                                         std::vector<Vec3> sites, const PlacementParams& params,
+                                         std::vector<int>* assignment = nullptr, double* worst_error = nullptr);
+
+/// Points uniformly distributed inside the container (rejection sampling
+/// against the exact side test), seeded.
+std::vector<Vec3> interior_samples(const Problem& problem, int count, std::uint64_t seed);
+
+/// Stage 1: selects objects and places them, intersection-free (objects whose
+/// start pose would touch a neighbour or the wall are shrunk further).
+State initial_placement(const Problem& problem, const Params& params, Observer& observer,
+                        PlacementStats* stats = nullptr);
+
+}  // namespace ipack::engine

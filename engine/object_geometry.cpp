@@ -1,0 +1,31 @@
+#include "engine/object_geometry.h"
+
+namespace ipack::engine {
+
+geometry::PlacedMesh placed_object(const Problem& problem, const ObjectState& object) {
+  const Shape& shape = problem.shapes[object.shape];
+  std::vector<Vec3> points;
+  points.reserve(shape.mesh.vertices.size());
+  for (const Vec3& v : shape.mesh.vertices) points.push_back(object.pose.apply(v, shape.centroid));
+  return geometry::make_placed_mesh(shape.mesh, std::move(points));
+}
+
+geometry::PlacedMesh placed_object_rigid(const Problem& problem, const ObjectState& object) {
+  const Shape& shape = problem.shapes[object.shape];
+  return geometry::make_placed_mesh(shape.mesh,
+                                    geometry::transformed_vertices(shape.mesh, object.pose.rigid(shape.centroid)));
+}
+
+double coverage(const Problem& problem, const State& state) {
+  double packed = 0.0;
+  for (const ObjectState& o : state.objects) packed += std::pow(o.pose.scale, 3) * problem.shapes[o.shape].volume;
+  return packed / problem.container_volume;
+}
+
+int count_full_size(const State& state) {
+  int n = 0;
+  for (const ObjectState& o : state.objects) n += o.pose.scale >= 1.0;
+  return n;
+}
+
+}  // namespace ipack::engine

@@ -1,0 +1,23 @@
+#pragma once
+// World geometry of solver objects: the one place that turns an ObjectState
+// into points, so every check uses the same arithmetic.
+
+#include "engine/problem.h"
+#include "engine/state.h"
+
+namespace ipack::engine {
+
+/// The object's original mesh at its pose (x = p + s·R·(v − c0)), for exact checks.
+geometry::PlacedMesh placed_object(const Problem& problem, const ObjectState& object);
+
+/// The object's original mesh at scale 1 with the layout's arithmetic
+/// (x = R·v + (p − R·c0)), exactly what the layout file will define.
+geometry::PlacedMesh placed_object_rigid(const Problem& problem, const ObjectState& object);
+
+/// Σ s³·V(shape) / V(container).
+double coverage(const Problem& problem, const State& state);
+
+/// Number of objects at full size (scale 1).
+int count_full_size(const State& state);
+
+}  // namespace ipack::engine

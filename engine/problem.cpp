@@ -1,0 +1,78 @@
+#include "engine/problem.h"
+
+#include "geometry/samples.h"
+
+#include <cmath>
+#include <sstream>
+
+namespace ipack::engine {
+
+namespace {
+
+double max_distance_from(const Mesh& mesh, const Vec3& c) {
+  double r = 0.0;
+  for (const Vec3& v : mesh.vertices) r = std::max(r, (v - c).norm());
+  return r;
+}
+
+}  // namespace
+
+Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh container,
+                                               std::vector<ShapeInput> shapes, const Params& params) {
+  auto problem = std::make_unique<Problem>();
+  problem->container_source = std::move(container_path);
+  problem->container = std::move(container);
+  problem->container_volume = geometry::signed_volume(problem->container);
+  problem->container_box = geometry::bounding_box(problem->container);
+  if (!(problem->container_volume > 0.0))
+    return make_error(ErrorKind::kZeroVolume, problem->container_source + ": container encloses no volume");
+  if (shapes.empty()) return make_error(ErrorKind::kInvalidArgument, "no objects to pack");
+
+  problem->container_placed = std::make_unique<geometry::PlacedMesh>(
+      geometry::make_placed_mesh(problem->container, problem->container.vertices));
+  problem->container_query = std::make_unique<geometry::MeshQuery>(*problem->container_placed);
+
+  const geometry::Vec3 container_size = problem->container_box.size();
+  for (ShapeInput& input : shapes) {
+    if (input.count < 1)
+      return make_error(ErrorKind::kInvalidArgument,
+                        input.path + ": object count must be at least 1 (got " + std::to_string(input.count) + ")");
+    Shape shape;
+    shape.source = input.path;
+    shape.mesh = std::move(input.mesh);
+    shape.volume = geometry::signed_volume(shape.mesh);
+    shape.centroid = geometry::volume_centroid(shape.mesh);
+    shape.radius = max_distance_from(shape.mesh, shape.centroid);
+    if (!(shape.volume > 0.0))
+      return make_error(ErrorKind::kZeroVolume, shape.source + ": object encloses no volume");
+    if (shape.volume >= problem->container_volume) {
+      std::ostringstream msg;
+      msg << shape.source << ": object volume " << shape.volume << " is not smaller than the container's "
+          << problem->container_volume;
+      return make_error(ErrorKind::kInvalidArgument, msg.str());
+    }
+    // Even the shortest axis of the object must fit the container's longest
+    // extent: a cheap test that catches unit mix-ups (mm vs m) early.
+    const geometry::Vec3 shape_size = geometry::bounding_box(shape.mesh).size();
+    if (shape_size.minCoeff() > container_size.norm()) {
+      std::ostringstream msg;
+      msg << shape.source << ": object (" << shape_size.transpose() << ") cannot fit in the container ("
+          << container_size.transpose() << "); check the units";
+      return make_error(ErrorKind::kInvalidArgument, msg.str());
+    }
+
+    auto lods = geometry::build_lod_chain(shape.mesh, params.lod.edge_ratios);
+    if (!lods) return lods.error();
+    shape.lods = std::move(lods.value());
+    const double spacing = params.growth.sample_spacing * shape.radius;
+    for (const geometry::LodLevel& level : shape.lods)
+      shape.lod_samples.push_back(geometry::surface_samples(level.mesh, spacing));
+
+    const int shape_index = int(problem->shapes.size());
+    problem->shapes.push_back(std::move(shape));
+    for (int k = 0; k < input.count; ++k) problem->candidates.push_back(shape_index);
+  }
+  return problem;
+}
+
+}  // namespace ipack::engine
