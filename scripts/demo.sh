@@ -1,0 +1,12 @@
+#!/usr/bin/env bash
+# One command on a fresh Debian 12 machine: install, build, pack the shipped
+# default scene, certify it, and say where the result is.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+scripts/install-deps.sh
+scripts/build.sh
+out=out/demo
+build/bin/ipack pack data/scenes/demo.json --out "$out"
+build/bin/ipack validate "$out/layout.json"
+echo
+echo "result: $(pwd)/$out  (layout.json, packed.ply, packed.3mf, report.json)"
