@@ -56,6 +56,13 @@ class MeshQuery {
   double distance(const Vec3& p) const;
   /// True when any triangle of `other` meets a triangle of this mesh (exact).
   bool intersects(const PlacedMesh& other) const;
+  /// Smallest distance from this surface to `other`'s, over triangle pairs
+  /// whose boxes are within `cutoff` (+inf when none is). Uses the tree to
+  /// find this mesh's nearby triangles, so it suits a large container.
+  /// @param other mesh to measure against
+  /// @param cutoff screen distance
+  /// @return distance (double precision) or +inf
+  double surface_distance(const PlacedMesh& other, double cutoff) const;
 
  private:
   struct Impl;

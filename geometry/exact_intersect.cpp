@@ -1,0 +1,310 @@
+#include "geometry/exact_intersect.h"
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/internal/Side_of_triangle_mesh/Point_inside_vertical_ray_cast.h>
+#include <CGAL/box_intersection_d.h>
+#include <CGAL/intersections.h>
+#include <CGAL/squared_distance_3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ipack::geometry {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_3;
+using Segment = K::Segment_3;
+using Triangle = K::Triangle_3;
+
+// Box_d's own id policies either share a global atomic counter (contended
+// from many threads) or use the box address, which changes when the
+// algorithm reorders the ranges; a stored id is unique and stable.
+struct TriBox : CGAL::Box_intersection_d::Box_d<double, 3, CGAL::Box_intersection_d::ID_NONE> {
+  using Base = CGAL::Box_intersection_d::Box_d<double, 3, CGAL::Box_intersection_d::ID_NONE>;
+  using ID = std::size_t;
+  TriBox(const CGAL::Bbox_3& b, int f, std::size_t id) : Base(b), face(f), id_(id) {}
+  std::size_t id() const { return id_; }
+  int face;
+
+ private:
+  std::size_t id_;
+};
+
+Point to_point(const Vec3& p) { return Point(p.x(), p.y(), p.z()); }
+
+Triangle triangle(const PlacedMesh& m, int f) {
+  const Face& face = (*m.faces)[f];
+  return Triangle(to_point(m.points[face[0]]), to_point(m.points[face[1]]), to_point(m.points[face[2]]));
+}
+
+CGAL::Bbox_3 to_bbox(const Box3& b, double margin = 0.0) {
+  return CGAL::Bbox_3(b.lo.x() - margin, b.lo.y() - margin, b.lo.z() - margin, b.hi.x() + margin, b.hi.y() + margin,
+                      b.hi.z() + margin);
+}
+
+Box3 triangle_box(const PlacedMesh& m, int f) {
+  const Face& face = (*m.faces)[f];
+  Box3 b;
+  for (int k = 0; k < 3; ++k) b.extend(m.points[face[k]]);
+  return b;
+}
+
+Box3 intersection(const Box3& a, const Box3& b) {
+  Box3 r;
+  r.lo = a.lo.cwiseMax(b.lo);
+  r.hi = a.hi.cwiseMin(b.hi);
+  return r;
+}
+
+// Boxes of the faces of m whose box comes within `select` of `region`, each
+// grown by `grow`.
+std::vector<TriBox> boxes_in(const PlacedMesh& m, const Box3& region, double select, double grow,
+                             std::size_t id_offset) {
+  std::vector<TriBox> out;
+  const int n = int(m.faces->size());
+  for (int f = 0; f < n; ++f) {
+    const Box3 b = triangle_box(m, f);
+    if (!b.overlaps(region, select)) continue;
+    out.emplace_back(to_bbox(b, grow), f, id_offset + std::size_t(f));
+  }
+  return out;
+}
+
+// A degenerate (collinear) triangle is replaced by its extreme segment, or by
+// a point: CGAL's triangle predicates require non-degenerate input.
+struct Simplex {
+  int dim = 2;
+  Triangle tri;
+  Segment seg;
+  Point pt;
+};
+
+Simplex simplex_of(const Triangle& t) {
+  Simplex s;
+  if (!t.is_degenerate()) {
+    s.tri = t;
+    return s;
+  }
+  const Point &a = t[0], &b = t[1], &c = t[2];
+  if (a == b && b == c) {
+    s.dim = 0;
+    s.pt = a;
+    return s;
+  }
+  const double ab = CGAL::to_double(CGAL::squared_distance(a, b));
+  const double bc = CGAL::to_double(CGAL::squared_distance(b, c));
+  const double ca = CGAL::to_double(CGAL::squared_distance(c, a));
+  s.dim = 1;
+  if (ab >= bc && ab >= ca)
+    s.seg = Segment(a, b);
+  else if (bc >= ca)
+    s.seg = Segment(b, c);
+  else
+    s.seg = Segment(c, a);
+  if (s.seg.is_degenerate()) {  // the longest pair collapsed: all points coincide up to order
+    s.dim = 0;
+    s.pt = a;
+  }
+  return s;
+}
+
+bool simplices_meet(const Simplex& x, const Simplex& y) {
+  if (x.dim < y.dim) return simplices_meet(y, x);
+  if (x.dim == 2) {
+    if (y.dim == 2) return CGAL::do_intersect(x.tri, y.tri);
+    if (y.dim == 1) return CGAL::do_intersect(x.tri, y.seg);
+    return x.tri.has_on(y.pt);
+  }
+  if (x.dim == 1) {
+    if (y.dim == 1) return CGAL::do_intersect(x.seg, y.seg);
+    return x.seg.has_on(y.pt);
+  }
+  return x.pt == y.pt;
+}
+
+bool triangles_meet(const Triangle& a, const Triangle& b) {
+  if (!a.is_degenerate() && !b.is_degenerate()) return CGAL::do_intersect(a, b);
+  return simplices_meet(simplex_of(a), simplex_of(b));
+}
+
+double triangles_squared_distance(const Triangle& a, const Triangle& b) {
+  if (a.is_degenerate() || b.is_degenerate()) {
+    // Collinear triangles: the minimum over their edges is the distance.
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < 3; ++i) {
+      const Segment sa(a[i], a[(i + 1) % 3]);
+      for (int j = 0; j < 3; ++j) {
+        const Segment sb(b[j], b[(j + 1) % 3]);
+        best = std::min(best, CGAL::to_double(CGAL::squared_distance(sa, sb)));
+      }
+      best = std::min(best, CGAL::to_double(CGAL::squared_distance(a[i], b)));
+      best = std::min(best, CGAL::to_double(CGAL::squared_distance(b[i], a)));
+    }
+    return best;
+  }
+  return CGAL::to_double(CGAL::squared_distance(a, b));
+}
+
+struct Found {};
+
+std::optional<TrianglePair> first_pair(std::vector<TriBox>& boxes_a, const PlacedMesh& a, std::vector<TriBox>& boxes_b,
+                                       const PlacedMesh& b) {
+  if (boxes_a.empty() || boxes_b.empty()) return std::nullopt;
+  TrianglePair found;
+  auto callback = [&](const TriBox& x, const TriBox& y) {
+    if (triangles_meet(triangle(a, x.face), triangle(b, y.face))) {
+      found = {x.face, y.face};
+      throw Found{};
+    }
+  };
+  try {
+    CGAL::box_intersection_d(boxes_a.begin(), boxes_a.end(), boxes_b.begin(), boxes_b.end(), callback);
+  } catch (const Found&) {
+    return found;
+  }
+  return std::nullopt;
+}
+
+double min_distance(std::vector<TriBox>& boxes_a, const PlacedMesh& a, std::vector<TriBox>& boxes_b,
+                    const PlacedMesh& b) {
+  double best = std::numeric_limits<double>::infinity();
+  if (boxes_a.empty() || boxes_b.empty()) return best;
+  auto callback = [&](const TriBox& x, const TriBox& y) {
+    best = std::min(best, triangles_squared_distance(triangle(a, x.face), triangle(b, y.face)));
+  };
+  CGAL::box_intersection_d(boxes_a.begin(), boxes_a.end(), boxes_b.begin(), boxes_b.end(), callback);
+  return std::sqrt(best);
+}
+
+using SoupPrimitive = CGAL::AABB_triangle_primitive<K, std::vector<Triangle>::const_iterator>;
+using SoupTree = CGAL::AABB_tree<CGAL::AABB_traits<K, SoupPrimitive>>;
+// The ray-parity core of CGAL::Side_of_triangle_mesh, used directly: the public
+// class insists on a face graph, which would cost a Surface_mesh per placed
+// mesh for nothing the soup tree does not already give.
+using RayCast = CGAL::internal::Point_inside_vertical_ray_cast<K, SoupTree>;
+
+}  // namespace
+
+PlacedMesh make_placed_mesh(const Mesh& mesh, std::vector<Vec3> world_points) {
+  PlacedMesh placed;
+  placed.points = std::move(world_points);
+  placed.faces = &mesh.faces;
+  for (const Vec3& p : placed.points) placed.box.extend(p);
+  return placed;
+}
+
+std::optional<TrianglePair> first_surface_intersection(const PlacedMesh& a, const PlacedMesh& b) {
+  if (a.box.empty() || b.box.empty() || !a.box.overlaps(b.box)) return std::nullopt;
+  // Only triangles in the overlap of the two boxes can meet.
+  const Box3 region = intersection(a.box, b.box);
+  std::vector<TriBox> boxes_a = boxes_in(a, region, 0.0, 0.0, 0);
+  if (boxes_a.empty()) return std::nullopt;
+  std::vector<TriBox> boxes_b = boxes_in(b, region, 0.0, 0.0, a.faces->size());
+  return first_pair(boxes_a, a, boxes_b, b);
+}
+
+double surface_distance(const PlacedMesh& a, const PlacedMesh& b, double cutoff) {
+  const double inf = std::numeric_limits<double>::infinity();
+  if (a.box.empty() || b.box.empty() || !a.box.overlaps(b.box, cutoff)) return inf;
+  // Only a's boxes grow by the cutoff, so box overlap means "within cutoff" per axis.
+  std::vector<TriBox> boxes_a = boxes_in(a, b.box, cutoff, cutoff, 0);
+  if (boxes_a.empty()) return inf;
+  std::vector<TriBox> boxes_b = boxes_in(b, a.box, cutoff, 0.0, a.faces->size());
+  return min_distance(boxes_a, a, boxes_b, b);
+}
+
+struct MeshQuery::Impl {
+  const PlacedMesh* mesh;
+  std::vector<Triangle> triangles;
+  SoupTree tree;
+  CGAL::Bbox_3 bbox;
+
+  explicit Impl(const PlacedMesh& m) : mesh(&m) {
+    const int n = int(m.faces->size());
+    triangles.reserve(n);
+    for (int f = 0; f < n; ++f) triangles.push_back(triangle(m, f));
+    tree.insert(triangles.cbegin(), triangles.cend());
+    tree.build();
+    if (!triangles.empty()) tree.accelerate_distance_queries();
+    if (!triangles.empty()) bbox = tree.bbox();
+  }
+
+  // Faces of this mesh whose triangle meets `region` (exact box-triangle test).
+  std::vector<int> faces_meeting(const Box3& region, double margin) const {
+    std::vector<int> out;
+    if (triangles.empty()) return out;
+    std::vector<SoupTree::Primitive_id> hits;
+    tree.all_intersected_primitives(to_bbox(region, margin), std::back_inserter(hits));
+    out.reserve(hits.size());
+    for (const auto& it : hits) out.push_back(int(it - triangles.cbegin()));
+    return out;
+  }
+};
+
+MeshQuery::MeshQuery(const PlacedMesh& mesh) : impl_(std::make_unique<Impl>(mesh)) {}
+MeshQuery::~MeshQuery() = default;
+MeshQuery::MeshQuery(MeshQuery&&) noexcept = default;
+MeshQuery& MeshQuery::operator=(MeshQuery&&) noexcept = default;
+
+Side MeshQuery::side(const Vec3& p) const {
+  if (impl_->triangles.empty()) return Side::kOutside;
+  const CGAL::Bbox_3& b = impl_->bbox;
+  if (p.x() < b.xmin() || p.x() > b.xmax() || p.y() < b.ymin() || p.y() > b.ymax() || p.z() < b.zmin() ||
+      p.z() > b.zmax())
+    return Side::kOutside;
+  switch (RayCast()(to_point(p), impl_->tree)) {
+    case CGAL::ON_BOUNDED_SIDE:
+      return Side::kInside;
+    case CGAL::ON_BOUNDARY:
+      return Side::kOnBoundary;
+    default:
+      return Side::kOutside;
+  }
+}
+
+double MeshQuery::distance(const Vec3& p) const {
+  if (impl_->triangles.empty()) return std::numeric_limits<double>::infinity();
+  return std::sqrt(CGAL::to_double(impl_->tree.squared_distance(to_point(p))));
+}
+
+bool MeshQuery::intersects(const PlacedMesh& other) const {
+  const PlacedMesh& self = *impl_->mesh;
+  if (other.box.empty() || self.box.empty() || !self.box.overlaps(other.box)) return false;
+  const std::vector<int> mine = impl_->faces_meeting(other.box, 0.0);
+  if (mine.empty()) return false;
+  std::vector<TriBox> boxes_a;
+  boxes_a.reserve(mine.size());
+  Box3 region;
+  for (int f : mine) {
+    const Box3 b = triangle_box(self, f);
+    region.extend(b);
+    boxes_a.emplace_back(to_bbox(b), f, std::size_t(f));
+  }
+  std::vector<TriBox> boxes_b = boxes_in(other, region, 0.0, 0.0, self.faces->size());
+  return first_pair(boxes_a, self, boxes_b, other).has_value();
+}
+
+double MeshQuery::surface_distance(const PlacedMesh& other, double cutoff) const {
+  const double inf = std::numeric_limits<double>::infinity();
+  const PlacedMesh& self = *impl_->mesh;
+  if (other.box.empty() || self.box.empty() || !self.box.overlaps(other.box, cutoff)) return inf;
+  const std::vector<int> mine = impl_->faces_meeting(other.box, cutoff);
+  if (mine.empty()) return inf;
+  std::vector<TriBox> boxes_a;
+  boxes_a.reserve(mine.size());
+  Box3 region;
+  for (int f : mine) {
+    const Box3 b = triangle_box(self, f);
+    region.extend(b);
+    boxes_a.emplace_back(to_bbox(b, cutoff), f, std::size_t(f));
+  }
+  std::vector<TriBox> boxes_b = boxes_in(other, region, cutoff, 0.0, self.faces->size());
+  return min_distance(boxes_a, self, boxes_b, other);
+}
+
+}  // namespace ipack::geometry
