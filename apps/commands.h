@@ -11,6 +11,7 @@ int run_validate(int argc, char** argv);
 int run_pack(int argc, char** argv);
 int run_grow(int argc, char** argv);
 int run_simplify(int argc, char** argv);
+int run_render(int argc, char** argv);
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitViolations = 1;

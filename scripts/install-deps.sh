@@ -7,7 +7,7 @@ packages=(
   libopenvdb-dev libboost-iostreams-dev libtbb-dev libblosc-dev
   libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev
   libtet1.5-dev tetgen libnlopt-dev libnlopt-cxx-dev libopenmesh-dev catch2
-  libcli11-dev nlohmann-json3-dev lib3mf-dev libzip-dev
+  libcli11-dev nlohmann-json3-dev lib3mf-dev libzip-dev libpng-dev
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -1,0 +1,79 @@
+// ipack render: a picture of a layout, to look at results.
+
+#include "apps/commands.h"
+#include "apps/render_image.h"
+#include "engine/layout_io.h"
+#include "geometry/mesh_check.h"
+#include "geometry/transform.h"
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <map>
+
+namespace ipack::apps {
+
+int run_render(int argc, char** argv) {
+  CLI::App app{
+      "Render a layout to a PNG picture: items flat-shaded in distinct colours, the container's far\n"
+      "walls in grey so the inside stays visible.\n\n"
+      "Example:\n"
+      "  ipack render out/demo/layout.json --out out/demo/layout.png --view -1,-1.6,-1.1\n",
+      "ipack render"};
+  std::string layout_path, out;
+  std::vector<double> view;
+  RenderOptions options;
+  app.add_option("layout", layout_path, "layout file (ipack.layout/1)")->required();
+  app.add_option("--out", out, "PNG file to write")->required();
+  app.add_option("--width", options.width, "image width in pixels")->capture_default_str()->check(CLI::Range(16, 8000));
+  app.add_option("--height", options.height, "image height in pixels")->capture_default_str()->check(CLI::Range(16, 8000));
+  app.add_option("--view", view, "viewing direction x,y,z (the camera looks along it)")->delimiter(',')->expected(3);
+  bool no_container = false;
+  app.add_flag("--no-container", no_container, "do not draw the container's walls");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
+  }
+  if (view.size() == 3) options.view_direction = geometry::Vec3(view[0], view[1], view[2]);
+  if (options.view_direction.norm() == 0) {
+    std::fprintf(stderr, "ipack render: --view must not be zero\n");
+    return kExitBadInput;
+  }
+  options.show_container = !no_container;
+
+  auto layout = engine::read_layout(layout_path);
+  if (!layout) {
+    std::fprintf(stderr, "ipack render: %s\n", layout.error().message.c_str());
+    return kExitBadInput;
+  }
+  auto container = geometry::load_checked_mesh(engine::resolve_relative(layout_path, layout->container_mesh));
+  if (!container) {
+    std::fprintf(stderr, "ipack render: %s\n", container.error().message.c_str());
+    return kExitBadInput;
+  }
+  std::map<std::string, geometry::Mesh> meshes;
+  std::vector<geometry::Mesh> items;
+  for (const engine::LayoutItem& item : layout->items) {
+    const std::string path = engine::resolve_relative(layout_path, item.mesh);
+    auto it = meshes.find(path);
+    if (it == meshes.end()) {
+      auto mesh = geometry::load_checked_mesh(path);
+      if (!mesh) {
+        std::fprintf(stderr, "ipack render: %s\n", mesh.error().message.c_str());
+        return kExitBadInput;
+      }
+      it = meshes.emplace(path, std::move(mesh.value())).first;
+    }
+    items.push_back({geometry::transformed_vertices(it->second, item.pose), it->second.faces});
+  }
+  const Status written = render_png(out, container.value(), items, options);
+  if (!written) {
+    std::fprintf(stderr, "ipack render: %s\n", written.error().message.c_str());
+    return kExitBadInput;
+  }
+  std::printf("%s: %zu items\n", out.c_str(), items.size());
+  return kExitOk;
+}
+
+}  // namespace ipack::apps
