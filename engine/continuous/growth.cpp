@@ -1,0 +1,235 @@
+#include "engine/continuous/growth.h"
+
+#include "engine/continuous/growth_nlp.h"
+#include "engine/continuous/overlap_guard.h"
+#include "engine/object_geometry.h"
+#include "geometry/samples.h"
+#include "geometry/tetrahedralize.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+namespace ipack::engine {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+// Objects closer than this (relative) to their cap count as having reached it.
+constexpr double kCapTolerance = 1e-9;
+
+// Container sites. Their spacing follows the objects' world sample spacing
+// (params.growth.container_sample_spacing times its mean), rounded to a
+// quarter octave so that it changes in steps, but never so fine that the
+// container outnumbers the objects' samples: the CAT facet between an object
+// vertex and a wall triangle lies parallel to the triangle at half the
+// distance whatever the triangle's size, so a denser wall buys little.
+std::vector<Vec3> container_sites(const Problem& problem, double object_spacing, std::size_t object_samples) {
+  const double area = geometry::surface_area(problem.container);
+  double spacing = std::max(object_spacing, 1e-300);
+  const double floor_spacing = std::sqrt(area / static_cast<double>(std::max<std::size_t>(object_samples, 64)));
+  spacing = std::max(spacing, floor_spacing);
+  spacing = std::exp2(std::ceil(std::log2(spacing) * 4.0) / 4.0);
+  return geometry::surface_samples(problem.container, spacing);
+}
+
+template <class F>
+void in_arena(int threads, F&& f) {
+  if (threads > 0) {
+    tbb::task_arena arena(threads);
+    arena.execute(f);
+  } else {
+    f();
+  }
+}
+
+}  // namespace
+
+State grow_step(const Problem& problem, const State& state, const GrowthStepOptions& options, const Params& params,
+                Observer& observer, GrowthStats* stats) {
+  GrowthStats local;
+  GrowthStats& st = stats ? *stats : local;
+  st = {};
+  const auto t_start = Clock::now();
+  const int n = static_cast<int>(state.objects.size());
+  if (n == 0) return state;
+  const double cap = options.barrier;
+
+  // 1. Samples of every object's level of detail, in world coordinates.
+  auto t0 = Clock::now();
+  std::vector<const std::vector<Vec3>*> rest(n);
+  std::vector<int> first(n + 1, 0);
+  double spacing_sum = 0.0;
+  for (int j = 0; j < n; ++j) {
+    const ObjectState& o = state.objects[j];
+    const Shape& shape = problem.shapes[o.shape];
+    int level = static_cast<int>(shape.lod_samples.size()) - 1;
+    if (!options.finest_lod) {
+      const double ratio = geometry::lod_edge_ratio(std::min(o.pose.scale, 1.0), params.lod.alpha, params.lod.beta);
+      level = std::clamp(geometry::choose_lod_level(shape.lods, ratio), 0, level);
+    }
+    rest[j] = &shape.lod_samples[level];
+    first[j + 1] = first[j] + static_cast<int>(rest[j]->size());
+    spacing_sum += params.growth.sample_spacing * shape.radius * o.pose.scale;
+  }
+  const std::size_t object_samples = static_cast<std::size_t>(first[n]);
+  std::vector<Vec3> wall = container_sites(problem, params.growth.container_sample_spacing * spacing_sum / n,
+                                           object_samples);
+  const int base = static_cast<int>(wall.size());
+  std::vector<Vec3> points(wall.size() + object_samples);
+  std::vector<int> labels(points.size(), 0);
+  std::copy(wall.begin(), wall.end(), points.begin());
+  std::vector<std::vector<Vec3>> u(n);  // R·(v − c0) of each sample
+  tbb::parallel_for(0, n, [&](int j) {
+    const ObjectState& o = state.objects[j];
+    const Vec3& c0 = problem.shapes[o.shape].centroid;
+    const std::vector<Vec3>& v = *rest[j];
+    u[j].resize(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      u[j][i] = o.pose.rotation * (v[i] - c0);
+      points[base + first[j] + i] = o.pose.position + o.pose.scale * u[j][i];
+      labels[base + first[j] + i] = j + 1;
+    }
+  });
+  st.points = static_cast<int>(points.size());
+  st.seconds_samples = since(t0);
+
+  // 2. Delaunay tetrahedralization of the labelled sites, then CAT constraints.
+  t0 = Clock::now();
+  geometry::TetrahedralizeParams tp;
+  tp.jitter = params.growth.jitter;
+  tp.seed = params.seed;
+  auto tets = geometry::tetrahedralize(std::move(points), std::move(labels), tp);
+  st.seconds_tetrahedralize = since(t0);
+  if (!tets) {
+    st.tetrahedralize_failed = true;
+    observer.on_message("growth: tetrahedralization failed, iteration skipped: " + tets.error().message);
+    st.seconds_total = since(t_start);
+    return state;
+  }
+  st.tets = static_cast<int>(tets->tets.size());
+  t0 = Clock::now();
+  const geometry::PointConstraints pc = geometry::cat_point_constraints(*tets);
+  st.seconds_constraints = since(t0);
+
+  // 3. Every object's program, in parallel; each solve depends only on its
+  // own inputs, so the result does not depend on scheduling.
+  t0 = Clock::now();
+  std::vector<int> solve;
+  for (int j = 0; j < n; ++j)
+    if (state.objects[j].pose.scale < cap * (1.0 - kCapTolerance)) solve.push_back(j);
+  State proposed = state;
+  std::vector<long> counts(solve.size(), 0);
+  in_arena(params.threads, [&] {
+    tbb::parallel_for(0, static_cast<int>(solve.size()), [&](int k) {
+      const int j = solve[k];
+      const ObjectState& o = state.objects[j];
+      const Shape& shape = problem.shapes[o.shape];
+      GrowthNlpProblem pr;
+      pr.samples = std::move(u[j]);
+      pr.scale = o.pose.scale;
+      pr.rotation = o.pose.rotation;
+      pr.position = o.pose.position;
+      pr.f_max = cap / o.pose.scale;
+      pr.max_rotation = params.growth.max_rotation;
+      pr.max_evaluations = params.growth.max_nlp_evaluations;
+      pr.length_scale = std::max(shape.radius * o.pose.scale, 1e-300);
+      const int lo = base + first[j], hi = base + first[j + 1];
+      if (static_cast<std::size_t>(hi) < pc.offsets.size()) {
+        pr.constraints.reserve(pc.offsets[hi] - pc.offsets[lo]);
+        for (int p = lo; p < hi; ++p)
+          for (int c = pc.offsets[p]; c < pc.offsets[p + 1]; ++c)
+            pr.constraints.push_back({p - lo, pc.planes[c].q, pc.planes[c].n});
+      }
+      counts[k] = static_cast<long>(pr.constraints.size());
+      GrowthNlpResult res = solve_growth_nlp(pr);
+      geometry::ScaledPose pose = res.pose;
+      // Algorithm 1: s·f is capped at the barrier; snap to it when within
+      // round-off so that "at full size" means scale == 1 exactly.
+      if (pose.scale >= cap * (1.0 - kCapTolerance)) pose.scale = cap;
+      proposed.objects[j].pose = pose;
+    });
+  });
+  st.solved = static_cast<int>(solve.size());
+  for (long c : counts) st.constraints += c;
+  st.seconds_nlp = since(t0);
+
+  // 4. Exact guard: back off whatever the vertex constraints let through.
+  t0 = Clock::now();
+  GuardStats gs;
+  State out;
+  in_arena(params.threads, [&] { out = guard_step(problem, state, proposed, params.growth.backoff_halvings, &gs); });
+  st.backed_off = gs.backed_off;
+  st.reverted = gs.reverted;
+  st.seconds_guard = since(t0);
+  for (int j = 0; j < n; ++j) {
+    const double gain = out.objects[j].pose.scale / state.objects[j].pose.scale - 1.0;
+    if (gain > 0.0) ++st.grown;
+    st.max_scale_gain = std::max(st.max_scale_gain, gain);
+  }
+  st.seconds_total = since(t_start);
+  return out;
+}
+
+State grow_iteration(const Problem& problem, const State& state, double barrier, const Params& params,
+                     Observer& observer, GrowthStats* stats) {
+  GrowthStepOptions options;
+  options.barrier = std::min(barrier, 1.0);
+  return grow_step(problem, state, options, params, observer, stats);
+}
+
+State continuous_growth(const Problem& problem, const State& state, const Params& params, Observer& observer) {
+  State cur = state;
+  if (cur.objects.empty()) return cur;
+  const double step = params.growth.barrier_step > 0.0 ? params.growth.barrier_step : 0.1;
+  std::vector<double> barriers;
+  for (int k = 1;; ++k) {
+    const double b = std::min(1.0, k * step);
+    barriers.push_back(b);
+    if (b >= 1.0) break;
+  }
+  double max_scale = 0.0;
+  for (const ObjectState& o : cur.objects) max_scale = std::max(max_scale, o.pose.scale);
+  std::size_t start = 0;
+  while (start + 1 < barriers.size() && barriers[start] <= max_scale * (1.0 + kCapTolerance)) ++start;
+
+  for (std::size_t k = start; k < barriers.size(); ++k) {
+    const double b = barriers[k];
+    auto all_reached = [&] {
+      for (const ObjectState& o : cur.objects)
+        if (o.pose.scale < b * (1.0 - kCapTolerance)) return false;
+      return true;
+    };
+    if (all_reached()) continue;
+    for (int it = 0; it < params.growth.iterations_per_barrier; ++it) {
+      GrowthStats gs;
+      State next = grow_iteration(problem, cur, b, params, observer, &gs);
+      bool moved = false;
+      for (std::size_t j = 0; j < cur.objects.size() && !moved; ++j) {
+        const auto& a = cur.objects[j].pose;
+        const auto& c = next.objects[j].pose;
+        moved = a.scale != c.scale || a.rotation != c.rotation || a.position != c.position;
+      }
+      cur = std::move(next);
+      Progress pg;
+      pg.stage = "growth";
+      pg.barrier = b;
+      pg.iteration = it + 1;
+      pg.full_size = count_full_size(cur);
+      pg.objects = static_cast<int>(cur.objects.size());
+      pg.coverage = coverage(problem, cur);
+      pg.seconds = observer.seconds();
+      observer.on_progress(pg);
+      if (observer.should_stop()) return cur;
+      // Deterministic iterations: an unchanged state would repeat itself.
+      if (!moved || all_reached()) break;
+    }
+  }
+  return cur;
+}
+
+}  // namespace ipack::engine

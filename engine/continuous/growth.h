@@ -1,0 +1,69 @@
+#pragma once
+// Continuous growth (paper §4.2, Algorithm 1): objects grow, turn and move
+// inside their CAT cells under a rising sequence of scale barriers. The state
+// is intersection-free after every iteration (engine/continuous/overlap_guard.h).
+
+#include "engine/observer.h"
+#include "engine/params.h"
+#include "engine/problem.h"
+#include "engine/state.h"
+
+namespace ipack::engine {
+
+/// What one growth iteration did and where its time went.
+struct GrowthStats {
+  int points = 0;             ///< tetrahedralization sites (objects + container)
+  int tets = 0;               ///< tetrahedra
+  long constraints = 0;       ///< half-spaces over all solved objects
+  int solved = 0;             ///< objects whose program was solved (not at their cap)
+  int grown = 0;              ///< objects whose scale rose after the guard
+  int backed_off = 0;         ///< objects whose step the guard halved at least once
+  int reverted = 0;           ///< objects the guard put back to their old pose
+  double max_scale_gain = 0.0; ///< largest relative scale increase s_new/s_old − 1
+  bool tetrahedralize_failed = false;  ///< the state was returned unchanged
+  double seconds_samples = 0.0;
+  double seconds_tetrahedralize = 0.0;
+  double seconds_constraints = 0.0;
+  double seconds_nlp = 0.0;
+  double seconds_guard = 0.0;
+  double seconds_total = 0.0;
+};
+
+/// Options of one iteration beyond Params.
+struct GrowthStepOptions {
+  double barrier = 1.0;     ///< cap of s·f (the stage also caps at 1; `ipack grow` does not)
+  bool finest_lod = false;  ///< always use the original mesh's samples (one-object growth)
+};
+
+/// One iteration of Algorithm 1's inner loop: samples of every object's LOD
+/// and of the container, Delaunay tetrahedralization, CAT constraints, every
+/// object's program in parallel (results independent of thread count),
+/// scale capped at the barrier, then the exact overlap guard. Objects at
+/// their cap keep still but stay in the tetrahedralization.
+/// @param problem the problem (shapes with LOD samples, container queries)
+/// @param state an intersection-free state
+/// @param options barrier and LOD choice; the barrier is used as given (no cap at 1)
+/// @param params growth and LOD settings
+/// @param observer unused except for messages
+/// @param stats optional: what the iteration did
+/// @return an intersection-free state (the input when tetrahedralization fails)
+State grow_step(const Problem& problem, const State& state, const GrowthStepOptions& options, const Params& params,
+                Observer& observer, GrowthStats* stats = nullptr);
+
+/// grow_step with the scale capped at min(barrier, 1) and adaptive LOD.
+/// @param barrier current scale barrier b_i
+/// @return an intersection-free state
+State grow_iteration(const Problem& problem, const State& state, double barrier, const Params& params,
+                     Observer& observer, GrowthStats* stats = nullptr);
+
+/// The barrier schedule b = step, 2·step, …, 1: starts at the smallest
+/// barrier above the current largest scale, runs up to
+/// params.growth.iterations_per_barrier iterations per barrier (fewer when
+/// every object has reached it or nothing moved), reports progress (stage
+/// "growth") after every iteration and returns at observer.should_stop()
+/// after a completed iteration.
+/// @param state an intersection-free state
+/// @return an intersection-free state
+State continuous_growth(const Problem& problem, const State& state, const Params& params, Observer& observer);
+
+}  // namespace ipack::engine

@@ -1,0 +1,215 @@
+#include "engine/continuous/growth_nlp.h"
+
+#include <nlopt.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+
+namespace ipack::engine {
+namespace {
+
+constexpr int kVars = 7;  // f, θx, θy, θz, τx, τy, τz with t = length_scale·τ
+
+// ∂R/∂θ_k of R = Rx Ry Rz (paper's sign convention, geometry::paper_rotation).
+std::array<Mat3, 3> rotation_derivatives(const Vec3& theta) {
+  const double cx = std::cos(theta.x()), sx = std::sin(theta.x());
+  const double cy = std::cos(theta.y()), sy = std::sin(theta.y());
+  const double cz = std::cos(theta.z()), sz = std::sin(theta.z());
+  Mat3 rx, ry, rz, drx, dry, drz;
+  rx << 1, 0, 0, 0, cx, sx, 0, -sx, cx;
+  ry << cy, 0, -sy, 0, 1, 0, sy, 0, cy;
+  rz << cz, sz, 0, -sz, cz, 0, 0, 0, 1;
+  drx << 0, 0, 0, 0, -sx, cx, 0, -cx, -sx;
+  dry << -sy, 0, -cy, 0, 0, 0, cy, 0, -sy;
+  drz << -sz, cz, 0, -cz, -sz, 0, 0, 0, 0;
+  return {drx * ry * rz, rx * dry * rz, rx * ry * drz};
+}
+
+// Flattened constraints: g_c = n_c·t + f·s·n_c·(R(θ)u_i) − b_c, b_c = n_c·(q_c − p).
+struct Packed {
+  const GrowthNlpProblem* problem = nullptr;
+  std::vector<int> sample;
+  std::vector<Vec3> n;
+  std::vector<double> b;
+  double margin = 0.0;  // solve for g >= margin so that the double check passes
+  // Scratch per evaluation (one Packed per solve, so no sharing between threads).
+  std::vector<Vec3> ru, d0, d1, d2;
+  int evaluations = 0;
+};
+
+Packed pack(const GrowthNlpProblem& problem) {
+  Packed pk;
+  pk.problem = &problem;
+  const std::size_t m = problem.constraints.size();
+  pk.sample.resize(m);
+  pk.n.resize(m);
+  pk.b.resize(m);
+  for (std::size_t c = 0; c < m; ++c) {
+    const SampleConstraint& sc = problem.constraints[c];
+    pk.sample[c] = sc.sample;
+    pk.n[c] = sc.n;
+    pk.b[c] = sc.n.dot(sc.q - problem.position);
+  }
+  pk.margin = 1e-9 * problem.length_scale;
+  const std::size_t k = problem.samples.size();
+  pk.ru.resize(k);
+  pk.d0.resize(k);
+  pk.d1.resize(k);
+  pk.d2.resize(k);
+  return pk;
+}
+
+double objective(unsigned, const double* x, double* grad, void*) {
+  if (grad) {
+    grad[0] = 1.0;
+    std::fill(grad + 1, grad + kVars, 0.0);
+  }
+  return x[0];
+}
+
+// NLopt convention: result_c = margin − g_c <= 0.
+void constraints(unsigned m, double* result, unsigned, const double* x, double* grad, void* data) {
+  Packed& pk = *static_cast<Packed*>(data);
+  const GrowthNlpProblem& pr = *pk.problem;
+  ++pk.evaluations;
+  const double f = x[0];
+  const Vec3 theta(x[1], x[2], x[3]);
+  const double len = pr.length_scale;
+  const Vec3 t = len * Vec3(x[4], x[5], x[6]);
+  const Mat3 r = geometry::paper_rotation(theta);
+  const std::size_t k = pr.samples.size();
+  for (std::size_t i = 0; i < k; ++i) pk.ru[i] = r * pr.samples[i];
+  std::array<Mat3, 3> dr;
+  if (grad) {
+    dr = rotation_derivatives(theta);
+    for (std::size_t i = 0; i < k; ++i) {
+      pk.d0[i] = dr[0] * pr.samples[i];
+      pk.d1[i] = dr[1] * pr.samples[i];
+      pk.d2[i] = dr[2] * pr.samples[i];
+    }
+  }
+  const double s = pr.scale;
+  const double fs = f * s;
+  for (unsigned c = 0; c < m; ++c) {
+    const int i = pk.sample[c];
+    const Vec3& n = pk.n[c];
+    const double nru = n.dot(pk.ru[i]);
+    result[c] = pk.margin - (n.dot(t) + fs * nru - pk.b[c]);
+    if (grad) {
+      double* g = grad + static_cast<std::size_t>(c) * kVars;
+      g[0] = -s * nru;
+      g[1] = -fs * n.dot(pk.d0[i]);
+      g[2] = -fs * n.dot(pk.d1[i]);
+      g[3] = -fs * n.dot(pk.d2[i]);
+      g[4] = -len * n.x();
+      g[5] = -len * n.y();
+      g[6] = -len * n.z();
+    }
+  }
+}
+
+geometry::ScaledPose pose_after(const GrowthNlpProblem& pr, double f, const Vec3& theta, const Vec3& t) {
+  geometry::ScaledPose pose;
+  pose.scale = f * pr.scale;
+  pose.rotation = theta.isZero(0.0) ? pr.rotation : geometry::orthonormalize(geometry::paper_rotation(theta) * pr.rotation);
+  pose.position = pr.position + t;
+  return pose;
+}
+
+}  // namespace
+
+double min_growth_constraint(const GrowthNlpProblem& pr, double f, const Vec3& theta, const Vec3& t) {
+  const Mat3 r = geometry::paper_rotation(theta);
+  std::vector<Vec3> ru(pr.samples.size());
+  for (std::size_t i = 0; i < ru.size(); ++i) ru[i] = r * pr.samples[i];
+  const double fs = f * pr.scale;
+  double lo = std::numeric_limits<double>::infinity();
+  for (const SampleConstraint& c : pr.constraints) {
+    const Vec3 x = pr.position + t + fs * ru[c.sample];
+    lo = std::min(lo, (x - c.q).dot(c.n));
+  }
+  return lo;
+}
+
+GrowthNlpResult solve_growth_nlp(const GrowthNlpProblem& pr) {
+  GrowthNlpResult out;
+  out.pose = {pr.scale, pr.rotation, pr.position};
+  const double f_max = std::max(1.0, pr.f_max);
+  if (f_max <= 1.0 || pr.samples.empty()) return out;  // nothing to gain: keep still
+  if (pr.constraints.empty()) {
+    // No facet bounds the object (never happens inside a container): grow to the cap in place.
+    out.f = f_max;
+    out.step_fraction = 1.0;
+    out.solver_ok = true;
+    out.pose = pose_after(pr, out.f, out.theta, out.t);
+    return out;
+  }
+
+  Packed pk = pack(pr);
+  nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, kVars);
+  if (!opt) return out;
+  const double rot = pr.max_rotation;
+  // The translation is bounded only to keep the line search sane: a cell is a
+  // few object sizes wide at most.
+  const double tau = 1e3;
+  const double lower[kVars] = {1.0, -rot, -rot, -rot, -tau, -tau, -tau};
+  const double upper[kVars] = {f_max, rot, rot, rot, tau, tau, tau};
+  nlopt_set_lower_bounds(opt, lower);
+  nlopt_set_upper_bounds(opt, upper);
+  nlopt_set_max_objective(opt, objective, nullptr);
+  std::vector<double> tol(pr.constraints.size(), 0.0);
+  nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(pr.constraints.size()), constraints, &pk, tol.data());
+  nlopt_set_xtol_rel(opt, 1e-7);
+  nlopt_set_ftol_rel(opt, 1e-9);
+  nlopt_set_maxeval(opt, std::max(1, pr.max_evaluations));
+
+  double x[kVars] = {1.0, 0, 0, 0, 0, 0, 0};
+  double fval = 1.0;
+  const nlopt_result rc = nlopt_optimize(opt, x, &fval);
+  nlopt_destroy(opt);
+  out.evaluations = pk.evaluations;
+  // Round-off and evaluation-cap stops still leave a usable iterate; verify it below.
+  out.solver_ok = rc > 0 || rc == NLOPT_ROUNDOFF_LIMITED;
+  bool finite = true;
+  for (double v : x) finite = finite && std::isfinite(v);
+  if (!out.solver_ok || !finite) return out;
+
+  const double f_star = std::clamp(x[0], 1.0, f_max);
+  const Vec3 th_star = Vec3(x[1], x[2], x[3]).cwiseMax(-rot).cwiseMin(rot);
+  const Vec3 t_star = pr.length_scale * Vec3(x[4], x[5], x[6]);
+  auto feasible = [&](double lam) {
+    return min_growth_constraint(pr, 1.0 + lam * (f_star - 1.0), lam * th_star, lam * t_star) >= 0.0;
+  };
+  double lam = 1.0;
+  if (!feasible(lam)) {
+    // Halve until feasible, then bisect between the feasible and infeasible λ.
+    double hi = 1.0;
+    lam = 0.0;
+    for (int k = 0; k < 30; ++k) {
+      const double trial = hi * 0.5;
+      if (feasible(trial)) {
+        lam = trial;
+        break;
+      }
+      hi = trial;
+    }
+    if (lam > 0.0) {
+      for (int k = 0; k < 10; ++k) {
+        const double mid = 0.5 * (lam + hi);
+        if (feasible(mid)) lam = mid;
+        else hi = mid;
+      }
+    }
+  }
+  if (lam <= 0.0) return out;
+  out.step_fraction = lam;
+  out.f = 1.0 + lam * (f_star - 1.0);
+  out.theta = lam * th_star;
+  out.t = lam * t_star;
+  out.pose = pose_after(pr, out.f, out.theta, out.t);
+  return out;
+}
+
+}  // namespace ipack::engine

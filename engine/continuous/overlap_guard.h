@@ -1,0 +1,52 @@
+#pragma once
+// Exact overlap guard of a growth step (ALGORITHM.md "The growth program",
+// last paragraph): vertex constraints do not stop an edge from crossing a
+// facet, so every moved object is checked exactly, with its original mesh,
+// against the container and its neighbours, and conflicting steps are halved
+// and finally undone.
+
+#include "engine/problem.h"
+#include "engine/state.h"
+
+namespace ipack::engine {
+
+/// What the guard did.
+struct GuardStats {
+  int rounds = 0;      ///< check rounds (1 when the step was clean)
+  int checks = 0;      ///< exact object/object and object/container tests
+  int backed_off = 0;  ///< objects whose step was halved at least once
+  int reverted = 0;    ///< objects put back to their old pose
+};
+
+/// Pose a fraction `lambda` of the way from `from` to `to`: scale and
+/// position linear, rotation by quaternion slerp.
+geometry::ScaledPose interpolate_pose(const geometry::ScaledPose& from, const geometry::ScaledPose& to, double lambda);
+
+/// The object's original mesh where the checks see it: at scale exactly 1
+/// with the layout's arithmetic (R·v + (p − R·c0), placed_object_rigid),
+/// otherwise x = p + s·R·(v − c0).
+geometry::PlacedMesh guard_placed_object(const Problem& problem, const ObjectState& object);
+
+/// True when the placed object's surface does not meet the container's and
+/// the object lies inside it (exact).
+bool inside_container(const Problem& problem, const geometry::PlacedMesh& object);
+
+/// True when two placed objects neither touch nor nest (exact).
+bool objects_disjoint(const geometry::PlacedMesh& a, const geometry::PlacedMesh& b);
+
+/// Makes a step intersection-free. Objects whose pose differs between `old`
+/// and `proposed` are checked exactly against the container and against
+/// every object whose box overlaps theirs; each object in a conflict halves
+/// its step (interpolate_pose from old), up to `backoff_halvings` times, then
+/// returns to its old pose; repeated until no conflict remains. Because `old`
+/// is intersection-free this terminates with an intersection-free state.
+/// Deterministic (checks run in parallel, decisions in index order).
+/// @param old intersection-free state before the step
+/// @param proposed the same objects after the step
+/// @param backoff_halvings halvings before a step is undone
+/// @param stats optional: what the guard did
+/// @return the guarded state (same objects, same order)
+State guard_step(const Problem& problem, const State& old, const State& proposed, int backoff_halvings,
+                 GuardStats* stats = nullptr);
+
+}  // namespace ipack::engine

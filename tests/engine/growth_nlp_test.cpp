@@ -1,0 +1,97 @@
+#include "engine/continuous/growth_nlp.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+using ipack::engine::GrowthNlpProblem;
+using ipack::engine::SampleConstraint;
+using ipack::engine::solve_growth_nlp;
+using ipack::geometry::Mat3;
+using ipack::geometry::Vec3;
+
+namespace {
+
+// Every sample gets the six inward planes of the box [lo, hi].
+void add_box_planes(GrowthNlpProblem& pr, const Vec3& lo, const Vec3& hi) {
+  for (int i = 0; i < static_cast<int>(pr.samples.size()); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      Vec3 n = Vec3::Zero();
+      n[a] = 1.0;
+      pr.constraints.push_back({i, lo, n});
+      pr.constraints.push_back({i, hi, -n});
+    }
+  }
+}
+
+std::vector<Vec3> cube_corners(double half, const Mat3& r) {
+  std::vector<Vec3> out;
+  for (int k = 0; k < 8; ++k) out.push_back(r * Vec3(k & 1 ? half : -half, k & 2 ? half : -half, k & 4 ? half : -half));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("growth NLP: cube corners in a box of six planes reach the analytic scale", "[growth_nlp]") {
+  GrowthNlpProblem pr;
+  pr.samples = cube_corners(1.0, Mat3::Identity());
+  pr.scale = 0.5;
+  pr.position = Vec3(0.2, -0.1, 0.3);
+  pr.f_max = 10.0;
+  pr.length_scale = 0.5 * std::sqrt(3.0);
+  // Box 4 x 3 x 3: the largest cube has half-size 1.5, so f = 1.5 / 0.5 = 3, centred at (1, 0.5, 0.5).
+  add_box_planes(pr, Vec3(-1, -1, -1), Vec3(3, 2, 2));
+  REQUIRE(ipack::engine::min_growth_constraint(pr, 1.0, Vec3::Zero(), Vec3::Zero()) > 0.0);
+  const auto res = solve_growth_nlp(pr);
+  CHECK(res.solver_ok);
+  CHECK(res.f == Approx(3.0).epsilon(1e-5));
+  CHECK(res.f <= 3.0);
+  CHECK(res.pose.scale == Approx(1.5).epsilon(1e-5));
+  CHECK(res.pose.position.y() == Approx(0.5).margin(1e-4));
+  CHECK(res.pose.position.z() == Approx(0.5).margin(1e-4));
+  CHECK(ipack::engine::min_growth_constraint(pr, res.f, res.theta, res.t) >= 0.0);
+}
+
+TEST_CASE("growth NLP: the barrier caps f", "[growth_nlp]") {
+  GrowthNlpProblem pr;
+  pr.samples = cube_corners(1.0, Mat3::Identity());
+  pr.scale = 0.5;
+  pr.f_max = 1.6;
+  pr.length_scale = 0.5;
+  add_box_planes(pr, Vec3(-2, -2, -2), Vec3(2, 2, 2));
+  const auto res = solve_growth_nlp(pr);
+  CHECK(res.f == Approx(1.6).epsilon(1e-9));
+  CHECK(res.f <= 1.6);
+}
+
+TEST_CASE("growth NLP: a rotated cube turns to align with the box", "[growth_nlp]") {
+  const double a = 10.0 * M_PI / 180.0;
+  Mat3 rz;
+  rz << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
+  GrowthNlpProblem pr;
+  pr.samples = cube_corners(0.5, rz);
+  pr.rotation = rz;
+  pr.scale = 1.0;
+  pr.f_max = 10.0;
+  pr.length_scale = 0.5;
+  add_box_planes(pr, Vec3(-1, -1, -1), Vec3(1, 1, 1));
+  const auto res = solve_growth_nlp(pr);
+  // Unrotated the best is 1 / (0.5 (cos a + sin a)) ≈ 1.70; aligned it is 2.
+  CHECK(res.f == Approx(2.0).epsilon(1e-4));
+  const Mat3 r = res.pose.rotation;
+  // Axis-aligned: every column has one entry of magnitude ~1.
+  for (int c = 0; c < 3; ++c) CHECK(r.col(c).cwiseAbs().maxCoeff() == Approx(1.0).epsilon(1e-6));
+}
+
+TEST_CASE("growth NLP: an infeasible start gives the identity step", "[growth_nlp]") {
+  GrowthNlpProblem pr;
+  pr.samples = cube_corners(1.0, Mat3::Identity());
+  pr.scale = 1.0;
+  pr.f_max = 2.0;
+  // The box is smaller than the cube: no step can satisfy the constraints.
+  add_box_planes(pr, Vec3(-0.5, -0.5, -0.5), Vec3(0.5, 0.5, 0.5));
+  const auto res = solve_growth_nlp(pr);
+  CHECK(res.f == 1.0);
+  CHECK(res.step_fraction == 0.0);
+  CHECK(res.pose.position == pr.position);
+}

@@ -1,0 +1,150 @@
+#include "engine/continuous/growth.h"
+#include "engine/continuous/overlap_guard.h"
+#include "engine/object_geometry.h"
+#include "geometry/shapes.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+using namespace ipack;
+using namespace ipack::engine;
+using geometry::Mat3;
+using geometry::Vec3;
+
+namespace {
+
+Params fast_params() {
+  Params p;
+  p.lod.edge_ratios = {};  // boxes have nothing to simplify
+  p.growth.sample_spacing = 0.15;
+  return p;
+}
+
+std::unique_ptr<Problem> box_problem(double box_side, const geometry::Mesh& object, int count, const Params& params) {
+  const Vec3 h = Vec3::Constant(box_side / 2);
+  auto pr = build_problem("box.off", geometry::make_box(-h, h), {{"object.off", object, count}}, params);
+  REQUIRE(pr.ok());
+  return std::move(pr.value());
+}
+
+Mat3 axis_rotation(const Vec3& axis, double angle) { return Eigen::AngleAxisd(angle, axis.normalized()).toRotationMatrix(); }
+
+// Exact check of the whole state: every object inside, no pair touching.
+bool intersection_free(const Problem& problem, const State& state) {
+  std::vector<geometry::PlacedMesh> placed;
+  for (const ObjectState& o : state.objects) placed.push_back(guard_placed_object(problem, o));
+  for (std::size_t a = 0; a < placed.size(); ++a) {
+    if (!inside_container(problem, placed[a])) return false;
+    for (std::size_t b = a + 1; b < placed.size(); ++b)
+      if (!objects_disjoint(placed[a], placed[b])) return false;
+  }
+  return true;
+}
+
+// Largest |cos| between each column and a coordinate axis: 1 when axis-aligned.
+double alignment(const Mat3& r) {
+  double worst = 1.0;
+  for (int c = 0; c < 3; ++c) worst = std::min(worst, r.col(c).cwiseAbs().maxCoeff());
+  return worst;
+}
+
+}  // namespace
+
+TEST_CASE("growth: a cube alone in a box grows to the box", "[growth]") {
+  const Params params = fast_params();
+  auto problem = box_problem(2.0, geometry::make_cube(1.0), 1, params);
+  State state;
+  state.objects.push_back({0, 0, {0.5, axis_rotation(Vec3(1, 2, 3), 0.05), Vec3(0.1, -0.05, 0.02)}});
+  REQUIRE(intersection_free(*problem, state));
+  Observer observer;
+  GrowthStepOptions options;
+  options.barrier = 3.0;  // above the answer: the box decides
+  options.finest_lod = true;
+  for (int it = 0; it < 14; ++it) state = grow_step(*problem, state, options, params, observer);
+  // Side 1 in a box of side 2: the largest scale is 2, reached from below.
+  CHECK(state.objects[0].pose.scale > 1.97);
+  CHECK(state.objects[0].pose.scale < 2.0);
+  CHECK(intersection_free(*problem, state));
+}
+
+TEST_CASE("growth: a turned cube in a slightly larger box aligns with it", "[growth]") {
+  const Params params = fast_params();
+  auto problem = box_problem(1.1, geometry::make_cube(1.0), 1, params);
+  State state;
+  state.objects.push_back({0, 0, {0.6, axis_rotation(Vec3(0.3, 0.2, 1.0), 10.0 * M_PI / 180.0), Vec3::Zero()}});
+  REQUIRE(intersection_free(*problem, state));
+  // Turned by 10°, the cube needs cos a + sin a > 1.1 times its side: it fits only after turning.
+  CHECK(alignment(state.objects[0].pose.rotation) < std::cos(8.0 * M_PI / 180.0));
+  Observer observer;
+  for (int it = 0; it < 20 && state.objects[0].pose.scale < 1.0; ++it)
+    state = grow_iteration(*problem, state, 1.0, params, observer);
+  CHECK(state.objects[0].pose.scale == 1.0);
+  CHECK(alignment(state.objects[0].pose.rotation) > std::cos(5.0 * M_PI / 180.0));
+  CHECK(intersection_free(*problem, state));
+}
+
+TEST_CASE("growth: eight shrunk cubes regrow to full size in a box of side 1.04", "[growth]") {
+  Params params = fast_params();
+  params.growth.iterations_per_barrier = 6;
+  auto problem = box_problem(1.04, geometry::make_cube(0.5), 8, params);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> angle(-M_PI, M_PI), coord(-1.0, 1.0);
+  State state;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 centre(k & 1 ? 0.26 : -0.26, k & 2 ? 0.26 : -0.26, k & 4 ? 0.26 : -0.26);
+    const Vec3 axis(coord(rng), coord(rng), coord(rng));
+    state.objects.push_back({k, 0, {0.1, axis_rotation(axis, angle(rng)), centre}});
+  }
+  REQUIRE(intersection_free(*problem, state));
+  Observer observer;
+  state = continuous_growth(*problem, state, params, observer);
+  CHECK(count_full_size(state) == 8);
+  CHECK(intersection_free(*problem, state));
+}
+
+TEST_CASE("growth: results do not depend on the thread count", "[growth]") {
+  Params params = fast_params();
+  auto problem = box_problem(1.04, geometry::make_cube(0.5), 8, params);
+  State state;
+  for (int k = 0; k < 8; ++k) {
+    const Vec3 centre(k & 1 ? 0.26 : -0.26, k & 2 ? 0.26 : -0.26, k & 4 ? 0.26 : -0.26);
+    state.objects.push_back({k, 0, {0.2, axis_rotation(Vec3(1, k, 2), 0.3 * k), centre}});
+  }
+  Observer observer;
+  params.threads = 1;
+  const State one = grow_iteration(*problem, state, 0.5, params, observer);
+  params.threads = 2;
+  const State two = grow_iteration(*problem, state, 0.5, params, observer);
+  for (int k = 0; k < 8; ++k) {
+    CHECK(one.objects[k].pose.scale == two.objects[k].pose.scale);
+    CHECK(one.objects[k].pose.rotation == two.objects[k].pose.rotation);
+    CHECK(one.objects[k].pose.position == two.objects[k].pose.position);
+    CHECK(one.objects[k].pose.scale > state.objects[k].pose.scale);
+  }
+}
+
+TEST_CASE("overlap guard: a step into a neighbour is backed off", "[growth]") {
+  const Params params = fast_params();
+  auto problem = box_problem(4.0, geometry::make_cube(1.0), 2, params);
+  State old;
+  old.objects.push_back({0, 0, {0.5, Mat3::Identity(), Vec3(-0.6, 0, 0)}});
+  old.objects.push_back({1, 0, {0.5, Mat3::Identity(), Vec3(0.6, 0, 0)}});
+  REQUIRE(intersection_free(*problem, old));
+  State proposed = old;
+  proposed.objects[0].pose.scale = 1.5;  // half-width 0.75 reaches past the neighbour's face at 0.35
+  GuardStats gs;
+  const State out = guard_step(*problem, old, proposed, 6, &gs);
+  CHECK(gs.backed_off == 1);
+  CHECK(out.objects[0].pose.scale > 0.5);
+  CHECK(out.objects[0].pose.scale < 1.4);
+  CHECK(out.objects[1].pose.scale == 0.5);
+  CHECK(intersection_free(*problem, out));
+  // A step that leaves the container is undone entirely when no fraction of it is safe.
+  proposed = old;
+  proposed.objects[1].pose.position = Vec3(10, 0, 0);
+  const State out2 = guard_step(*problem, old, proposed, 3, &gs);
+  CHECK(intersection_free(*problem, out2));
+  CHECK(out2.objects[1].pose.position.x() < 2.0);
+}
