@@ -14,6 +14,10 @@ struct TetrahedralizeParams {
   /// makes Delaunay slow (ALGORITHM.md, "Degenerate inputs").
   double jitter = 1e-7;
   std::uint64_t seed = 1;
+  /// Insert in parallel (CGAL::Parallel_tag, TBB). Off by default: on the
+  /// 2-core target the lock contention made it 2-5x slower than sequential
+  /// (55k points). The output is identical either way (canonical order).
+  bool parallel = false;
 };
 
 /// Tetrahedralizes the points (all finite cells kept). The CAT only needs
@@ -22,6 +26,8 @@ struct TetrahedralizeParams {
 /// so CGAL's Delaunay_triangulation_3 is used (faster than TetGen and does not
 /// crash on degenerate input). Points keep their order; the jitter changes the
 /// connectivity only, `points` in the result are the input points.
+/// Tetrahedra are positively oriented, each starts with its smallest index,
+/// and the list is sorted (deterministic for any thread count).
 /// Fails (kInvalidArgument) on fewer than 4 points, all coplanar, or non-finite input.
 Result<LabelledTets> tetrahedralize(std::vector<Vec3> points, std::vector<int> labels, const TetrahedralizeParams& params = {});
 
