@@ -23,8 +23,15 @@ struct MeshReport {
 
 /// Checks, in this order: empty, non-finite, bad index, degenerate faces,
 /// non-manifold edges/vertices, open boundary, inconsistent orientation,
-/// self-intersection (CGAL), zero volume. A mesh with negative volume is
-/// flipped in place (warning added), not rejected. `name` goes into messages.
+/// zero volume, self-intersection (CGAL). Zero volume comes before the
+/// self-intersection test so that a flat closed mesh (whose faces overlap) is
+/// named as flat. A mesh with negative volume is flipped in place (warning
+/// added), not rejected. `name` goes into messages.
+/// @param mesh      checked; flipped in place when inverted
+/// @param name      file name used as the prefix of every message
+/// @param warnings  receives non-fatal findings (flip), may be null
+/// @param report    filled with what was learnt, also on failure, may be null
+/// @return Ok, or the first defect found (ErrorKind + one-line message)
 Status check_mesh(Mesh& mesh, const std::string& name, std::vector<std::string>* warnings = nullptr,
                   MeshReport* report = nullptr);
 

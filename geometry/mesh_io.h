@@ -6,6 +6,7 @@
 #include "geometry/result.h"
 
 #include <string>
+#include <vector>
 
 namespace ipack::geometry {
 
@@ -22,5 +23,11 @@ Status write_mesh(const std::string& path, const Mesh& mesh);
 
 /// Several meshes (one object each) into one 3MF build for printers.
 Status write_3mf(const std::string& path, const std::vector<Mesh>& meshes);
+
+/// Reads every mesh object of a 3MF file (lib3mf), for checking 3MF output.
+/// @param path  a .3mf file
+/// @return one Mesh per mesh object (float precision, as 3MF stores it);
+///         kIo if missing, kParse if lib3mf cannot read it.
+Result<std::vector<Mesh>> read_3mf(const std::string& path);
 
 }  // namespace ipack::geometry
