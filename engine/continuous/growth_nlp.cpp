@@ -52,7 +52,7 @@ Packed pack(const GrowthNlpProblem& problem) {
     pk.n[c] = sc.n;
     pk.b[c] = sc.n.dot(sc.q - problem.position);
   }
-  pk.margin = 1e-9 * problem.length_scale;
+  pk.margin = 2e-9 * problem.length_scale;
   const std::size_t k = problem.samples.size();
   pk.ru.resize(k);
   pk.d0.resize(k);
@@ -159,22 +159,46 @@ GrowthNlpResult solve_growth_nlp(const GrowthNlpProblem& pr) {
   nlopt_set_lower_bounds(opt, lower);
   nlopt_set_upper_bounds(opt, upper);
   nlopt_set_max_objective(opt, objective, nullptr);
-  std::vector<double> tol(pr.constraints.size(), 0.0);
+  // NLopt returns the best point it deems feasible: a zero tolerance rejects
+  // the optimum for round-off in the tight constraints. tol < margin keeps g >= 0.
+  std::vector<double> tol(pr.constraints.size(), 1e-9 * pr.length_scale);
   nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(pr.constraints.size()), constraints, &pk, tol.data());
-  nlopt_set_xtol_rel(opt, 1e-7);
-  nlopt_set_ftol_rel(opt, 1e-9);
-  nlopt_set_maxeval(opt, std::max(1, pr.max_evaluations));
+  nlopt_set_xtol_rel(opt, 1e-9);
+  nlopt_set_ftol_rel(opt, 1e-10);
 
+  // SLSQP stalls on this nearly linear program once its quasi-Newton model
+  // has absorbed the rotation's curvature (measured: f = 1.95 of 3 on a box).
+  // Restarting from the last iterate resets the model; a few restarts reach
+  // the optimum. The evaluation cap is shared by all runs.
   double x[kVars] = {1.0, 0, 0, 0, 0, 0, 0};
-  double fval = 1.0;
-  const nlopt_result rc = nlopt_optimize(opt, x, &fval);
+  double best[kVars] = {1.0, 0, 0, 0, 0, 0, 0};
+  double best_f = 1.0;
+  bool any = false;
+  const int budget = std::max(1, pr.max_evaluations);
+  for (int run = 0; run < 8 && pk.evaluations < budget; ++run) {
+    nlopt_set_maxeval(opt, budget - pk.evaluations);
+    double fval = x[0];
+    const nlopt_result rc = nlopt_optimize(opt, x, &fval);
+    // Round-off and evaluation-cap stops still leave a usable iterate; it is verified below.
+    const bool usable = rc > 0 || rc == NLOPT_ROUNDOFF_LIMITED;
+    bool finite = true;
+    for (double v : x) finite = finite && std::isfinite(v);
+    if (!usable || !finite) break;
+    const double gain = x[0] - best_f;
+    // Keep the restart only if it stays feasible up to the solver's tolerance.
+    if (any && min_growth_constraint(pr, x[0], Vec3(x[1], x[2], x[3]), pr.length_scale * Vec3(x[4], x[5], x[6])) <
+                   -1e-9 * pr.length_scale)
+      break;
+    any = true;
+    std::copy(x, x + kVars, best);
+    best_f = x[0];
+    if (gain <= 1e-7 * best_f || x[0] >= f_max) break;
+  }
   nlopt_destroy(opt);
   out.evaluations = pk.evaluations;
-  // Round-off and evaluation-cap stops still leave a usable iterate; verify it below.
-  out.solver_ok = rc > 0 || rc == NLOPT_ROUNDOFF_LIMITED;
-  bool finite = true;
-  for (double v : x) finite = finite && std::isfinite(v);
-  if (!out.solver_ok || !finite) return out;
+  out.solver_ok = any;
+  if (!any) return out;
+  std::copy(best, best + kVars, x);
 
   const double f_star = std::clamp(x[0], 1.0, f_max);
   const Vec3 th_star = Vec3(x[1], x[2], x[3]).cwiseMax(-rot).cwiseMin(rot);

@@ -133,12 +133,12 @@ TEST_CASE("overlap guard: a step into a neighbour is backed off", "[growth]") {
   old.objects.push_back({1, 0, {0.5, Mat3::Identity(), Vec3(0.6, 0, 0)}});
   REQUIRE(intersection_free(*problem, old));
   State proposed = old;
-  proposed.objects[0].pose.scale = 1.5;  // half-width 0.75 reaches past the neighbour's face at 0.35
+  proposed.objects[0].pose.scale = 2.5;  // half-width 1.25 reaches past the neighbour's face at 0.35
   GuardStats gs;
   const State out = guard_step(*problem, old, proposed, 6, &gs);
   CHECK(gs.backed_off == 1);
   CHECK(out.objects[0].pose.scale > 0.5);
-  CHECK(out.objects[0].pose.scale < 1.4);
+  CHECK(out.objects[0].pose.scale < 2.4);
   CHECK(out.objects[1].pose.scale == 0.5);
   CHECK(intersection_free(*problem, out));
   // A step that leaves the container is undone entirely when no fraction of it is safe.
