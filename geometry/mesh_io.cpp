@@ -207,7 +207,7 @@ Result<Mesh> read_off(const std::string& path, std::string_view text) {
     if ((long long)tok.size() - 1 < n)
       return err(ErrorKind::kParse, path,
                  at_line(lr.line()) + "face " + std::to_string(f) + " declares " + std::to_string(n) + " vertices but lists " +
-                     std::to_string(tok.size() - 1));
+                     std::to_string(tok.size() - 1) + " (truncated or malformed line)");
     poly.clear();
     for (long long k = 0; k < n; ++k) {
       long long idx = 0;
