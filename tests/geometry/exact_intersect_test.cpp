@@ -1,0 +1,111 @@
+#include "geometry/exact_intersect.h"
+#include "geometry/shapes.h"
+#include "geometry/transform.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+
+using namespace ipack::geometry;
+
+namespace {
+
+PlacedMesh place(const Mesh& m, const Vec3& t, const Mat3& r = Mat3::Identity()) {
+  return make_placed_mesh(m, transformed_vertices(m, RigidTransform{r, t}));
+}
+
+Mat3 rot_z(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
+
+}  // namespace
+
+TEST_CASE("unit cubes: touching and 1e-9 overlap intersect, 1e-9 gap does not", "[exact_intersect]") {
+  const Mesh cube = make_box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const PlacedMesh a = place(cube, Vec3::Zero());
+  CHECK(surfaces_intersect(a, place(cube, Vec3(1.0, 0, 0))));  // shared face: touching counts
+  CHECK(surfaces_intersect(a, place(cube, Vec3(1.0 - 1e-9, 0, 0))));
+  CHECK_FALSE(surfaces_intersect(a, place(cube, Vec3(1.0 + 1e-9, 0, 0))));
+  // Corner to corner contact is a single shared point.
+  CHECK(surfaces_intersect(a, place(cube, Vec3(1, 1, 1))));
+  CHECK_FALSE(surfaces_intersect(a, place(cube, Vec3(1, 1, 1 + 1e-12))));
+  const auto pair = first_surface_intersection(a, place(cube, Vec3(0.5, 0.5, 0.5)));
+  REQUIRE(pair.has_value());
+  CHECK(pair->face_a >= 0);
+  CHECK(pair->face_b >= 0);
+}
+
+TEST_CASE("45-degree cube edge entering a neighbour by 1e-4", "[exact_intersect]") {
+  const Mesh cube = make_cube(1.0);
+  const Mesh slab = make_box(Vec3(0, -1, -1), Vec3(1, 1, 1));
+  const PlacedMesh a = place(cube, Vec3::Zero(), rot_z(M_PI / 4));
+  const double edge_x = a.box.hi.x();
+  CHECK(edge_x == Approx(std::sqrt(0.5)));
+  const PlacedMesh in = place(slab, Vec3(edge_x - 1e-4, 0, 0));
+  const PlacedMesh out = place(slab, Vec3(edge_x + 1e-4, 0, 0));
+  CHECK(surfaces_intersect(a, in));
+  CHECK_FALSE(surfaces_intersect(a, out));
+  const MeshQuery q(in);
+  CHECK(q.intersects(a));
+  CHECK_FALSE(MeshQuery(out).intersects(a));
+  CHECK(surface_distance(a, out, 1e-3) == Approx(1e-4).epsilon(1e-6));
+  CHECK(std::isinf(surface_distance(a, out, 5e-5)));
+  CHECK(MeshQuery(out).surface_distance(a, 1e-3) == Approx(1e-4).epsilon(1e-6));
+}
+
+TEST_CASE("MeshQuery: exact side, distance", "[exact_intersect]") {
+  const Mesh cube = make_box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const PlacedMesh a = place(cube, Vec3::Zero());
+  const MeshQuery q(a);
+  CHECK(q.side(Vec3(0.5, 0.5, 0.5)) == Side::kInside);
+  CHECK(q.side(Vec3(0.5, 0.5, 1.0)) == Side::kOnBoundary);
+  CHECK(q.side(Vec3(1, 1, 1)) == Side::kOnBoundary);
+  CHECK(q.side(Vec3(0.5, 0.5, std::nextafter(1.0, 2.0))) == Side::kOutside);
+  CHECK(q.side(Vec3(0.5, 0.5, std::nextafter(1.0, 0.0))) == Side::kInside);
+  CHECK(q.side(Vec3(3, 0.5, 0.5)) == Side::kOutside);
+  CHECK(q.distance(Vec3(2, 0.5, 0.5)) == Approx(1.0));
+  CHECK(q.distance(Vec3(0.5, 0.5, 0.75)) == Approx(0.25));
+
+  // Non-convex: the hole of a torus is outside it, the tube inside.
+  const Mesh torus = make_torus(2.0, 1.0);
+  const MeshQuery t(place(torus, Vec3::Zero()));
+  CHECK(t.side(Vec3::Zero()) == Side::kOutside);
+  CHECK(t.side(Vec3(2, 0, 0)) == Side::kInside);
+  CHECK(t.side(Vec3(0, -2, 0.3)) == Side::kInside);
+  CHECK(t.side(Vec3(0, 0, 0.5)) == Side::kOutside);
+}
+
+TEST_CASE("nested sphere: no surface contact, side test decides", "[exact_intersect]") {
+  const Mesh big = make_cube(4.0);
+  const Mesh small = make_sphere(0.5);
+  const PlacedMesh b = place(big, Vec3::Zero());
+  const PlacedMesh s = place(small, Vec3(0.3, -0.2, 0.1));
+  CHECK_FALSE(surfaces_intersect(b, s));
+  CHECK_FALSE(surfaces_intersect(s, b));
+  CHECK(MeshQuery(b).side(s.points[0]) == Side::kInside);
+  CHECK_FALSE(MeshQuery(b).intersects(s));
+}
+
+TEST_CASE("MeshQuery::intersects agrees with surfaces_intersect on rotated pairs", "[exact_intersect]") {
+  const Mesh cube = make_cube(1.0);
+  const Mesh ball = make_sphere(0.6, 16, 8);
+  int hits = 0, misses = 0;
+  for (int k = 0; k < 40; ++k) {
+    const Mat3 r = Eigen::AngleAxisd(0.37 * k, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+    const PlacedMesh a = place(cube, Vec3::Zero(), r);
+    const PlacedMesh b = place(ball, Vec3(0.9 + 0.02 * k, 0.1, -0.05));
+    const bool x = surfaces_intersect(a, b);
+    CHECK(x == surfaces_intersect(b, a));
+    CHECK(x == MeshQuery(a).intersects(b));
+    CHECK(x == MeshQuery(b).intersects(a));
+    const double d = surface_distance(a, b, 10.0);
+    if (x) {
+      CHECK(d == Approx(0.0).margin(1e-12));
+      ++hits;
+    } else {
+      CHECK(d > 0.0);
+      ++misses;
+    }
+  }
+  CHECK(hits > 0);
+  CHECK(misses > 0);
+}
