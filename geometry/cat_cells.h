@@ -39,8 +39,12 @@ struct HalfSpace {
 };
 
 /// Per-point constraints in compressed rows: the half-spaces of point i are
-/// planes[offsets[i] .. offsets[i+1]). They are the CAT triangles owned by
-/// the point's label in every tetrahedron incident to the point.
+/// planes[offsets[i] .. offsets[i+1]). They are the CAT facets owned by the
+/// point's label in every tetrahedron incident to the point, one half-space
+/// per facet: the two triangles of a Fig. 2 quad lie on one plane
+/// (Σ_X λ = Σ_Y λ in barycentric coordinates), so this is the triangles'
+/// constraint set without duplicates. q is the facet's corner mean. Rows
+/// follow ascending tetrahedron index, then facet order.
 struct PointConstraints {
   std::vector<int> offsets;
   std::vector<HalfSpace> planes;
