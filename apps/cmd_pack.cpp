@@ -1,6 +1,268 @@
-// TEMPORARY scaffold, replaced by the real command.
+// ipack pack: the main job. Reads and checks meshes, runs the engine's
+// driver, and writes a certified layout, the packed mesh and a report.
+
 #include "apps/commands.h"
+#include "apps/progress_printer.h"
+#include "apps/scene_file.h"
+#include "engine/layout_io.h"
+#include "engine/object_geometry.h"
+#include "engine/pack.h"
+#include "geometry/mesh_check.h"
+#include "geometry/mesh_io.h"
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <tbb/global_control.h>
+
+#include <csignal>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
+
 namespace ipack::apps {
-int run_pack(int, char**) { std::fprintf(stderr, "ipack pack: not built yet\n"); return kExitBadInput; }
+
+namespace {
+
+namespace fs = std::filesystem;
+using engine::Params;
+
+engine::Observer* g_interrupt_target = nullptr;
+extern "C" void on_interrupt(int) {
+  if (g_interrupt_target) g_interrupt_target->cancel();
+}
+
+void add_param_flags(CLI::App& app, Params& p) {
+  app.add_option("--initial-coverage", p.placement.initial_coverage,
+                 "r: objects are selected until their volume would pass r * V(container) (paper: 0.3)")
+      ->capture_default_str()->check(CLI::Range(0.001, 1.0));
+  app.add_option("--initial-scale", p.placement.initial_scale, "start scale of every object (paper: 0.1)")
+      ->capture_default_str()->check(CLI::Range(1e-4, 1.0));
+  app.add_option("--samples-per-object", p.placement.samples_per_object,
+                 "interior points per object of the discrete power diagram")
+      ->capture_default_str()->check(CLI::Range(8, 100000));
+  app.add_option("--lloyd-rounds", p.placement.lloyd_rounds, "centroid steps of the power diagram")
+      ->capture_default_str()->check(CLI::Range(0, 1000));
+  app.add_option("--barrier-step", p.growth.barrier_step, "interval between scale barriers (paper: 0.1)")
+      ->capture_default_str()->check(CLI::Range(0.01, 1.0));
+  app.add_option("--iterations", p.growth.iterations_per_barrier, "itn_max: growth iterations per barrier")
+      ->capture_default_str()->check(CLI::Range(1, 1000));
+  app.add_option("--max-rotation", p.growth.max_rotation, "rotation bound per step and axis, radians (paper: pi/12)")
+      ->capture_default_str()->check(CLI::Range(0.0, 3.14159));
+  app.add_option("--sample-spacing", p.growth.sample_spacing,
+                 "surface sample spacing, times each object's bounding radius")
+      ->capture_default_str()->check(CLI::Range(0.005, 1.0));
+  app.add_option("--lod-alpha", p.lod.alpha, "alpha of the level-of-detail curve rho(k) (paper: 0.05)")
+      ->capture_default_str()->check(CLI::Range(1e-4, 1.0));
+  app.add_option("--lod-beta", p.lod.beta, "beta of rho(k), in (0,1) (paper: 0.5)")
+      ->capture_default_str()->check(CLI::Range(0.01, 0.99));
+}
+
+// Loads every mesh, checking it; a defect is a one-line error naming the file.
+Result<std::unique_ptr<engine::Problem>> load_problem(const Scene& scene, const Params& params, bool quiet) {
+  std::vector<std::string> warnings;
+  auto container = geometry::load_checked_mesh(scene.container, &warnings);
+  if (!container) return container.error();
+  std::vector<engine::ShapeInput> shapes;
+  for (const SceneObject& o : scene.objects) {
+    auto mesh = geometry::load_checked_mesh(o.mesh, &warnings);
+    if (!mesh) return mesh.error();
+    shapes.push_back({o.mesh, std::move(mesh.value()), o.count});
+  }
+  if (!quiet)
+    for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  return engine::build_problem(scene.container, std::move(container.value()), std::move(shapes), params);
+}
+
+engine::Layout make_layout(const engine::Problem& problem, const engine::PackResult& result, const fs::path& out_dir,
+                           double seconds, std::uint64_t seed) {
+  auto relative_to_out = [&](const std::string& path) {
+    return fs::relative(fs::absolute(path), fs::absolute(out_dir)).generic_string();
+  };
+  engine::Layout layout;
+  layout.container_mesh = relative_to_out(problem.container_source);
+  int id = 0;
+  double packed = 0.0;
+  for (const engine::ObjectState& o : result.state.objects) {
+    const engine::Shape& shape = problem.shapes[o.shape];
+    layout.items.push_back({id++, relative_to_out(shape.source), o.pose.rigid(shape.centroid)});
+    packed += shape.volume;
+  }
+  std::vector<int> unplaced_per_shape(problem.shapes.size(), 0);
+  for (int c : result.state.unplaced) ++unplaced_per_shape[problem.candidates[c]];
+  for (size_t s = 0; s < problem.shapes.size(); ++s)
+    if (unplaced_per_shape[s] > 0) layout.unplaced.push_back({relative_to_out(problem.shapes[s].source), unplaced_per_shape[s]});
+  layout.stats = {packed / problem.container_volume, problem.container_volume, packed, seconds, seed};
+  return layout;
+}
+
+nlohmann::json make_report(const engine::Problem& problem, const engine::PackResult& result, const Params& p,
+                           const engine::Layout& layout, int threads) {
+  nlohmann::json stages = nlohmann::json::array();
+  for (const engine::StageTime& s : result.stages) stages.push_back({{"stage", s.name}, {"seconds", s.seconds}});
+  return {
+      {"format", "ipack.report/1"},
+      {"certified", result.certificate.certified},
+      {"coverage", layout.stats.coverage},
+      {"container_volume", layout.stats.container_volume},
+      {"packed_volume", layout.stats.packed_volume},
+      {"seconds", layout.stats.seconds},
+      {"seed", p.seed},
+      {"threads", threads},
+      {"stopped_early", result.stopped_early},
+      {"counts",
+       {{"candidates", problem.candidates.size()},
+        {"selected", result.placement.selected},
+        {"placed", result.state.objects.size()},
+        {"unplaced", result.state.unplaced.size()},
+        {"dropped_below_full_size", result.below_full_size},
+        {"dropped_by_certificate", result.dropped_by_certificate}}},
+      {"min_clearance", std::isfinite(result.certificate.min_clearance) ? nlohmann::json(result.certificate.min_clearance)
+                                                                       : nlohmann::json(nullptr)},
+      {"stages", stages},
+      {"params",
+       {{"initial_coverage", p.placement.initial_coverage},
+        {"initial_scale", p.placement.initial_scale},
+        {"samples_per_object", p.placement.samples_per_object},
+        {"lloyd_rounds", p.placement.lloyd_rounds},
+        {"barrier_step", p.growth.barrier_step},
+        {"iterations_per_barrier", p.growth.iterations_per_barrier},
+        {"max_rotation", p.growth.max_rotation},
+        {"sample_spacing", p.growth.sample_spacing},
+        {"lod_alpha", p.lod.alpha},
+        {"lod_beta", p.lod.beta}}},
+  };
+}
+
+geometry::Mesh merged_items(const engine::Problem& problem, const engine::State& state) {
+  geometry::Mesh merged;
+  for (const engine::ObjectState& o : state.objects) {
+    const engine::Shape& shape = problem.shapes[o.shape];
+    const int base = int(merged.vertices.size());
+    const geometry::RigidTransform pose = o.pose.rigid(shape.centroid);
+    for (const geometry::Vec3& v : shape.mesh.vertices) merged.vertices.push_back(pose.apply(v));
+    for (const geometry::Face& f : shape.mesh.faces) merged.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+  }
+  return merged;
+}
+
+}  // namespace
+
+int run_pack(int argc, char** argv) {
+  CLI::App app{
+      "Pack copies of closed meshes into a closed container mesh, as densely as possible, and certify the result.\n\n"
+      "Pipeline (paper: Packing Irregular Objects in 3D Space via Hybrid Optimization):\n"
+      "  1. select objects at random until their volume reaches r * V(container); place them at the\n"
+      "     centroids of a capacity-constrained power diagram, randomly rotated, shrunk to 10 %\n"
+      "  2. grow them inside Chordal-Axis-Transform cells of a Delaunay tetrahedralization of surface\n"
+      "     samples (one small nonlinear program per object), under scale barriers 0.1, 0.2, ... 1.0\n"
+      "  3. keep objects that reached full size, certify the layout exactly, write it\n\n"
+      "Outputs in --out DIR: layout.json (ipack.layout/1), packed.ply (placed items merged),\n"
+      "packed.3mf (one object per item, for printers), report.json (coverage, counts, stage times).\n\n"
+      "Examples:\n"
+      "  ipack pack --container data/scenes/box.off --object data/scenes/cube.off:40 --out out/cubes\n"
+      "  ipack pack data/scenes/demo.json --out out/demo --time-limit 120\n",
+      "ipack pack"};
+  std::string scene_path;
+  std::string container;
+  std::vector<std::string> objects;
+  std::string out_dir;
+  double time_limit = 0.0;
+  int threads = 0;
+  bool quiet = false;
+  Params params;
+  app.add_option("scene", scene_path, "scene file (JSON, see README 'Scene file') instead of --container/--object");
+  app.add_option("--container,-c", container, "container mesh (OFF, OBJ, STL, PLY)");
+  app.add_option("--object,-o", objects, "object mesh with optional copy count, MESH[:COUNT] (repeatable)");
+  app.add_option("--out", out_dir, "output directory (created)")->required();
+  app.add_option("--seed", params.seed, "random seed; same seed and thread count give the same layout")
+      ->capture_default_str();
+  app.add_option("--time-limit", time_limit, "stop at the next safe point after this many seconds (0 = none)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--threads", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  app.add_flag("--quiet,-q", quiet, "no progress on stderr");
+  add_param_flags(app, params);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+
+  Scene scene;
+  if (!scene_path.empty()) {
+    if (!container.empty() || !objects.empty()) {
+      std::fprintf(stderr, "ipack pack: give either a scene file or --container/--object, not both\n");
+      return kExitBadInput;
+    }
+    auto loaded = read_scene(scene_path, params, &time_limit, [&](const std::string& flag) { return app.count(flag) > 0; });
+    if (!loaded) {
+      std::fprintf(stderr, "ipack pack: %s\n", loaded.error().message.c_str());
+      return kExitBadInput;
+    }
+    scene = std::move(loaded.value());
+  } else {
+    auto parsed = scene_from_arguments(container, objects);
+    if (!parsed) {
+      std::fprintf(stderr, "ipack pack: %s\n", parsed.error().message.c_str());
+      return kExitBadInput;
+    }
+    scene = std::move(parsed.value());
+  }
+
+  std::unique_ptr<tbb::global_control> thread_limit;
+  if (threads > 0)
+    thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
+
+  ProgressPrinter observer(quiet);
+  observer.set_time_limit(time_limit);
+  auto problem = load_problem(scene, params, quiet);
+  if (!problem) {
+    std::fprintf(stderr, "ipack pack: %s\n", problem.error().message.c_str());
+    return kExitBadInput;
+  }
+  std::error_code ec;
+  fs::create_directories(out_dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "ipack pack: cannot create output directory %s: %s\n", out_dir.c_str(), ec.message().c_str());
+    return kExitBadInput;
+  }
+
+  g_interrupt_target = &observer;
+  std::signal(SIGINT, on_interrupt);
+  const engine::PackResult result = engine::pack(*problem.value(), params, observer);
+  std::signal(SIGINT, SIG_DFL);
+  g_interrupt_target = nullptr;
+
+  if (!result.certificate.certified) {  // pack() only returns certified states; this guards the guarantee
+    std::fprintf(stderr, "ipack pack: internal error: final layout not certified; nothing written\n");
+    return kExitBadInput;
+  }
+  const int used_threads = threads > 0 ? threads : int(tbb::global_control::active_value(
+                                                       tbb::global_control::max_allowed_parallelism));
+  const engine::Layout layout = make_layout(*problem.value(), result, out_dir, observer.seconds(), params.seed);
+  const fs::path dir(out_dir);
+  Status written = engine::write_layout((dir / "layout.json").string(), layout);
+  const geometry::Mesh merged = merged_items(*problem.value(), result.state);
+  if (written && !merged.faces.empty()) written = geometry::write_mesh((dir / "packed.ply").string(), merged);
+  if (written && !merged.faces.empty()) {
+    std::vector<geometry::Mesh> parts;
+    for (const engine::ObjectState& o : result.state.objects) {
+      const engine::Shape& shape = problem.value()->shapes[o.shape];
+      parts.push_back({geometry::transformed_vertices(shape.mesh, o.pose.rigid(shape.centroid)), shape.mesh.faces});
+    }
+    written = geometry::write_3mf((dir / "packed.3mf").string(), parts);
+  }
+  if (written)
+    written = engine::write_file_atomically(
+        (dir / "report.json").string(), make_report(*problem.value(), result, params, layout, used_threads).dump(2) + "\n");
+  if (!written) {
+    std::fprintf(stderr, "ipack pack: %s\n", written.error().message.c_str());
+    return kExitBadInput;
+  }
+  std::printf("%s: %zu of %zu candidates placed at full size, coverage %.2f %%, certified (exact), %.1f s%s\n",
+              (dir / "layout.json").string().c_str(), result.state.objects.size(), problem.value()->candidates.size(),
+              100.0 * layout.stats.coverage, observer.seconds(), result.stopped_early ? " (stopped early)" : "");
+  return kExitOk;
+}
+
 }  // namespace ipack::apps

@@ -1,0 +1,94 @@
+#include "engine/pack.h"
+
+#include "engine/continuous/growth.h"
+#include "engine/object_geometry.h"
+
+#include <algorithm>
+#include <set>
+
+namespace ipack::engine {
+
+namespace {
+
+// Runs one stage, times it and records the time.
+template <class F>
+auto timed(std::vector<StageTime>& stages, const char* name, Observer& observer, F&& stage) {
+  const double start = observer.seconds();
+  auto out = stage();
+  stages.push_back({name, observer.seconds() - start});
+  return out;
+}
+
+// Objects below full size are dropped (paper §4.2: only objects at their
+// original size count); full-size ones get scale exactly 1.
+State keep_full_size(const State& state, int* dropped) {
+  State out;
+  out.unplaced = state.unplaced;
+  *dropped = 0;
+  for (const ObjectState& o : state.objects) {
+    if (o.pose.scale >= 1.0) {
+      out.objects.push_back(o);
+      out.objects.back().pose.scale = 1.0;
+    } else {
+      out.unplaced.push_back(o.candidate);
+      ++*dropped;
+    }
+  }
+  std::sort(out.unplaced.begin(), out.unplaced.end());
+  return out;
+}
+
+// The growth guard certifies every step in the solver's own arithmetic; the
+// layout file uses R·v + (p − R·c0), which can differ in the last bit. Drop
+// whatever the exact certifier rejects, worst offender first, until it passes.
+State certify(const Problem& problem, State state, ValidationReport* report, int* dropped) {
+  *dropped = 0;
+  for (;;) {
+    *report = validate_items(problem.container, validate_items_of(problem, state), {});
+    if (report->certified) return state;
+    std::vector<int> blame(state.objects.size(), 0);
+    for (const Violation& v : report->violations) {
+      if (v.item_a >= 0) ++blame[v.item_a];
+      if (v.item_b >= 0) ++blame[v.item_b];
+    }
+    const size_t worst = std::max_element(blame.begin(), blame.end()) - blame.begin();
+    state.unplaced.push_back(state.objects[worst].candidate);
+    state.objects.erase(state.objects.begin() + worst);
+    std::sort(state.unplaced.begin(), state.unplaced.end());
+    ++*dropped;
+  }
+}
+
+}  // namespace
+
+std::vector<ValidateItem> validate_items_of(const Problem& problem, const State& state) {
+  std::vector<ValidateItem> items;
+  for (const ObjectState& o : state.objects) {
+    const Shape& shape = problem.shapes[o.shape];
+    items.push_back({&shape.mesh, o.pose.rigid(shape.centroid), shape.volume});
+  }
+  return items;
+}
+
+PackResult pack(const Problem& problem, const Params& params, Observer& observer) {
+  PackResult result;
+  State state = timed(result.stages, "initial placement", observer,
+                      [&] { return initial_placement(problem, params, observer, &result.placement); });
+  observer.on_message("initial placement: " + std::to_string(state.objects.size()) + " objects selected, " +
+                      std::to_string(result.placement.shrunk) + " shrunk below the start scale");
+
+  state = timed(result.stages, "continuous growth", observer,
+                [&] { return continuous_growth(problem, state, params, observer); });
+  result.stopped_early = observer.should_stop();
+
+  state = timed(result.stages, "finish", observer, [&] {
+    State kept = keep_full_size(state, &result.below_full_size);
+    return certify(problem, std::move(kept), &result.certificate, &result.dropped_by_certificate);
+  });
+  result.state = std::move(state);
+  observer.on_progress({"done", 1.0, 0, count_full_size(result.state), int(result.state.objects.size()),
+                        coverage(problem, result.state), observer.seconds()});
+  return result;
+}
+
+}  // namespace ipack::engine

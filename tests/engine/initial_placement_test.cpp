@@ -1,0 +1,107 @@
+#include "engine/continuous/initial_placement.h"
+#include "engine/object_geometry.h"
+#include "engine/validate.h"
+#include "engine/pack.h"
+#include "geometry/shapes.h"
+
+#include <catch2/catch.hpp>
+
+#include <random>
+
+using namespace ipack;
+using namespace ipack::engine;
+using geometry::Vec3;
+
+namespace {
+
+std::unique_ptr<Problem> cube_problem(double box_side, double cube_side, int count, const Params& params) {
+  std::vector<ShapeInput> shapes;
+  shapes.push_back({"cube.off", geometry::make_cube(cube_side), count});
+  auto problem = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3::Constant(box_side)), std::move(shapes),
+                               params);
+  REQUIRE(problem.ok());
+  return std::move(problem.value());
+}
+
+}  // namespace
+
+TEST_CASE("power diagram cells meet their capacities", "[placement]") {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec3> points(6000);
+  for (Vec3& p : points) p = Vec3(u(rng), u(rng), u(rng));
+  const std::vector<double> share = {1, 2, 3, 4};
+  std::vector<double> capacities;
+  for (double s : share) capacities.push_back(points.size() * s / 10.0);
+  std::vector<Vec3> sites = {Vec3(0.2, 0.2, 0.2), Vec3(0.8, 0.2, 0.2), Vec3(0.2, 0.8, 0.8), Vec3(0.8, 0.8, 0.5)};
+  PlacementParams params;
+  std::vector<int> cell;
+  double worst = 1.0;
+  sites = capacity_power_diagram(points, capacities, sites, params, &cell, &worst);
+  std::vector<int> counts(4, 0);
+  for (int c : cell) ++counts[c];
+  for (int j = 0; j < 4; ++j) CHECK(std::abs(counts[j] - capacities[j]) / capacities[j] < 0.05);
+  CHECK(worst < 0.05);
+  // Centroidal: every site sits at (about) the centroid of its cell.
+  for (int j = 0; j < 4; ++j) {
+    Vec3 c = Vec3::Zero();
+    for (size_t i = 0; i < points.size(); ++i)
+      if (cell[i] == j) c += points[i];
+    c /= counts[j];
+    CHECK((c - sites[j]).norm() < 0.05);
+  }
+}
+
+TEST_CASE("initial placement selects up to r V(C), shrinks, and starts intersection-free", "[placement]") {
+  Params params;
+  params.placement.initial_coverage = 0.3;
+  auto problem = cube_problem(1.0, 0.2, 100, params);  // each cube 0.008: 37 fit in 0.3
+  Observer observer;
+  PlacementStats stats;
+  const State state = initial_placement(*problem, params, observer, &stats);
+  CHECK(stats.selected == 37);
+  CHECK(state.objects.size() + state.unplaced.size() == 100);
+  double volume = 0.0;
+  for (const ObjectState& o : state.objects) {
+    CHECK(o.pose.scale <= params.placement.initial_scale);
+    CHECK(geometry::is_proper_rotation(o.pose.rotation));
+    volume += problem->shapes[o.shape].volume;
+  }
+  CHECK(volume <= 0.3 + 1e-12);
+  // At scale 0.1: check the scaled state directly (the certifier sees scale 1).
+  for (size_t a = 0; a < state.objects.size(); ++a) {
+    const auto pa = placed_object(*problem, state.objects[a]);
+    CHECK_FALSE(problem->container_query->intersects(pa));
+    CHECK(problem->container_query->side(state.objects[a].pose.position) == geometry::Side::kInside);
+    for (size_t b = a + 1; b < state.objects.size(); ++b)
+      CHECK_FALSE(geometry::surfaces_intersect(pa, placed_object(*problem, state.objects[b])));
+  }
+}
+
+TEST_CASE("initial placement in a torus puts every object inside the torus", "[placement]") {
+  Params params;
+  std::vector<ShapeInput> shapes;
+  shapes.push_back({"sphere.off", geometry::make_sphere(0.1, 12, 6), 30});
+  auto problem = build_problem("torus.off", geometry::make_torus(1.0, 0.4), std::move(shapes), params);
+  REQUIRE(problem.ok());
+  Observer observer;
+  const State state = initial_placement(*problem.value(), params, observer);
+  REQUIRE(!state.objects.empty());
+  for (const ObjectState& o : state.objects)
+    CHECK(problem.value()->container_query->side(o.pose.position) == geometry::Side::kInside);
+}
+
+TEST_CASE("initial placement is deterministic for a seed", "[placement]") {
+  Params params;
+  params.seed = 11;
+  auto problem = cube_problem(1.0, 0.25, 30, params);
+  Observer observer;
+  const State a = initial_placement(*problem, params, observer);
+  const State b = initial_placement(*problem, params, observer);
+  REQUIRE(a.objects.size() == b.objects.size());
+  for (size_t i = 0; i < a.objects.size(); ++i) {
+    CHECK(a.objects[i].candidate == b.objects[i].candidate);
+    CHECK(a.objects[i].pose.position == b.objects[i].pose.position);
+    CHECK(a.objects[i].pose.rotation == b.objects[i].pose.rotation);
+  }
+}
