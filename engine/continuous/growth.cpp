@@ -22,6 +22,14 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 // Objects closer than this (relative) to their cap count as having reached it.
 constexpr double kCapTolerance = 1e-9;
 
+// A facet's plane is a faithful bound only near the facet. The 2+2 tets
+// between a skew object edge and wall edge give planes whose extension cuts
+// far in front of the sample (measured: a cube alone in a box reached 1.46 of
+// 2 after 14 iterations with all planes, 1.81 with this filter, at a quarter
+// of the NLP time). Planes that the sample does not face (angle between n and
+// x − q above 60°) are dropped; the exact guard keeps the step safe.
+constexpr double kMinFacingCos = 0.5;
+
 // Container sites. Their spacing follows the objects' world sample spacing
 // (params.growth.container_sample_spacing times its mean), rounded to a
 // quarter octave so that it changes in steps, but never so fine that the
@@ -123,7 +131,8 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
   for (int j = 0; j < n; ++j)
     if (state.objects[j].pose.scale < cap * (1.0 - kCapTolerance)) solve.push_back(j);
   State proposed = state;
-  std::vector<long> counts(solve.size(), 0);
+  std::vector<long> counts(solve.size(), 0), evals(solve.size(), 0);
+  std::vector<double> fractions(solve.size(), 1.0);
   in_arena(params.threads, [&] {
     tbb::parallel_for(0, static_cast<int>(solve.size()), [&](int k) {
       const int j = solve[k];
@@ -141,12 +150,19 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
       const int lo = base + first[j], hi = base + first[j + 1];
       if (static_cast<std::size_t>(hi) < pc.offsets.size()) {
         pr.constraints.reserve(pc.offsets[hi] - pc.offsets[lo]);
-        for (int p = lo; p < hi; ++p)
-          for (int c = pc.offsets[p]; c < pc.offsets[p + 1]; ++c)
+        for (int p = lo; p < hi; ++p) {
+          const Vec3 x = o.pose.position + o.pose.scale * pr.samples[p - lo];
+          for (int c = pc.offsets[p]; c < pc.offsets[p + 1]; ++c) {
+            const Vec3 d = x - pc.planes[c].q;
+            if (d.dot(pc.planes[c].n) < kMinFacingCos * d.norm()) continue;
             pr.constraints.push_back({p - lo, pc.planes[c].q, pc.planes[c].n});
+          }
+        }
       }
       counts[k] = static_cast<long>(pr.constraints.size());
       GrowthNlpResult res = solve_growth_nlp(pr);
+      evals[k] = res.evaluations;
+      fractions[k] = res.step_fraction;
       geometry::ScaledPose pose = res.pose;
       // Algorithm 1: s·f is capped at the barrier; snap to it when within
       // round-off so that "at full size" means scale == 1 exactly.
@@ -156,6 +172,8 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
   });
   st.solved = static_cast<int>(solve.size());
   for (long c : counts) st.constraints += c;
+  for (long e : evals) st.nlp_evaluations += e;
+  for (double f : fractions) st.min_step_fraction = std::min(st.min_step_fraction, f);
   st.seconds_nlp = since(t0);
 
   // 4. Exact guard: back off whatever the vertex constraints let through.

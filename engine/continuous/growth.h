@@ -20,6 +20,8 @@ struct GrowthStats {
   int backed_off = 0;         ///< objects whose step the guard halved at least once
   int reverted = 0;           ///< objects the guard put back to their old pose
   double max_scale_gain = 0.0; ///< largest relative scale increase s_new/s_old − 1
+  long nlp_evaluations = 0;   ///< NLopt evaluations over all solved objects
+  double min_step_fraction = 1.0;  ///< smallest verified λ of a solved object (1 = solver's answer kept)
   bool tetrahedralize_failed = false;  ///< the state was returned unchanged
   double seconds_samples = 0.0;
   double seconds_tetrahedralize = 0.0;
