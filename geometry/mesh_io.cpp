@@ -562,8 +562,12 @@ void append_int(std::string& out, long long v) {
 std::string temp_path_for(const std::string& path) {
   static std::atomic<unsigned> counter{0};
   const fs::path p(path);
-  const std::string name = "." + p.filename().string() + ".tmp" + std::to_string(::getpid()) + "_" +
-                           std::to_string(counter++);
+  std::string name = ".";
+  name += p.filename().string();
+  name += ".tmp";
+  name += std::to_string(::getpid());
+  name += '_';
+  name += std::to_string(counter++);
   return (p.parent_path() / name).string();
 }
 
