@@ -42,6 +42,10 @@ void add_param_flags(CLI::App& app, Params& p) {
       ->capture_default_str()->check(CLI::Range(8, 100000));
   app.add_option("--lloyd-rounds", p.placement.lloyd_rounds, "centroid steps of the power diagram")
       ->capture_default_str()->check(CLI::Range(0, 1000));
+  app.add_option("--initial-rotation", p.placement.initial_rotation,
+                 "start orientations: uniformly random when >= pi, else the mesh's own orientation turned by at most "
+                 "this many radians (the paper's 'rotation disturbance' of Fig. 12/14)")
+      ->capture_default_str()->check(CLI::Range(0.0, 3.2));
   app.add_option("--barrier-step", p.growth.barrier_step, "interval between scale barriers (paper: 0.1)")
       ->capture_default_str()->check(CLI::Range(0.01, 1.0));
   app.add_option("--iterations", p.growth.iterations_per_barrier, "itn_max: growth iterations per barrier")
@@ -124,6 +128,7 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
         {"initial_scale", p.placement.initial_scale},
         {"samples_per_object", p.placement.samples_per_object},
         {"lloyd_rounds", p.placement.lloyd_rounds},
+        {"initial_rotation", p.placement.initial_rotation},
         {"barrier_step", p.growth.barrier_step},
         {"iterations_per_barrier", p.growth.iterations_per_barrier},
         {"max_rotation", p.growth.max_rotation},
@@ -133,13 +138,14 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
   };
 }
 
+// All objects of `state` in one mesh, each at its own scale (1 in a final state).
 geometry::Mesh merged_items(const engine::Problem& problem, const engine::State& state) {
   geometry::Mesh merged;
   for (const engine::ObjectState& o : state.objects) {
     const engine::Shape& shape = problem.shapes[o.shape];
     const int base = int(merged.vertices.size());
-    const geometry::RigidTransform pose = o.pose.rigid(shape.centroid);
-    for (const geometry::Vec3& v : shape.mesh.vertices) merged.vertices.push_back(pose.apply(v));
+    const geometry::PlacedMesh placed = engine::placed_object(problem, o);
+    for (const geometry::Vec3& v : placed.points) merged.vertices.push_back(v);
     for (const geometry::Face& f : shape.mesh.faces) merged.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
   }
   return merged;
@@ -157,7 +163,8 @@ int run_pack(int argc, char** argv) {
       "     samples (one small nonlinear program per object), under scale barriers 0.1, 0.2, ... 1.0\n"
       "  3. keep objects that reached full size, certify the layout exactly, write it\n\n"
       "Outputs in --out DIR: layout.json (ipack.layout/1), packed.ply (placed items merged),\n"
-      "packed.3mf (one object per item, for printers), report.json (coverage, counts, stage times).\n\n"
+      "packed.3mf (one object per item, for printers), report.json (coverage, counts, stage times),\n"
+      "grown.ply (every selected object at the scale growth reached, including those dropped; diagnostic).\n\n"
       "Examples:\n"
       "  ipack pack --container data/scenes/box.off --object data/scenes/cube.off:40 --out out/cubes\n"
       "  ipack pack data/scenes/demo.json --out out/demo --time-limit 120\n",
@@ -169,6 +176,7 @@ int run_pack(int argc, char** argv) {
   double time_limit = 0.0;
   int threads = 0;
   bool quiet = false;
+  bool verbose = false;
   Params params;
   app.add_option("scene", scene_path, "scene file (JSON, see README 'Scene file') instead of --container/--object");
   app.add_option("--container,-c", container, "container mesh (OFF, OBJ, STL, PLY)");
@@ -180,6 +188,7 @@ int run_pack(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   app.add_option("--threads", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   app.add_flag("--quiet,-q", quiet, "no progress on stderr");
+  app.add_flag("--verbose,-v", verbose, "also print where each growth iteration's time went");
   add_param_flags(app, params);
   try {
     app.parse(argc, argv);
@@ -213,7 +222,7 @@ int run_pack(int argc, char** argv) {
   if (threads > 0)
     thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
 
-  ProgressPrinter observer(quiet);
+  ProgressPrinter observer(quiet, verbose);
   observer.set_time_limit(time_limit);
   auto problem = load_problem(scene, params, quiet);
   if (!problem) {
@@ -244,6 +253,8 @@ int run_pack(int argc, char** argv) {
   Status written = engine::write_layout((dir / "layout.json").string(), layout);
   const geometry::Mesh merged = merged_items(*problem.value(), result.state);
   if (written && !merged.faces.empty()) written = geometry::write_mesh((dir / "packed.ply").string(), merged);
+  const geometry::Mesh grown = merged_items(*problem.value(), result.grown);
+  if (written && !grown.faces.empty()) written = geometry::write_mesh((dir / "grown.ply").string(), grown);
   if (written && !merged.faces.empty()) {
     std::vector<geometry::Mesh> parts;
     for (const engine::ObjectState& o : result.state.objects) {

@@ -4,6 +4,7 @@
 #include "apps/render_image.h"
 #include "engine/layout_io.h"
 #include "geometry/mesh_check.h"
+#include "geometry/mesh_io.h"
 #include "geometry/transform.h"
 
 #include <CLI/CLI.hpp>
@@ -13,17 +14,58 @@
 
 namespace ipack::apps {
 
+namespace {
+
+// Connected components (by shared vertices) as separate meshes, so that a
+// merged file of many objects still gets one colour per object.
+std::vector<geometry::Mesh> split_components(const geometry::Mesh& mesh) {
+  std::vector<int> parent(mesh.vertices.size());
+  for (size_t i = 0; i < parent.size(); ++i) parent[i] = int(i);
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const geometry::Face& f : mesh.faces) {
+    parent[find(f[1])] = find(f[0]);
+    parent[find(f[2])] = find(f[0]);
+  }
+  std::map<int, int> component;
+  std::vector<geometry::Mesh> parts;
+  std::vector<int> local(mesh.vertices.size(), -1);
+  for (const geometry::Face& f : mesh.faces) {
+    const int root = find(f[0]);
+    auto it = component.emplace(root, int(parts.size())).first;
+    if (it->second == int(parts.size())) parts.emplace_back();
+    geometry::Mesh& part = parts[it->second];
+    geometry::Face g;
+    for (int k = 0; k < 3; ++k) {
+      if (local[f[k]] < 0) {
+        local[f[k]] = int(part.vertices.size());
+        part.vertices.push_back(mesh.vertices[f[k]]);
+      }
+      g[k] = local[f[k]];
+    }
+    part.faces.push_back(g);
+  }
+  return parts;
+}
+
+}  // namespace
+
 int run_render(int argc, char** argv) {
   CLI::App app{
       "Render a layout to a PNG picture: items flat-shaded in distinct colours, the container's far\n"
       "walls in grey so the inside stays visible.\n\n"
       "Example:\n"
-      "  ipack render out/demo/layout.json --out out/demo/layout.png --view -1,-1.6,-1.1\n",
+      "  ipack render out/demo/layout.json --out out/demo/layout.png --view -1,-1.6,-1.1\n"
+      "  ipack render --container data/scenes/box.off --items out/demo/grown.ply --out grown.png\n",
       "ipack render"};
-  std::string layout_path, out;
+  std::string layout_path, out, container_path, items_path;
   std::vector<double> view;
   RenderOptions options;
-  app.add_option("layout", layout_path, "layout file (ipack.layout/1)")->required();
+  app.add_option("layout", layout_path, "layout file (ipack.layout/1)");
+  app.add_option("--container", container_path, "instead of a layout: container mesh ...");
+  app.add_option("--items", items_path, "... and one mesh of all items (e.g. pack's grown.ply); components get colours");
   app.add_option("--out", out, "PNG file to write")->required();
   app.add_option("--width", options.width, "image width in pixels")->capture_default_str()->check(CLI::Range(16, 8000));
   app.add_option("--height", options.height, "image height in pixels")->capture_default_str()->check(CLI::Range(16, 8000));
@@ -42,6 +84,25 @@ int run_render(int argc, char** argv) {
   }
   options.show_container = !no_container;
 
+  if (layout_path.empty() == (container_path.empty() || items_path.empty())) {
+    std::fprintf(stderr, "ipack render: give a layout file, or --container and --items (not both)\n");
+    return kExitBadInput;
+  }
+  if (layout_path.empty()) {
+    auto container = geometry::load_checked_mesh(container_path);
+    auto items = container ? geometry::read_mesh(items_path) : Result<geometry::Mesh>(container.error());
+    if (!items) {
+      std::fprintf(stderr, "ipack render: %s\n", items.error().message.c_str());
+      return kExitBadInput;
+    }
+    const Status written = render_png(out, container.value(), split_components(items.value()), options);
+    if (!written) {
+      std::fprintf(stderr, "ipack render: %s\n", written.error().message.c_str());
+      return kExitBadInput;
+    }
+    std::printf("%s\n", out.c_str());
+    return kExitOk;
+  }
   auto layout = engine::read_layout(layout_path);
   if (!layout) {
     std::fprintf(stderr, "ipack render: %s\n", layout.error().message.c_str());

@@ -89,6 +89,7 @@ Result<Scene> read_scene(const std::string& path, engine::Params& params, double
       set("initial-scale", params.placement.initial_scale);
       set("samples-per-object", params.placement.samples_per_object);
       set("lloyd-rounds", params.placement.lloyd_rounds);
+      set("initial-rotation", params.placement.initial_rotation);
       set("barrier-step", params.growth.barrier_step);
       set("iterations", params.growth.iterations_per_barrier);
       set("max-rotation", params.growth.max_rotation);
@@ -97,7 +98,7 @@ Result<Scene> read_scene(const std::string& path, engine::Params& params, double
       set("lod-beta", params.lod.beta);
       for (auto it = p.begin(); it != p.end(); ++it) {
         static const char* known[] = {"initial_coverage", "initial_scale", "samples_per_object", "lloyd_rounds",
-                                      "barrier_step", "iterations", "max_rotation", "sample_spacing",
+                                      "initial_rotation", "barrier_step", "iterations", "max_rotation", "sample_spacing",
                                       "lod_alpha", "lod_beta"};
         if (std::find(std::begin(known), std::end(known), it.key()) == std::end(known))
           return scene_error(path, "unknown parameter \"" + it.key() + "\" in \"params\"");

@@ -3,6 +3,7 @@
 namespace ipack::engine {
 
 geometry::PlacedMesh placed_object(const Problem& problem, const ObjectState& object) {
+  if (object.pose.scale == 1.0) return placed_object_rigid(problem, object);
   const Shape& shape = problem.shapes[object.shape];
   std::vector<Vec3> points;
   points.reserve(shape.mesh.vertices.size());

@@ -7,7 +7,9 @@
 
 namespace ipack::engine {
 
-/// The object's original mesh at its pose (x = p + s·R·(v − c0)), for exact checks.
+/// The object's original mesh at its pose, for exact checks: x = p + s·R·(v − c0),
+/// and at scale exactly 1 the layout's arithmetic (placed_object_rigid), so
+/// that what the solver checks is what the layout file defines.
 geometry::PlacedMesh placed_object(const Problem& problem, const ObjectState& object);
 
 /// The object's original mesh at scale 1 with the layout's arithmetic

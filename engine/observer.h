@@ -17,6 +17,7 @@ struct Progress {
   int objects = 0;         ///< objects placed (any scale)
   double coverage = 0.0;   ///< Σ s³·V(object) / V(container)
   double seconds = 0.0;    ///< since the run started
+  std::string detail;      ///< where the iteration's time went, for --verbose
 };
 
 class Observer {

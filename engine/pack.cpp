@@ -80,6 +80,7 @@ PackResult pack(const Problem& problem, const Params& params, Observer& observer
   state = timed(result.stages, "continuous growth", observer,
                 [&] { return continuous_growth(problem, state, params, observer); });
   result.stopped_early = observer.should_stop();
+  result.grown = state;
 
   state = timed(result.stages, "finish", observer, [&] {
     State kept = keep_full_size(state, &result.below_full_size);

@@ -21,6 +21,7 @@ struct StageTime {
 
 struct PackResult {
   State state;                      ///< certified: full-size objects only, the rest unplaced
+  State grown;                      ///< every selected object at the scale growth reached (diagnostics)
   ValidationReport certificate;     ///< the exact check of `state` as the layout will define it
   std::vector<StageTime> stages;
   PlacementStats placement;

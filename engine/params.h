@@ -13,6 +13,10 @@ struct PlacementParams {
   int samples_per_object = 200;     ///< interior points of the discrete power diagram per object
   int lloyd_rounds = 30;            ///< centroid (Lloyd) steps of the power diagram
   double capacity_tolerance = 0.03; ///< relative error allowed on each cell's capacity
+  /// Start orientation: uniformly random when >= π, otherwise the input
+  /// orientation turned by at most this angle (radians) about a random axis —
+  /// the "rotation disturbance" of the paper's Fig. 12 and 14 experiments.
+  double initial_rotation = 3.141592653589793;
 };
 
 struct GrowthParams {

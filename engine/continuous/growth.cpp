@@ -55,6 +55,16 @@ void in_arena(int threads, F&& f) {
   }
 }
 
+std::string describe(const GrowthStats& s) {
+  char line[512];
+  std::snprintf(line, sizeof line,
+                "%d sites, %d tets, %ld constraints, %d solved, %d grown, %d backed off, %d reverted | "
+                "samples %.2fs tets %.2fs cat %.2fs nlp %.2fs guard %.2fs total %.2fs",
+                s.points, s.tets, s.constraints, s.solved, s.grown, s.backed_off, s.reverted, s.seconds_samples,
+                s.seconds_tetrahedralize, s.seconds_constraints, s.seconds_nlp, s.seconds_guard, s.seconds_total);
+  return line;
+}
+
 }  // namespace
 
 State grow_step(const Problem& problem, const State& state, const GrowthStepOptions& options, const Params& params,
@@ -241,6 +251,7 @@ State continuous_growth(const Problem& problem, const State& state, const Params
       pg.objects = static_cast<int>(cur.objects.size());
       pg.coverage = coverage(problem, cur);
       pg.seconds = observer.seconds();
+      pg.detail = describe(gs);
       observer.on_progress(pg);
       if (observer.should_stop()) return cur;
       // Deterministic iterations: an unchanged state would repeat itself.

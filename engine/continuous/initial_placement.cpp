@@ -19,11 +19,18 @@ constexpr int kMaxDiagramPoints = 20000;
 constexpr int kWeightIterations = 12;
 constexpr int kMaxShrinkSteps = 8;
 
-Mat3 random_rotation(std::mt19937_64& rng) {
+// Uniform on SO(3) when max_angle >= π (normalised Gaussian quaternion),
+// otherwise a turn by an angle uniform in [0, max_angle] about a uniform axis.
+Mat3 random_rotation(std::mt19937_64& rng, double max_angle) {
   std::normal_distribution<double> normal;
-  Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
-  q.normalize();
-  return q.toRotationMatrix();
+  if (max_angle >= M_PI) {
+    Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
+    q.normalize();
+    return q.toRotationMatrix();
+  }
+  const Vec3 axis = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
+  const double angle = std::uniform_real_distribution<double>(0.0, max_angle)(rng);
+  return Eigen::AngleAxisd(angle, axis).toRotationMatrix();
 }
 
 // Power cell of every point: argmin_j |x − p_j|² − w_j.
@@ -188,7 +195,7 @@ State initial_placement(const Problem& problem, const Params& params, Observer& 
     object.candidate = selected[j];
     object.shape = problem.candidates[selected[j]];
     object.pose.scale = params.placement.initial_scale;
-    object.pose.rotation = random_rotation(rng);
+    object.pose.rotation = random_rotation(rng, params.placement.initial_rotation);
     object.pose.position = sites[j];
     state.objects.push_back(object);
     // Cells ignore shape: shrink until the start pose touches nothing.

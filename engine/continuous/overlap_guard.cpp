@@ -41,7 +41,7 @@ geometry::ScaledPose interpolate_pose(const geometry::ScaledPose& from, const ge
 }
 
 geometry::PlacedMesh guard_placed_object(const Problem& problem, const ObjectState& object) {
-  return object.pose.scale == 1.0 ? placed_object_rigid(problem, object) : placed_object(problem, object);
+  return placed_object(problem, object);
 }
 
 bool inside_container(const Problem& problem, const geometry::PlacedMesh& object) {
