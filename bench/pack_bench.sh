@@ -1,0 +1,118 @@
+#!/usr/bin/env bash
+# Issue-3 paper scenes through `ipack pack`, each result re-checked by `ipack validate`.
+#   bench/pack_bench.sh [IPACK_OR_BUILD_DIR] [fig12|fig10a|fig14 ...]   (default build/bin/ipack, all scenes)
+# Environment: RUNS=N repeats per scene with seeds SEED..SEED+N-1 (default 1; the table shows
+# medians), SEED (default 1), TIME_LIMIT seconds per run (default 300), OUT (default out/bench/pack).
+# Prints one markdown table row per scene; logs, layouts and reports stay under OUT/SCENE/seedN/.
+# Exit 1 if any run crashed or any layout failed validation.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+source "$root/bench/bench_lib.sh"
+ipack=$(resolve_ipack "${1:-}")
+shift || true
+scenes=("$@")
+[ ${#scenes[@]} -gt 0 ] || scenes=(fig12 fig10a fig14)
+runs=${RUNS:-1}
+seed0=${SEED:-1}
+time_limit=${TIME_LIMIT:-300}
+out=${OUT:-$root/out/bench/pack}
+scenes_dir=$root/data/scenes
+mkdir -p "$out"
+
+# Fig. 10a container: a cube in which 25 bunnies are 45 % of the volume.
+bunny_box() {
+  local bunny=$root/data/cgal/bunny00.off
+  [ -f "$bunny" ] || "$root/data/fetch_cgal_meshes.sh" "$ipack" >&2
+  local v
+  v=$("$ipack" info "$bunny" | awk '$1 == "volume" { print $2 }')
+  local side
+  side=$(python3 -c "print(repr((25 * $v / 0.45) ** (1 / 3)))")
+  "$ipack" shapes box --size "$side" "$side" "$side" --out "$out/fig10a_container.off" > /dev/null
+  echo "bunny volume $v, box side $side" > "$out/fig10a_container.txt"
+}
+
+# Arguments of `ipack pack` for a scene, one per line.
+scene_args() {
+  case $1 in
+    fig12) printf '%s\n' --container "$scenes_dir/fig12_container.off" --object "$scenes_dir/fig12_cube.off:64" \
+             --initial-coverage 1.0 --initial-rotation 0.3 ;;
+    fig10a) printf '%s\n' --container "$out/fig10a_container.off" --object "$root/data/cgal/bunny00.off:40" ;;
+    fig14) printf '%s\n' --container "$scenes_dir/fig14_container.off" --object "$scenes_dir/l_piece_0.off:4" \
+             --object "$scenes_dir/l_piece_1.off:4" --initial-coverage 1.0 --initial-rotation 0.3 ;;
+    *) echo "pack_bench: unknown scene '$1' (fig12, fig10a, fig14)" >&2; exit 2 ;;
+  esac
+}
+paper() {
+  case $1 in
+    fig12) echo "64/64 in 50 min; target ≥ 60/64 in ≤ 5 min" ;;
+    fig10a) echo "45 % in 28 min; target ≥ 38 % in ≤ 5 min" ;;
+    fig14) echo "69.9 % in 21 min" ;;
+  esac
+}
+
+failed=0
+rows=()
+for scene in "${scenes[@]}"; do
+  scene_args "$scene" > /dev/null
+  [ "$scene" = fig10a ] && bunny_box
+  mapfile -t args < <(scene_args "$scene")
+  cov=() placed=() wall=() grown=() certified=0 early=0 selected="" candidates="" notes=""
+  for ((i = 0; i < runs; ++i)); do
+    seed=$((seed0 + i))
+    dir=$out/$scene/seed$seed
+    rm -rf "$dir"
+    mkdir -p "$dir"
+    cmd=("$ipack" pack "${args[@]}" --seed "$seed" --time-limit "$time_limit" --out "$dir/result" -v)
+    printf '%q ' "${cmd[@]}" > "$dir/command.txt"
+    echo >> "$dir/command.txt"
+    echo "pack_bench: $scene seed $seed: ${cmd[*]}" >&2
+    start=$(now)
+    rc=0
+    "${cmd[@]}" > "$dir/stdout.txt" 2> "$dir/stderr.txt" || rc=$?
+    wall+=("$(elapsed "$start")")
+    # Coverage of the selected objects at the scales growth reached (before the drop of those
+    # below full size): shows how far growth got when few objects end at full size.
+    grown+=("$(awk '$4 == "growth" { c = $(NF-1) } END { print (c == "") ? "nan" : c }' "$dir/stderr.txt")")
+    if [ "$rc" != 0 ] || [ ! -f "$dir/result/report.json" ]; then
+      echo "pack_bench: $scene seed $seed: ipack pack exited $rc (log $dir/stderr.txt)" >&2
+      notes+="seed $seed: pack exit $rc; "
+      failed=1
+      continue
+    fi
+    report=$dir/result/report.json
+    cov+=("$(json_get "$report" coverage)")
+    placed+=("$(json_get "$report" counts.placed)")
+    selected=$(json_get "$report" counts.selected)
+    candidates=$(json_get "$report" counts.candidates)
+    [ "$(json_get "$report" stopped_early)" = true ] && early=$((early + 1))
+    vrc=$(validate_rc "$ipack" "$dir/result/layout.json" "$dir/validate.txt")
+    if [ "$vrc" = 0 ]; then
+      certified=$((certified + 1))
+    else
+      echo "pack_bench: $scene seed $seed: layout NOT certified by validate (exit $vrc): $ipack validate $dir/result/layout.json" >&2
+      notes+="seed $seed: validate exit $vrc; "
+      failed=1
+    fi
+    if [ "$(json_get "$report" certified)" != true ]; then
+      notes+="seed $seed: report.json says not certified; "
+    fi
+  done
+  m_cov=$(printf '%s\n' "${cov[@]:-}" | median)
+  m_placed=$(printf '%s\n' "${placed[@]:-}" | median)
+  m_wall=$(printf '%s\n' "${wall[@]}" | median)
+  m_grown=$(printf '%s\n' "${grown[@]}" | median)
+  rows+=("$(printf '| %s | %s | %s / %s | %s %% | %s %% | %s s | %d/%d | %d/%d | %s | %s |' \
+    "$scene" "$selected" "$m_placed" "$candidates" \
+    "$(awk -v c="$m_cov" 'BEGIN { if (c == "nan") print "nan"; else printf "%.2f", 100 * c }')" "$m_grown" \
+    "$(awk -v w="$m_wall" 'BEGIN { printf "%.1f", w }')" "$early" "$runs" "$certified" "$runs" \
+    "$(paper "$scene")" "${notes:-}")")
+done
+
+dirty=$(git -C "$root" status --porcelain --untracked-files=no -- engine geometry apps vdb | wc -l)
+[ "$dirty" = 0 ] && dirty="" || dirty=" + $dirty uncommitted source files"
+echo "ipack $ipack, commit $(git -C "$root" rev-parse --short HEAD)$dirty, $(date -u '+%Y-%m-%d %H:%M UTC'), RUNS=$runs, --time-limit $time_limit"
+echo
+echo "| scene | selected | full size / candidates | coverage | coverage grown (last iteration) | wall time | stopped by time limit | certified (validate) | paper / target | notes |"
+echo "|---|---|---|---|---|---|---|---|---|---|"
+printf '%s\n' "${rows[@]}"
+exit "$failed"
