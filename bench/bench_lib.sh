@@ -39,3 +39,16 @@ validate_rc() {
   echo "$rc"
 }
 certified_word() { case $1 in 0) echo yes ;; 1) echo "NO (violations)" ;; *) echo "NO (validate exit $1)" ;; esac; }
+
+# The source state a binary was (presumably) built from: the commit, plus a hash of any
+# uncommitted diff in the source modules, so figures from a dirty tree stay traceable.
+tree_state() {
+  local c files
+  c=$(git -C "$root" rev-parse --short HEAD)
+  files=$(git -C "$root" diff --name-only HEAD -- geometry vdb engine apps CMakeLists.txt | wc -l)
+  if [ "$files" = 0 ]; then
+    echo "commit $c"
+  else
+    echo "commit $c + uncommitted changes to $files source files (diff sha1 $(git -C "$root" diff HEAD -- geometry vdb engine apps CMakeLists.txt | sha1sum | cut -c1-10))"
+  fi
+}

@@ -8,6 +8,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 source "$root/bench/bench_lib.sh"
 ipack=$(resolve_ipack "${1:-}")
+state=${TREE_STATE:-$(tree_state)}  # at start: the tree may move during a long run
 runs=${RUNS:-3}
 out=${OUT:-$root/out/bench/grow}
 mkdir -p "$out"
@@ -78,7 +79,7 @@ for entry in "${scenes[@]}"; do
     "$certified" "$runs" "$ref" "${notes:-}")")
 done
 
-echo "ipack $ipack, commit $(git -C "$root" rev-parse --short HEAD), $(date -u '+%Y-%m-%d %H:%M UTC'), RUNS=$runs (seeds 1..$runs)"
+echo "ipack $ipack, $state, $(date -u '+%Y-%m-%d %H:%M UTC'), RUNS=$runs (seeds 1..$runs)"
 echo
 echo "| scene | scale, median (range) | iterations | solver time (median) | process wall (median) | certified (validate) | analytic optimum | notes |"
 echo "|---|---|---|---|---|---|---|---|"

@@ -9,6 +9,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 source "$root/bench/bench_lib.sh"
 ipack=$(resolve_ipack "${1:-}")
+state=${TREE_STATE:-$(tree_state)}  # at start: the tree may move during a long run
 shift || true
 counts=("$@")
 [ ${#counts[@]} -gt 0 ] || counts=(10 50 200)
@@ -66,7 +67,7 @@ for n in "${counts[@]}"; do
     "$n" "$selected" "$iters" "$sites" "$tets" "$cons" "$total" "$samples" "$ttets" "$cat" "$nlp" "$guard" "$rss")")
 done
 
-echo "ipack $ipack, commit $(git -C "$root" rev-parse --short HEAD), $(date -u '+%Y-%m-%d %H:%M UTC'), spheres $sphere (volume $v), r = 0.3, --iterations 1"
+echo "ipack $ipack, $state, $(date -u '+%Y-%m-%d %H:%M UTC'), spheres $sphere (volume $v), r = 0.3, --iterations 1"
 echo
 echo "| objects | selected | iterations timed | sites / tets / constraints (median) | total per iteration (median) | samples / tets / cat / nlp / guard, s (medians) | peak RSS |"
 echo "|---|---|---|---|---|---|---|"

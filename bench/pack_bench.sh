@@ -9,6 +9,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 source "$root/bench/bench_lib.sh"
 ipack=$(resolve_ipack "${1:-}")
+state=${TREE_STATE:-$(tree_state)}  # at start: the tree may move during a long run
 shift || true
 scenes=("$@")
 [ ${#scenes[@]} -gt 0 ] || scenes=(fig12 fig10a fig14)
@@ -108,9 +109,7 @@ for scene in "${scenes[@]}"; do
     "$(paper "$scene")" "${notes:-}")")
 done
 
-dirty=$(git -C "$root" status --porcelain --untracked-files=no -- engine geometry apps vdb | wc -l)
-[ "$dirty" = 0 ] && dirty="" || dirty=" + $dirty uncommitted source files"
-echo "ipack $ipack, commit $(git -C "$root" rev-parse --short HEAD)$dirty, $(date -u '+%Y-%m-%d %H:%M UTC'), RUNS=$runs, --time-limit $time_limit"
+echo "ipack $ipack, $state, $(date -u '+%Y-%m-%d %H:%M UTC'), RUNS=$runs, --time-limit $time_limit"
 echo
 echo "| scene | selected | full size / candidates | coverage | coverage grown (last iteration) | wall time | stopped by time limit | certified (validate) | paper / target | notes |"
 echo "|---|---|---|---|---|---|---|---|---|---|"

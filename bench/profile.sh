@@ -9,6 +9,7 @@ set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 source "$root/bench/bench_lib.sh"
 ipack=$(resolve_ipack "${1:-}")
+state=${TREE_STATE:-$(tree_state)}  # at start: the tree may move during a long run
 out=${OUT:-$root/out/bench/profile}
 limit=${TIME_LIMIT:-25}
 top=${TOP:-25}
@@ -31,7 +32,7 @@ perf record -e cpu-clock -F 199 --call-graph dwarf,16384 -o "$out/perf.data" -- 
 report() { perf report -i "$out/perf.data" --stdio --no-call-graph --percent-limit 0.2 "$@" 2> /dev/null; }
 summary=$root/bench/perf_summary.py
 echo "perf record -e cpu-clock -F 199 --call-graph dwarf -- ${cmd[*]}"
-echo "commit $(git -C "$root" rev-parse --short HEAD), $(date -u '+%Y-%m-%d %H:%M UTC'), $(grep -c '| samples' "$out/stderr.txt") growth iterations"
+echo "$state, $(date -u '+%Y-%m-%d %H:%M UTC'), $(grep -c '| samples' "$out/stderr.txt") growth iterations"
 echo
 echo "### self time, top $top functions (both threads; % of all samples)"
 report --no-children --sort dso,symbol | python3 "$summary" "$top"
