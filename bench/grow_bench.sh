@@ -18,14 +18,19 @@ mkdir -p "$out"
 "$ipack" shapes cube --size 1 --out "$out/cube.off" > /dev/null
 "$ipack" shapes box --size 1 0.6 0.4 --out "$out/box.off" > /dev/null
 "$ipack" shapes tetrahedron --size 1 --out "$out/tetrahedron.off" > /dev/null
+# The same shapes at edge 2 (final scales below 1): growth should be scale-invariant.
+"$ipack" shapes cube --size 2 --out "$out/cube_edge2.off" > /dev/null
+"$ipack" shapes tetrahedron --size 2 --out "$out/tetrahedron_edge2.off" > /dev/null
 "$ipack" shapes l-piece --size 1 --index 0 --out "$out/l_piece.off" > /dev/null
 "$ipack" shapes torus --major 1 --minor 0.25 --out "$out/torus.off" > /dev/null
 torus_container=$root/data/scenes/torus_container.off
 
 scenes=(
   "cube-in-sphere $out/sphere.off $out/cube.off"
+  "cube-edge2-in-sphere $out/sphere.off $out/cube_edge2.off"
   "box-1x0.6x0.4-in-sphere $out/sphere.off $out/box.off"
   "tetrahedron-in-sphere $out/sphere.off $out/tetrahedron.off"
+  "tetrahedron-edge2-in-sphere $out/sphere.off $out/tetrahedron_edge2.off"
   "l-piece-in-sphere $out/sphere.off $out/l_piece.off"
   "torus-in-sphere $out/sphere.off $out/torus.off"
   "cube-in-torus $torus_container $out/cube.off"

@@ -54,7 +54,7 @@ for n in "${counts[@]}"; do
       return (m % 2) ? a[(m + 1) / 2] : (a[m / 2] + a[m / 2 + 1]) / 2
     }
     END { if (n == 0) { print "none"; exit }
-      printf "%d %s %s %s %s %s %s %s %s %s\n", n, med("sites"), med("ntets"), med("cons"),
+      printf "%d %d %d %d %.2f %.2f %.2f %.2f %.2f %.2f\n", n, med("sites"), med("ntets"), med("cons"),
         med("total"), med("samples"), med("tets"), med("cat"), med("nlp"), med("guard") }' "$dir/stderr.txt")
   if [ "$stats" = none ]; then
     echo "iteration_bench: N=$n: no growth iteration finished within $limit s (raise TIME_LIMIT_$n)" >&2
