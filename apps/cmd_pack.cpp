@@ -50,11 +50,17 @@ void add_param_flags(CLI::App& app, Params& p) {
       ->capture_default_str()->check(CLI::Range(0.01, 1.0));
   app.add_option("--iterations", p.growth.iterations_per_barrier, "itn_max: growth iterations per barrier")
       ->capture_default_str()->check(CLI::Range(1, 1000));
+  app.add_option("--final-iterations", p.growth.final_iterations,
+                 "iteration cap at the last barrier (1.0); it stops earlier when progress stalls")
+      ->capture_default_str()->check(CLI::Range(1, 100000));
   app.add_option("--max-rotation", p.growth.max_rotation, "rotation bound per step and axis, radians (paper: pi/12)")
       ->capture_default_str()->check(CLI::Range(0.0, 3.14159));
   app.add_option("--sample-spacing", p.growth.sample_spacing,
                  "surface sample spacing, times each object's bounding radius")
       ->capture_default_str()->check(CLI::Range(0.005, 1.0));
+  app.add_option("--contact-life", p.growth.contact_life,
+                 "iterations a contact found by the exact overlap guard keeps its separating plane (0 = off)")
+      ->capture_default_str()->check(CLI::Range(0, 1000));
   app.add_option("--lod-alpha", p.lod.alpha, "alpha of the level-of-detail curve rho(k) (paper: 0.05)")
       ->capture_default_str()->check(CLI::Range(1e-4, 1.0));
   app.add_option("--lod-beta", p.lod.beta, "beta of rho(k), in (0,1) (paper: 0.5)")
@@ -131,8 +137,10 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
         {"initial_rotation", p.placement.initial_rotation},
         {"barrier_step", p.growth.barrier_step},
         {"iterations_per_barrier", p.growth.iterations_per_barrier},
+        {"final_iterations", p.growth.final_iterations},
         {"max_rotation", p.growth.max_rotation},
         {"sample_spacing", p.growth.sample_spacing},
+        {"contact_life", p.growth.contact_life},
         {"lod_alpha", p.lod.alpha},
         {"lod_beta", p.lod.beta}}},
   };

@@ -21,11 +21,13 @@ struct PlacementParams {
 
 struct GrowthParams {
   double barrier_step = 0.1;          ///< interval between scale barriers b_i (§4.2)
-  int iterations_per_barrier = 4;     ///< itn_max: growth iterations per barrier
+  int iterations_per_barrier = 6;     ///< itn_max: growth iterations per barrier
+  int final_iterations = 40;          ///< iteration cap at the last barrier (1.0), which stops earlier when progress stalls
   double max_rotation = 0.2617993877991494;  ///< |θ_k| bound per step, π/12 (§4.2.2)
   int max_nlp_evaluations = 200;      ///< NLopt evaluation cap per object and step
   int backoff_halvings = 6;           ///< step halvings before an overlapping step is undone
-  double sample_spacing = 0.08;       ///< surface sample spacing, times the object's bounding radius
+  double sample_spacing = 0.3;        ///< surface sample spacing, times the object's bounding radius
+  int contact_life = 8;               ///< iterations a contact found by the exact guard keeps its separating plane
   double container_sample_spacing = 0.5; ///< container sample spacing, times the mean object sample spacing at current scale
   double jitter = 1e-7;               ///< relative jitter of tetrahedralization sites
 };

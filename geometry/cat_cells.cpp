@@ -227,9 +227,9 @@ PointConstraints cat_point_constraints(const LabelledTets& lt) {
                                    : Vec3((fa.p[2] - fa.p[0]).cross(fa.p[3] - fa.p[1]));
         Vec3 n;
         if (!orient_toward(c, g, fa.x, fa.y, q, dir, l2, n)) continue;
-        tet_planes[slot] = {q, n};
+        tet_planes[slot] = {q, n, g.label[fa.y]};
         tet_owner[slot] = g.label[fa.x];
-        tet_planes[slot + 1] = {q, -n};
+        tet_planes[slot + 1] = {q, -n, g.label[fa.x]};
         tet_owner[slot + 1] = g.label[fa.y];
       }
     }

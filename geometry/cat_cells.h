@@ -36,6 +36,7 @@ std::vector<CatTriangle> cat_triangles_of_tet(const std::array<Vec3, 4>& corners
 struct HalfSpace {
   Vec3 q;
   Vec3 n;
+  int other = -1;  ///< label on the far side of the facet (0 = the container)
 };
 
 /// Per-point constraints in compressed rows: the half-spaces of point i are

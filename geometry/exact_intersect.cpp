@@ -272,6 +272,12 @@ double MeshQuery::distance(const Vec3& p) const {
   return std::sqrt(CGAL::to_double(impl_->tree.squared_distance(to_point(p))));
 }
 
+Vec3 MeshQuery::closest_point(const Vec3& p) const {
+  if (impl_->triangles.empty()) return p;
+  const auto c = impl_->tree.closest_point(to_point(p));
+  return Vec3(CGAL::to_double(c.x()), CGAL::to_double(c.y()), CGAL::to_double(c.z()));
+}
+
 bool MeshQuery::intersects(const PlacedMesh& other) const {
   const PlacedMesh& self = *impl_->mesh;
   if (other.box.empty() || self.box.empty() || !self.box.overlaps(other.box)) return false;

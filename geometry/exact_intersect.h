@@ -54,6 +54,8 @@ class MeshQuery {
   Side side(const Vec3& p) const;
   /// Unsigned distance from p to the surface (double precision).
   double distance(const Vec3& p) const;
+  /// Closest point of the surface to p (double precision); p itself for an empty mesh.
+  Vec3 closest_point(const Vec3& p) const;
   /// True when any triangle of `other` meets a triangle of this mesh (exact).
   bool intersects(const PlacedMesh& other) const;
   /// Smallest distance from this surface to `other`'s, over triangle pairs

@@ -8,5 +8,6 @@ scripts/build.sh
 out=out/demo
 build/bin/ipack pack data/scenes/demo.json --out "$out"
 build/bin/ipack validate "$out/layout.json"
+build/bin/ipack render "$out/layout.json" --out "$out/layout.png"
 echo
-echo "result: $(pwd)/$out  (layout.json, packed.ply, packed.3mf, report.json)"
+echo "result: $(pwd)/$out  (layout.json, packed.ply, packed.3mf, report.json, layout.png)"

@@ -28,7 +28,14 @@ constexpr double kCapTolerance = 1e-9;
 // 2 after 14 iterations with all planes, 1.81 with this filter, at a quarter
 // of the NLP time). Planes that the sample does not face (angle between n and
 // x − q above 60°) are dropped; the exact guard keeps the step safe.
+// Samples closer to the wall than this, times the object's current radius,
+// get the wall's exact tangent plane instead of CAT facets toward the wall.
+constexpr double kWallReach = 0.5;
+
+
 constexpr double kMinFacingCos = 0.5;
+// Iterations without progress after which the last barrier stops.
+constexpr int kPatience = 3;
 
 // Container sites. Their spacing follows the objects' world sample spacing
 // (params.growth.container_sample_spacing times its mean), rounded to a
@@ -58,9 +65,9 @@ void in_arena(int threads, F&& f) {
 std::string describe(const GrowthStats& s) {
   char line[512];
   std::snprintf(line, sizeof line,
-                "%d sites, %d tets, %ld constraints, %d solved, %d grown, %d backed off, %d reverted | "
+                "%d sites, %d tets, %ld constraints, %d solved, %d grown, %d backed off, %d reverted, %d contacts | "
                 "samples %.2fs tets %.2fs cat %.2fs nlp %.2fs guard %.2fs total %.2fs",
-                s.points, s.tets, s.constraints, s.solved, s.grown, s.backed_off, s.reverted, s.seconds_samples,
+                s.points, s.tets, s.constraints, s.solved, s.grown, s.backed_off, s.reverted, s.contacts, s.seconds_samples,
                 s.seconds_tetrahedralize, s.seconds_constraints, s.seconds_nlp, s.seconds_guard, s.seconds_total);
   return line;
 }
@@ -80,6 +87,8 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
   // 1. Samples of every object's level of detail, in world coordinates.
   auto t0 = Clock::now();
   std::vector<const std::vector<Vec3>*> rest(n);
+  std::vector<std::vector<Vec3>> with_contacts(n);
+  std::vector<int> lod_count(n, 0);
   std::vector<int> first(n + 1, 0);
   double spacing_sum = 0.0;
   for (int j = 0; j < n; ++j) {
@@ -91,6 +100,12 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
       level = std::clamp(geometry::choose_lod_level(shape.lods, ratio), 0, level);
     }
     rest[j] = &shape.lod_samples[level];
+    lod_count[j] = static_cast<int>(rest[j]->size());
+    if (!o.contacts.empty()) {  // the level's samples, then where the guard saw contact
+      with_contacts[j] = *rest[j];
+      for (const Contact& c : o.contacts) with_contacts[j].push_back(c.rest_point);
+      rest[j] = &with_contacts[j];
+    }
     first[j + 1] = first[j] + static_cast<int>(rest[j]->size());
     spacing_sum += params.growth.sample_spacing * shape.radius * o.pose.scale;
   }
@@ -160,9 +175,31 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
       const int lo = base + first[j], hi = base + first[j + 1];
       if (static_cast<std::size_t>(hi) < pc.offsets.size()) {
         pr.constraints.reserve(pc.offsets[hi] - pc.offsets[lo]);
+        const double wall_reach = kWallReach * shape.radius * o.pose.scale;
         for (int p = lo; p < hi; ++p) {
           const Vec3 x = o.pose.position + o.pose.scale * pr.samples[p - lo];
+          // The container is known exactly: near it, its tangent plane at
+          // the closest point replaces the CAT facets toward the wall, which
+          // would stop the sample halfway and miss the wall between sites.
+          bool near_wall = false;
+          {
+            const Vec3 c = problem.container_query->closest_point(x);
+            const double dist = (x - c).norm();
+            if (dist > 0.0 && dist < wall_reach) {
+              near_wall = true;
+              pr.constraints.push_back({p - lo, c, (x - c) / dist});
+            }
+          }
+          // A recent contact: the point may not advance toward what it
+          // touched (a tiny slack keeps the identity step strictly feasible).
+          const int contact_index = p - lo - lod_count[j];
+          if (contact_index >= 0) {
+            const Contact& ct = o.contacts[contact_index];
+            if (ct.age < params.growth.contact_life && ct.normal.squaredNorm() > 0)
+              pr.constraints.push_back({p - lo, x - 1e-6 * pr.length_scale * ct.normal, ct.normal});
+          }
           for (int c = pc.offsets[p]; c < pc.offsets[p + 1]; ++c) {
+            if (near_wall && pc.planes[c].other == 0) continue;
             const Vec3 d = x - pc.planes[c].q;
             if (d.dot(pc.planes[c].n) < kMinFacingCos * d.norm()) continue;
             pr.constraints.push_back({p - lo, pc.planes[c].q, pc.planes[c].n});
@@ -191,7 +228,13 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
   GuardStats gs;
   State out;
   in_arena(params.threads, [&] { out = guard_step(problem, state, proposed, params.growth.backoff_halvings, &gs); });
+  // Contacts age; those the guard just found (appended or renewed) start at 0.
+  for (int j = 0; j < n; ++j)
+    for (std::size_t c = 0; c < out.objects[j].contacts.size(); ++c)
+      if (c < state.objects[j].contacts.size() && out.objects[j].contacts[c].age == state.objects[j].contacts[c].age)
+        ++out.objects[j].contacts[c].age;
   st.backed_off = gs.backed_off;
+  st.contacts = gs.contacts;
   st.reverted = gs.reverted;
   st.seconds_guard = since(t0);
   for (int j = 0; j < n; ++j) {
@@ -233,7 +276,14 @@ State continuous_growth(const Problem& problem, const State& state, const Params
       return true;
     };
     if (all_reached()) continue;
-    for (int it = 0; it < params.growth.iterations_per_barrier; ++it) {
+    // The last barrier decides what is kept: objects still growing there get
+    // more iterations, until progress stalls (no new full-size object and
+    // under 0.1 % relative coverage gain over kPatience iterations).
+    const bool last = k + 1 == barriers.size();
+    const int iterations = last ? std::max(params.growth.iterations_per_barrier, params.growth.final_iterations)
+                                : params.growth.iterations_per_barrier;
+    std::vector<std::pair<int, double>> history;  // (full size, coverage) after each iteration
+    for (int it = 0; it < iterations; ++it) {
       GrowthStats gs;
       State next = grow_iteration(problem, cur, b, params, observer, &gs);
       bool moved = false;
@@ -256,6 +306,11 @@ State continuous_growth(const Problem& problem, const State& state, const Params
       if (observer.should_stop()) return cur;
       // Deterministic iterations: an unchanged state would repeat itself.
       if (!moved || all_reached()) break;
+      history.emplace_back(pg.full_size, pg.coverage);
+      if (last && it >= params.growth.iterations_per_barrier && int(history.size()) > kPatience) {
+        const auto& then = history[history.size() - 1 - kPatience];
+        if (pg.full_size == then.first && pg.coverage < then.second * 1.001) break;
+      }
     }
   }
   return cur;

@@ -19,6 +19,7 @@ struct GrowthStats {
   int grown = 0;              ///< objects whose scale rose after the guard
   int backed_off = 0;         ///< objects whose step the guard halved at least once
   int reverted = 0;           ///< objects the guard put back to their old pose
+  int contacts = 0;           ///< contact points the guard added as samples
   double max_scale_gain = 0.0; ///< largest relative scale increase s_new/s_old − 1
   long nlp_evaluations = 0;   ///< NLopt evaluations over all solved objects
   double min_step_fraction = 1.0;  ///< smallest verified λ of a solved object (1 = solver's answer kept)

@@ -8,6 +8,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <optional>
 
 namespace ipack::engine {
 namespace {
@@ -21,6 +24,78 @@ bool nested_in(const geometry::PlacedMesh& a, const geometry::PlacedMesh& b) {
   if (a.points.empty() || !box_inside(a.box, b.box)) return false;
   const geometry::MeshQuery query(b);
   return query.side(a.points.front()) != geometry::Side::kOutside;
+}
+
+// A point where two intersecting triangles meet: the mean of the points where
+// an edge of one pierces the other (the ends of the intersection segment),
+// or of the two centroids when they only touch in a degenerate way.
+Vec3 triangle_contact(const std::array<Vec3, 3>& a, const std::array<Vec3, 3>& b) {
+  Vec3 sum = Vec3::Zero();
+  int count = 0;
+  auto pierce = [&](const std::array<Vec3, 3>& edges, const std::array<Vec3, 3>& tri) {
+    const Vec3 n = (tri[1] - tri[0]).cross(tri[2] - tri[0]);
+    const double nn = n.squaredNorm();
+    if (nn == 0.0) return;
+    for (int e = 0; e < 3; ++e) {
+      const Vec3& p = edges[e];
+      const Vec3& q = edges[(e + 1) % 3];
+      const double dp = n.dot(p - tri[0]), dq = n.dot(q - tri[0]);
+      if ((dp > 0 && dq > 0) || (dp < 0 && dq < 0) || dp == dq) continue;
+      const Vec3 x = p + (dp / (dp - dq)) * (q - p);
+      // Inside the triangle (barycentric signs, with a little slack for round-off).
+      bool inside = true;
+      for (int k = 0; k < 3 && inside; ++k)
+        inside = n.dot((tri[(k + 1) % 3] - tri[k]).cross(x - tri[k])) >= -1e-12 * nn;
+      if (inside) sum += x, ++count;
+    }
+  };
+  pierce(a, b);
+  pierce(b, a);
+  if (count > 0) return sum / count;
+  return (a[0] + a[1] + a[2] + b[0] + b[1] + b[2]) / 6.0;
+}
+
+std::array<Vec3, 3> triangle_of(const geometry::PlacedMesh& m, int face) {
+  const geometry::Face& f = (*m.faces)[face];
+  return {m.points[f[0]], m.points[f[1]], m.points[f[2]]};
+}
+
+struct SurfaceContact {
+  Vec3 point;
+  Vec3 normal_a;  ///< outward unit normal of a's triangle there
+  Vec3 normal_b;  ///< outward unit normal of b's triangle there
+};
+
+Vec3 unit_normal(const std::array<Vec3, 3>& t) {
+  const Vec3 n = (t[1] - t[0]).cross(t[2] - t[0]);
+  const double len = n.norm();
+  return len > 0 ? Vec3(n / len) : Vec3::Zero();
+}
+
+// Where a and b touch, if their surfaces meet.
+std::optional<SurfaceContact> surface_contact(const geometry::PlacedMesh& a, const geometry::PlacedMesh& b) {
+  const auto pair = geometry::first_surface_intersection(a, b);
+  if (!pair) return std::nullopt;
+  const auto ta = triangle_of(a, pair->face_a), tb = triangle_of(b, pair->face_b);
+  return SurfaceContact{triangle_contact(ta, tb), unit_normal(ta), unit_normal(tb)};
+}
+
+// World point x on the object's surface at `pose`, back in rest coordinates.
+Vec3 to_rest(const Problem& problem, const ObjectState& object, const geometry::ScaledPose& pose, const Vec3& x) {
+  return problem.shapes[object.shape].centroid + pose.rotation.transpose() * (x - pose.position) / pose.scale;
+}
+
+// Keeps contacts apart (a cluster of near-equal points adds constraints,
+// not information) and bounded in number; a repeated contact is renewed.
+constexpr int kMaxContacts = 400;
+void add_contact(std::vector<Contact>& contacts, const Contact& c, double min_distance) {
+  for (Contact& old : contacts)
+    if ((old.rest_point - c.rest_point).squaredNorm() < min_distance * min_distance) {
+      old.normal = c.normal;
+      old.age = 0;
+      return;
+    }
+  if (int(contacts.size()) < kMaxContacts) contacts.push_back(c);
 }
 
 bool same_pose(const geometry::ScaledPose& a, const geometry::ScaledPose& b) {
@@ -88,12 +163,32 @@ State guard_step(const Problem& problem, const State& old, const State& proposed
     }
     if (checks.empty()) break;
     std::vector<char> bad(checks.size(), 0);
+    std::vector<std::optional<SurfaceContact>> contact(checks.size());
     tbb::parallel_for(0, static_cast<int>(checks.size()), [&](int c) {
       const Check& ck = checks[c];
       bad[c] = ck.b < 0 ? !inside_container(problem, placed[ck.a]) : !objects_disjoint(placed[ck.a], placed[ck.b]);
+      if (bad[c]) contact[c] = surface_contact(placed[ck.a], ck.b < 0 ? *problem.container_placed : placed[ck.b]);
     });
     st.checks += static_cast<int>(checks.size());
-
+    // Remember where they touched, in each side's rest frame (the poses of
+    // this round are the ones checked), with the separating direction
+    // estimated from both triangles' normals.
+    for (std::size_t c = 0; c < checks.size(); ++c) {
+      if (!contact[c]) continue;
+      const Check& ck = checks[c];
+      const SurfaceContact& sc = *contact[c];
+      Vec3 into_a = sc.normal_b - sc.normal_a;
+      into_a = into_a.norm() > 1e-12 ? Vec3(into_a.normalized()) : sc.normal_b;
+      for (int side = 0; side < 2; ++side) {
+        const int j = side == 0 ? ck.a : ck.b;
+        if (j < 0) continue;
+        ObjectState& o = cur.objects[j];
+        const Vec3 normal = ck.b < 0 ? Vec3::Zero() : Vec3(side == 0 ? into_a : -into_a);
+        add_contact(o.contacts, {to_rest(problem, o, o.pose, sc.point), normal, 0},
+                    2e-4 * problem.shapes[o.shape].radius);
+      }
+      ++st.contacts;
+    }
     std::vector<char> conflict(n, 0);
     for (std::size_t c = 0; c < checks.size(); ++c) {
       if (!bad[c]) continue;

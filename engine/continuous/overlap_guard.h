@@ -16,6 +16,7 @@ struct GuardStats {
   int checks = 0;      ///< exact object/object and object/container tests
   int backed_off = 0;  ///< objects whose step was halved at least once
   int reverted = 0;    ///< objects put back to their old pose
+  int contacts = 0;    ///< contact points recorded as new samples
 };
 
 /// Pose a fraction `lambda` of the way from `from` to `to`: scale and
@@ -40,6 +41,11 @@ bool objects_disjoint(const geometry::PlacedMesh& a, const geometry::PlacedMesh&
 /// its step (interpolate_pose from old), up to `backoff_halvings` times, then
 /// returns to its old pose; repeated until no conflict remains. Because `old`
 /// is intersection-free this terminates with an intersection-free state.
+/// Every surface contact found is recorded in both objects' contacts (rest
+/// point and separating direction): the growth stage adds the point as a
+/// sample, so the next tetrahedralization puts a CAT facet where the vertex
+/// constraints were blind, and for params.growth.contact_life iterations a
+/// plane that stops the point advancing toward what it touched.
 /// Deterministic (checks run in parallel, decisions in index order).
 /// @param old intersection-free state before the step
 /// @param proposed the same objects after the step
