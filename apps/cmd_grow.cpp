@@ -2,6 +2,7 @@
 // free rotation — the growth core of the solver (paper §4.2) run on a single
 // object with no barrier, for comparison with single-item solvers.
 
+#include "apps/cli_parse.h"
 #include "apps/commands.h"
 #include "engine/continuous/growth.h"
 #include "engine/continuous/overlap_guard.h"
@@ -17,6 +18,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <optional>
 
 namespace ipack::apps {
 namespace {
@@ -85,11 +87,7 @@ int run_grow(int argc, char** argv) {
   app.add_option("--sample-spacing", params.growth.sample_spacing,
                  "object surface sample spacing, times its bounding radius")
       ->capture_default_str();
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
-  }
+  if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
   const auto t0 = std::chrono::steady_clock::now();
 
   auto container = geometry::load_checked_mesh(container_path);

@@ -1,6 +1,7 @@
 // ipack info: read and check meshes, print what an operator needs to know
 // before packing them (size, volume, box, topology), and fail loudly on defects.
 
+#include "apps/cli_parse.h"
 #include "apps/commands.h"
 #include "geometry/mesh_check.h"
 #include "geometry/mesh_io.h"
@@ -8,6 +9,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -46,11 +48,7 @@ int run_info(int argc, char** argv) {
       "  ipack info data/scenes/box.off data/scenes/l_piece_0.off\n"
       "  ipack shapes torus --out t.off && ipack info t.off\n"
       "exit codes: 0 all meshes clean, 2 a mesh is defective or unreadable");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
-  }
+  if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
 
   int defective = 0;
   for (const std::string& path : files) {

@@ -1,5 +1,6 @@
 // ipack render: a picture of a layout, to look at results.
 
+#include "apps/cli_parse.h"
 #include "apps/commands.h"
 #include "apps/render_image.h"
 #include "engine/layout_io.h"
@@ -11,6 +12,7 @@
 
 #include <cstdio>
 #include <map>
+#include <optional>
 
 namespace ipack::apps {
 
@@ -72,11 +74,7 @@ int run_render(int argc, char** argv) {
   app.add_option("--view", view, "viewing direction x,y,z (the camera looks along it)")->delimiter(',')->expected(3);
   bool no_container = false;
   app.add_flag("--no-container", no_container, "do not draw the container's walls");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
-  }
+  if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
   if (view.size() == 3) options.view_direction = geometry::Vec3(view[0], view[1], view[2]);
   if (options.view_direction.norm() == 0) {
     std::fprintf(stderr, "ipack render: --view must not be zero\n");

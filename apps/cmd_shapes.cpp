@@ -1,6 +1,7 @@
 // ipack shapes: procedural closed meshes for tests, demos and the paper's
 // scenes (Fig. 12 cube pieces, Fig. 14 L-pieces), written by extension.
 
+#include "apps/cli_parse.h"
 #include "apps/commands.h"
 #include "geometry/mesh_check.h"
 #include "geometry/mesh_io.h"
@@ -11,6 +12,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -76,11 +78,7 @@ int run_shapes(int argc, char** argv) {
       "the cube, box, sphere, ellipsoid, torus, cylinder and tetrahedron are centred at the\n"
       "origin; l-piece and cube-pieces sit in place inside their parent cube ([0,s]^3 and\n"
       "[-s/2,s/2]^3). Exit codes: 0 written, 2 bad arguments or unwritable output.");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
-  }
+  if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
 
   for (double x : size)
     if (!positive(x)) return bad("--size values must be positive");

@@ -1,6 +1,7 @@
 // ipack simplify: Lindstrom–Turk decimation of one mesh, the same
 // simplification the solver uses for its levels of detail.
 
+#include "apps/cli_parse.h"
 #include "apps/commands.h"
 #include "geometry/lod.h"
 #include "geometry/mesh_check.h"
@@ -10,6 +11,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 namespace ipack::apps {
 
@@ -30,11 +32,7 @@ int run_simplify(int argc, char** argv) {
   auto* by_ratio = app.add_option("--ratio", ratio, "fraction of the vertices to keep, in (0, 1]");
   by_count->excludes(by_ratio);
   by_ratio->excludes(by_count);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
-  }
+  if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
   if (by_count->count() == 0 && by_ratio->count() == 0) {
     std::fprintf(stderr, "ipack simplify: give --vertices N or --ratio R (see --help)\n");
     return kExitBadInput;

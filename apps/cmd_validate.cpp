@@ -1,5 +1,6 @@
 // ipack validate: certify a layout file with exact predicates.
 
+#include "apps/cli_parse.h"
 #include "apps/commands.h"
 #include "engine/layout_io.h"
 #include "engine/validate.h"
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <string>
 
 namespace ipack::apps {
@@ -106,11 +108,7 @@ int run_validate(int argc, char** argv) {
       "example:\n"
       "  ipack validate result/layout.json --clearance 0.5 --json result/validate.json\n\n"
       "exit codes: 0 certified, 1 violations found, 2 bad input (unreadable layout, missing or defective mesh)");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e) == 0 ? kExitOk : kExitBadInput;
-  }
+  if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
 
   // Read once here for the ids in the summary; validate_layout_file re-reads
   // it so that the library call stays self-contained.

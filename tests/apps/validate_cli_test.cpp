@@ -1,35 +1,27 @@
 #include "engine/layout_io.h"
 #include "geometry/mesh_io.h"
 #include "geometry/shapes.h"
+#include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
 #include <filesystem>
 #include <fstream>
-#include <sys/wait.h>
 
 namespace fs = std::filesystem;
 using ipack::geometry::Vec3;
+using ipack::test::read_text;
 
 namespace {
 
-int run(const std::string& args, const fs::path& out) {
-  const std::string cmd = std::string(IPACK_BINARY) + " validate " + args + " > " + out.string() + " 2>&1";
-  const int status = std::system(cmd.c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+ipack::test::CliRun run_validate(const std::string& args) { return ipack::test::run_ipack("validate " + args); }
 
 }  // namespace
 
 TEST_CASE("ipack validate: exit codes 0, 1, 2 and the JSON report", "[validate_cli]") {
-  const fs::path dir = fs::temp_directory_path() / ("ipack_validate_cli_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
+  const ipack::test::TempDir tmp("validate_cli");
+  const fs::path& dir = tmp.path;
   REQUIRE(ipack::geometry::write_mesh((dir / "box.off").string(), ipack::geometry::make_box(Vec3(0, 0, 0), Vec3(4, 3, 3))).ok());
   REQUIRE(ipack::geometry::write_mesh((dir / "cube.off").string(), ipack::geometry::make_cube(1.0)).ok());
   ipack::engine::Layout layout;
@@ -38,19 +30,21 @@ TEST_CASE("ipack validate: exit codes 0, 1, 2 and the JSON report", "[validate_c
   layout.items.push_back({11, "cube.off", {}});
   layout.items[0].pose.translation = Vec3(1.25, 1.5, 1.5);
   layout.items[1].pose.translation = Vec3(2.75, 1.5, 1.5);  // 0.5 apart, 0.75 from the walls
-  const fs::path good = dir / "good.json", out = dir / "out.txt", report = dir / "report.json";
+  const fs::path good = dir / "good.json", report = dir / "report.json";
   REQUIRE(ipack::engine::write_layout(good.string(), layout).ok());
 
-  CHECK(run(good.string() + " --json " + report.string(), out) == 0);
-  CHECK(slurp(out).find("CERTIFIED") != std::string::npos);
-  const auto j = nlohmann::json::parse(slurp(report));
+  const auto certified = run_validate(good.string() + " --json " + report.string());
+  CHECK(certified.exit_code == 0);
+  CHECK(certified.output.find("CERTIFIED") != std::string::npos);
+  const auto j = nlohmann::json::parse(read_text(report));
   CHECK(j["certified"] == true);
   CHECK(j["items"] == 2);
   CHECK(j["coverage"].get<double>() == Approx(2.0 / 36.0));
 
-  CHECK(run(good.string() + " --clearance 0.6 --threads 1 --json " + report.string(), out) == 1);
-  CHECK(slurp(out).find("NOT CERTIFIED") != std::string::npos);
-  const auto k = nlohmann::json::parse(slurp(report));
+  const auto too_close = run_validate(good.string() + " --clearance 0.6 --threads 1 --json " + report.string());
+  CHECK(too_close.exit_code == 1);
+  CHECK(too_close.output.find("NOT CERTIFIED") != std::string::npos);
+  const auto k = nlohmann::json::parse(read_text(report));
   CHECK(k["certified"] == false);
   REQUIRE(k["violations"].size() == 1);
   CHECK(k["violations"][0]["kind"] == "clearance");
@@ -60,20 +54,22 @@ TEST_CASE("ipack validate: exit codes 0, 1, 2 and the JSON report", "[validate_c
   layout.items[1].pose.translation = Vec3(2.0, 1.5, 1.5);
   const fs::path bad = dir / "bad.json";
   REQUIRE(ipack::engine::write_layout(bad.string(), layout).ok());
-  CHECK(run(bad.string(), out) == 1);
-  CHECK(slurp(out).find("surface-intersection") != std::string::npos);
+  const auto overlapping = run_validate(bad.string());
+  CHECK(overlapping.exit_code == 1);
+  CHECK(overlapping.output.find("surface-intersection") != std::string::npos);
 
   layout.items[1].mesh = "missing.off";
   const fs::path missing = dir / "missing.json";
   REQUIRE(ipack::engine::write_layout(missing.string(), layout).ok());
-  CHECK(run(missing.string(), out) == 2);
-  CHECK(slurp(out).find("missing.off") != std::string::npos);
+  const auto no_mesh = run_validate(missing.string());
+  CHECK(no_mesh.exit_code == 2);
+  CHECK(no_mesh.output.find("missing.off") != std::string::npos);
 
   std::ofstream(dir / "garbage.json") << "{\"format\": \"ipack.layout/1\"";
-  CHECK(run((dir / "garbage.json").string(), out) == 2);
-  CHECK(run((dir / "nope.json").string(), out) == 2);
-  CHECK(run("", out) == 2);
-  CHECK(run("--help", out) == 0);
-  CHECK(slurp(out).find("example") != std::string::npos);
-  fs::remove_all(dir);
+  CHECK(run_validate((dir / "garbage.json").string()).exit_code == 2);
+  CHECK(run_validate((dir / "nope.json").string()).exit_code == 2);
+  CHECK(run_validate("").exit_code == 2);
+  const auto help = run_validate("--help");
+  CHECK(help.exit_code == 0);
+  CHECK(help.output.find("example") != std::string::npos);
 }

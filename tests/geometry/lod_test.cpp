@@ -1,4 +1,5 @@
 #include "geometry/lod.h"
+#include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
 
@@ -6,6 +7,7 @@
 #include <map>
 
 using namespace ipack::geometry;
+using ipack::test::unit_cube;
 
 namespace {
 
@@ -30,14 +32,6 @@ Mesh uv_sphere(double r, int segments, int rings) {
       m.faces.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
     }
   for (int j = 0; j < segments; ++j) m.faces.push_back({south, at(rings - 1, j + 1), at(rings - 1, j)});
-  return m;
-}
-
-Mesh unit_cube() {
-  Mesh m;
-  for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
-  m.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-             {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
   return m;
 }
 

@@ -5,13 +5,12 @@
 
 #include "geometry/mesh_io.h"
 #include "geometry/shapes.h"
+#include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
 
 #include <filesystem>
-#include <fstream>
 #include <sstream>
-#include <unistd.h>
 
 using namespace ipack;
 using namespace ipack::geometry;
@@ -19,22 +18,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("ipack_check_" + std::to_string(::getpid()));
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string write(const std::string& name, const std::string& bytes) const {
-    const std::string p = (path / name).string();
-    std::ofstream(p, std::ios::binary) << bytes;
-    return p;
-  }
-};
-
-const TempDir& dir() {
-  static TempDir d;
+// One directory for the whole binary: every file written here has its own name.
+const test::TempDir& dir() {
+  static const test::TempDir d("check");
   return d;
 }
 

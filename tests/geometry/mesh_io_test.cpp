@@ -1,35 +1,18 @@
 #include "geometry/mesh_io.h"
 
 #include "geometry/shapes.h"
+#include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
 
 #include <filesystem>
-#include <fstream>
 #include <random>
-#include <unistd.h>
 
 using namespace ipack;
 using namespace ipack::geometry;
 namespace fs = std::filesystem;
 
 namespace {
-
-/// A fresh directory per test case, removed at the end.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& tag) {
-    path = fs::temp_directory_path() / ("ipack_io_" + tag + "_" + std::to_string(::getpid()));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string file(const std::string& name) const { return (path / name).string(); }
-  std::string write(const std::string& name, const std::string& bytes) const {
-    std::ofstream(file(name), std::ios::binary) << bytes;
-    return file(name);
-  }
-};
 
 /// Coordinates with full 53-bit mantissas, so a lossy writer cannot pass.
 Mesh awkward_mesh() {
@@ -43,7 +26,7 @@ Mesh awkward_mesh() {
 }  // namespace
 
 TEST_CASE("OFF, OBJ and PLY round-trip coordinates exactly", "[mesh_io]") {
-  TempDir dir("roundtrip");
+  const test::TempDir dir("io_roundtrip");
   const Mesh m = awkward_mesh();
   for (const char* ext : {".off", ".obj", ".ply", ".OFF"}) {
     const std::string path = dir.file(std::string("m") + ext);
@@ -61,7 +44,7 @@ TEST_CASE("OFF, OBJ and PLY round-trip coordinates exactly", "[mesh_io]") {
 }
 
 TEST_CASE("binary STL round-trips at float precision with welded vertices", "[mesh_io]") {
-  TempDir dir("stl");
+  const test::TempDir dir("io_stl");
   const Mesh m = make_torus(2.0, 0.5, 12, 8);
   const std::string path = dir.file("t.stl");
   REQUIRE(write_mesh(path, m).ok());
@@ -76,7 +59,7 @@ TEST_CASE("binary STL round-trips at float precision with welded vertices", "[me
 }
 
 TEST_CASE("ASCII STL is read and welded", "[mesh_io]") {
-  TempDir dir("stla");
+  const test::TempDir dir("io_stla");
   const std::string tet =
       "solid t\n"
       "facet normal 0 0 -1\n outer loop\n  vertex 0 0 0\n  vertex 0 1 0\n  vertex 1 0 0\n endloop\nendfacet\n"
@@ -95,7 +78,7 @@ TEST_CASE("ASCII STL is read and welded", "[mesh_io]") {
 }
 
 TEST_CASE("COFF and NOFF extra columns are ignored, polygons fan-triangulated", "[mesh_io]") {
-  TempDir dir("coff");
+  const test::TempDir dir("io_coff");
   const std::string coff =
       "COFF\n# a comment\n4 2 0\n0 0 0 255 0 0 255\n1 0 0 0 255 0 255\n1 1 0 0 0 255\n0 1 0 1 1 1 1\n"
       "4 0 1 2 3 200 10 10\n3 0 2 1\n";
@@ -111,7 +94,7 @@ TEST_CASE("COFF and NOFF extra columns are ignored, polygons fan-triangulated", 
 }
 
 TEST_CASE("OBJ with slashes and negative indices", "[mesh_io]") {
-  TempDir dir("obj");
+  const test::TempDir dir("io_obj");
   const std::string obj = "o t\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvn 0 0 1\nf 1/1/1 2//1 -1\n";
   Result<Mesh> m = read_mesh(dir.write("t.obj", obj));
   REQUIRE(m.ok());
@@ -120,7 +103,7 @@ TEST_CASE("OBJ with slashes and negative indices", "[mesh_io]") {
 }
 
 TEST_CASE("binary PLY (both endians) with extra properties is read", "[mesh_io]") {
-  TempDir dir("ply");
+  const test::TempDir dir("io_ply");
   auto make = [](bool little) {
     std::string s = std::string("ply\nformat ") + (little ? "binary_little_endian" : "binary_big_endian") +
                     " 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
@@ -153,7 +136,7 @@ TEST_CASE("binary PLY (both endians) with extra properties is read", "[mesh_io]"
 }
 
 TEST_CASE("3MF holds several objects in one build", "[mesh_io]") {
-  TempDir dir("3mf");
+  const test::TempDir dir("io_3mf");
   const std::vector<Mesh> meshes = {make_cube(1.0), make_tetrahedron(1.0), make_sphere(0.5, 8, 4)};
   const std::string path = dir.file("build.3mf");
   REQUIRE(write_3mf(path, meshes).ok());
@@ -170,7 +153,7 @@ TEST_CASE("3MF holds several objects in one build", "[mesh_io]") {
 }
 
 TEST_CASE("garbage, truncated, empty, missing and directory inputs are errors, not crashes", "[mesh_io]") {
-  TempDir dir("garbage");
+  const test::TempDir dir("io_garbage");
   std::mt19937 rng(42);
   // Random bytes, with and without a plausible header, in every format.
   for (int trial = 0; trial < 40; ++trial) {
@@ -216,7 +199,7 @@ TEST_CASE("garbage, truncated, empty, missing and directory inputs are errors, n
 }
 
 TEST_CASE("writers refuse bad indices and unwritable paths", "[mesh_io]") {
-  TempDir dir("wfail");
+  const test::TempDir dir("io_wfail");
   Mesh m = make_cube(1.0);
   m.faces[3][1] = 99;
   Status bad = write_mesh(dir.file("bad.off"), m);

@@ -1,19 +1,11 @@
 #include "geometry/mesh.h"
 #include "geometry/transform.h"
+#include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
 
 using namespace ipack::geometry;
-
-namespace {
-Mesh unit_cube() {
-  Mesh m;
-  for (int i = 0; i < 8; ++i) m.vertices.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
-  m.faces = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-             {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-  return m;
-}
-}  // namespace
+using ipack::test::unit_cube;
 
 TEST_CASE("volume, centroid and axes of a translated cube", "[mesh]") {
   Mesh m = unit_cube();

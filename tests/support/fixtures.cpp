@@ -1,0 +1,55 @@
+#include "support/fixtures.h"
+
+#include "geometry/shapes.h"
+
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace ipack::test {
+
+namespace fs = std::filesystem;
+
+TempDir::TempDir(const std::string& tag) {
+  static int counter = 0;
+  path = fs::temp_directory_path() /
+         ("ipack_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(counter++));
+  fs::remove_all(path);  // left over by a crashed run that had the same pid
+  fs::create_directories(path);
+}
+
+TempDir::~TempDir() {
+  std::error_code ignored;  // a destructor must not throw; a leftover scratch directory is harmless
+  fs::remove_all(path, ignored);
+}
+
+std::string TempDir::file(const std::string& name) const { return (path / name).string(); }
+
+std::string TempDir::write(const std::string& name, const std::string& bytes) const {
+  const std::string p = file(name);
+  std::ofstream(p, std::ios::binary) << bytes;
+  return p;
+}
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+CliRun run_ipack(const std::string& args) {
+  const std::string cmd = "'" IPACK_BINARY "' " + args + " 2>&1";
+  CliRun run;
+  FILE* pipe = ::popen(cmd.c_str(), "r");
+  if (pipe == nullptr) return run;
+  char buffer[4096];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) run.output.append(buffer, n);
+  const int status = ::pclose(pipe);
+  run.exit_code = status != -1 && WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+geometry::Mesh unit_cube() { return geometry::make_box(geometry::Vec3::Zero(), geometry::Vec3::Ones()); }
+
+}  // namespace ipack::test

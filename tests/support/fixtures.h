@@ -1,0 +1,54 @@
+#pragma once
+// Fixtures shared by the test binaries: scratch directories, runs of the built
+// ipack binary, and the unit cube several geometry tests start from.
+
+#include "geometry/mesh.h"
+
+#include <filesystem>
+#include <string>
+
+namespace ipack::test {
+
+/// A fresh directory under the system temp directory, removed with its content
+/// on destruction. The name carries the process id and a per-process counter,
+/// so that test cases run in parallel (one process each under ctest) or one
+/// after another in the same process never share a directory.
+struct TempDir {
+  /// @param tag readable part of the directory name (which test made it)
+  explicit TempDir(const std::string& tag);
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+
+  /// @param name file name inside the directory
+  /// @return its path (the file is not created)
+  std::string file(const std::string& name) const;
+  /// Writes `bytes` verbatim (binary mode) to `name` inside the directory.
+  /// @param name file name inside the directory
+  /// @param bytes the whole content
+  /// @return the written file's path
+  std::string write(const std::string& name, const std::string& bytes) const;
+
+  std::filesystem::path path;  ///< the directory, created by the constructor
+};
+
+/// @param path file to read
+/// @return its whole content, "" when it cannot be opened
+std::string read_text(const std::filesystem::path& path);
+
+/// What one run of the ipack binary did.
+struct CliRun {
+  int exit_code = -1;  ///< process exit code; -1 if it did not exit normally
+  std::string output;  ///< stdout and stderr together, in the order written
+};
+
+/// Runs the built ipack binary (IPACK_BINARY) through the shell and waits for it.
+/// @param args command-line arguments, already quoted for the shell
+/// @return its exit code and everything it printed
+CliRun run_ipack(const std::string& args);
+
+/// @return the cube [0,1]^3 from geometry::make_box: corner k has x, y, z from
+///         bits 0, 1, 2 of k; outward faces, two triangles per side
+geometry::Mesh unit_cube();
+
+}  // namespace ipack::test
