@@ -61,7 +61,7 @@ int run_grow(int argc, char** argv) {
       "Grow one object inside a container to the largest scale at which it fits, with free rotation:\n"
       "the solver's growth step (samples -> Delaunay -> CAT cells -> SLSQP -> exact guard) repeated\n"
       "from the container's deepest interior point until the scale gain per iteration falls below\n"
-      "--tolerance. The scale may exceed 1. Prints scale, rotation, translation (x = scale*R*v + t for\n"
+      "--tolerance for 3 iterations in a row. The scale may exceed 1. Prints scale, rotation, translation (x = scale*R*v + t for\n"
       "v as read from the object's file) and wall time. With --out, writes DIR/grown.off (the object\n"
       "at its final pose, world coordinates), DIR/container.off and DIR/layout.json (ipack.layout/1,\n"
       "one item grown.off with the identity transform), so `ipack validate DIR/layout.json`\n"
@@ -144,12 +144,18 @@ int run_grow(int argc, char** argv) {
   engine::GrowthStepOptions options;
   options.barrier = std::numeric_limits<double>::max();
   options.finest_lod = true;
+  // One iteration without gain is not the end: the guard may have undone a
+  // step and recorded the contact that blocked it, so the next one differs.
+  constexpr int kPatience = 3;
   int done = 0;
+  int stalled = 0;
   for (; done < iterations; ++done) {
     engine::GrowthStats stats;
     const double before = state.objects[0].pose.scale;
     state = engine::grow_step(problem, state, options, params, observer, &stats);
-    if (stats.tetrahedralize_failed || state.objects[0].pose.scale / before - 1.0 < tolerance) {
+    if (stats.tetrahedralize_failed) break;
+    stalled = state.objects[0].pose.scale / before - 1.0 < tolerance ? stalled + 1 : 0;
+    if (stalled >= kPatience) {
       ++done;
       break;
     }

@@ -1,6 +1,7 @@
 // ipack pack: the main job. Reads and checks meshes, runs the engine's
 // driver, and writes a certified layout, the packed mesh and a report.
 
+#include "apps/cli_parse.h"
 #include "apps/commands.h"
 #include "apps/progress_printer.h"
 #include "apps/scene_file.h"
@@ -198,12 +199,7 @@ int run_pack(int argc, char** argv) {
   app.add_flag("--quiet,-q", quiet, "no progress on stderr");
   app.add_flag("--verbose,-v", verbose, "also print where each growth iteration's time went");
   add_param_flags(app, params);
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? kExitOk : kExitBadInput;
-  }
+  if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
 
   Scene scene;
   if (!scene_path.empty()) {

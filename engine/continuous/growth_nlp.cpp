@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <limits>
 
 namespace ipack::engine {
@@ -133,6 +135,19 @@ double min_growth_constraint(const GrowthNlpProblem& pr, double f, const Vec3& t
   return lo;
 }
 
+// Largest f <= f_max with θ = 0, t = 0 keeping every constraint: each is
+// linear in f, (p + f·s·u − q)·n >= 0, so the bound is a minimum of ratios.
+// A hair below it, so the point stays strictly feasible for the solver.
+double scale_only_bound(const GrowthNlpProblem& pr, double f_max) {
+  double f = f_max;
+  for (const SampleConstraint& c : pr.constraints) {
+    const double rate = pr.scale * pr.samples[c.sample].dot(c.n);
+    const double slack = (pr.position - c.q).dot(c.n);
+    if (rate < 0.0) f = std::min(f, -slack / rate);
+  }
+  return std::max(1.0, 1.0 + (f - 1.0) * (1.0 - 1e-6));
+}
+
 GrowthNlpResult solve_growth_nlp(const GrowthNlpProblem& pr) {
   GrowthNlpResult out;
   out.pose = {pr.scale, pr.rotation, pr.position};
@@ -170,10 +185,14 @@ GrowthNlpResult solve_growth_nlp(const GrowthNlpProblem& pr) {
   // has absorbed the rotation's curvature (measured: f = 1.95 of 3 on a box).
   // Restarting from the last iterate resets the model; a few restarts reach
   // the optimum. The evaluation cap is shared by all runs.
-  double x[kVars] = {1.0, 0, 0, 0, 0, 0, 0};
-  double best[kVars] = {1.0, 0, 0, 0, 0, 0, 0};
-  double best_f = 1.0;
-  bool any = false;
+  // SLSQP starts from the best pure scaling about the pivot (closed form, so
+  // a solver that gives up — NLopt's round-off stop after a stalled line
+  // search, seen on a box in a sphere — still leaves that step).
+  const double f_scale = scale_only_bound(pr, f_max);
+  double x[kVars] = {f_scale, 0, 0, 0, 0, 0, 0};
+  double best[kVars] = {f_scale, 0, 0, 0, 0, 0, 0};
+  double best_f = f_scale;
+  bool any = f_scale > 1.0;
   const int budget = std::max(1, pr.max_evaluations);
   for (int run = 0; run < 8 && pk.evaluations < budget; ++run) {
     nlopt_set_maxeval(opt, budget - pk.evaluations);
@@ -184,6 +203,7 @@ GrowthNlpResult solve_growth_nlp(const GrowthNlpProblem& pr) {
     bool finite = true;
     for (double v : x) finite = finite && std::isfinite(v);
     if (!usable || !finite) break;
+    if (x[0] < best_f) break;  // a failed run can hand back a worse point
     const double gain = x[0] - best_f;
     // Keep the restart only if it stays feasible up to the solver's tolerance.
     if (any && min_growth_constraint(pr, x[0], Vec3(x[1], x[2], x[3]), pr.length_scale * Vec3(x[4], x[5], x[6])) <

@@ -148,7 +148,7 @@ TEST_CASE("layout reader: malformed files are errors naming file and field", "[l
   CHECK(missing.error().message.find("nope.json") != std::string::npos);
 }
 
-TEST_CASE("layout writer refuses non-finite values; atomic write reports unwritable paths", "[layout_io]") {
+TEST_CASE("layout writer refuses non-finite values, atomic write reports unwritable paths", "[layout_io]") {
   TempDir dir;
   Layout layout;
   layout.container_mesh = "b.off";

@@ -90,7 +90,7 @@ TEST_CASE("tetrahedralize a cube with centre: fills the hull, keeps order and la
   CHECK(std::is_sorted(lt.tets.begin(), lt.tets.end()));
 }
 
-TEST_CASE("tetrahedralize: sequential and parallel give the same tets; jittered spheres", "[tetrahedralize]") {
+TEST_CASE("tetrahedralize: sequential and parallel give the same tets, jittered spheres", "[tetrahedralize]") {
   std::vector<Vec3> pts;
   std::vector<int> labels;
   scene(pts, labels, 120, 12);
