@@ -67,7 +67,7 @@ int run_grow(int argc, char** argv) {
       "one item grown.off with the identity transform), so `ipack validate DIR/layout.json`\n"
       "certifies the result.\n\n"
       "Example:\n"
-      "  ipack shapes sphere --size 1 --out sphere.off && ipack shapes torus --out torus.off\n"
+      "  ipack shapes sphere --radius 0.5 --out sphere.off && ipack shapes torus --out torus.off\n"
       "  ipack grow --container sphere.off --object torus.off --out out/grow\n",
       "ipack grow"};
   std::string container_path, object_path, out_dir;
@@ -134,7 +134,11 @@ int run_grow(int argc, char** argv) {
     return kExitBadInput;
   }
   engine::State state;
-  state.objects.push_back({0, 0, {0.5 * depth / shape.radius, geometry::Mat3::Identity(), start}});
+  engine::ObjectState grown;
+  grown.candidate = 0;
+  grown.shape = 0;
+  grown.pose = {0.5 * depth / shape.radius, geometry::Mat3::Identity(), start};
+  state.objects.push_back(grown);
   for (int k = 0; k < 60 && !engine::inside_container(problem, engine::guard_placed_object(problem, state.objects[0]));
        ++k)
     state.objects[0].pose.scale *= 0.5;

@@ -59,6 +59,11 @@ void add_param_flags(CLI::App& app, Params& p) {
   app.add_option("--sample-spacing", p.growth.sample_spacing,
                  "surface sample spacing, times each object's bounding radius")
       ->capture_default_str()->check(CLI::Range(0.005, 1.0));
+  app.add_option("--regrow-rounds", p.growth.regrow_rounds,
+                 "rounds that shrink objects stalled below full size by --regrow-shrink and regrow them")
+      ->capture_default_str()->check(CLI::Range(0, 1000));
+  app.add_option("--regrow-shrink", p.growth.regrow_shrink, "scale factor of a regrow round (paper: 0.9)")
+      ->capture_default_str()->check(CLI::Range(0.1, 0.999));
   app.add_option("--contact-life", p.growth.contact_life,
                  "iterations a contact found by the exact overlap guard keeps its separating plane (0 = off)")
       ->capture_default_str()->check(CLI::Range(0, 1000));
@@ -142,6 +147,8 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
         {"max_rotation", p.growth.max_rotation},
         {"sample_spacing", p.growth.sample_spacing},
         {"contact_life", p.growth.contact_life},
+        {"regrow_rounds", p.growth.regrow_rounds},
+        {"regrow_shrink", p.growth.regrow_shrink},
         {"lod_alpha", p.lod.alpha},
         {"lod_beta", p.lod.beta}}},
   };

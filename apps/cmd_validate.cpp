@@ -106,7 +106,7 @@ int run_validate(int argc, char** argv) {
   app.add_option("--threads", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   app.footer(
       "example:\n"
-      "  ipack validate result/layout.json --clearance 0.5 --json result/validate.json\n\n"
+      "  ipack validate result/layout.json --clearance 0.001 --json result/validate.json\n\n"
       "exit codes: 0 certified, 1 violations found, 2 bad input (unreadable layout, missing or defective mesh)");
   if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
 

@@ -32,7 +32,7 @@ void print_usage() {
   for (const Command& c : kCommands) std::printf("  %-9s %s\n", c.name, c.summary);
   std::printf(
       "\nexample:\n"
-      "  ipack shapes cube --size 0.5 --out cube.off\n"
+      "  ipack shapes cube --size 0.2 --out cube.off\n"
       "  ipack pack --container data/scenes/box.off --object cube.off:20 --out result\n"
       "  ipack validate result/layout.json\n\n"
       "exit codes: 0 success, 1 layout has violations, 2 bad input\n");

@@ -96,11 +96,13 @@ Result<Scene> read_scene(const std::string& path, engine::Params& params, double
       set("max-rotation", params.growth.max_rotation);
       set("sample-spacing", params.growth.sample_spacing);
       set("contact-life", params.growth.contact_life);
+      set("regrow-rounds", params.growth.regrow_rounds);
+      set("regrow-shrink", params.growth.regrow_shrink);
       set("lod-alpha", params.lod.alpha);
       set("lod-beta", params.lod.beta);
       for (auto it = p.begin(); it != p.end(); ++it) {
         static const char* known[] = {"initial_coverage", "initial_scale", "samples_per_object", "lloyd_rounds",
-                                      "initial_rotation", "barrier_step", "iterations", "final_iterations", "max_rotation", "sample_spacing", "contact_life",
+                                      "initial_rotation", "barrier_step", "iterations", "final_iterations", "max_rotation", "sample_spacing", "contact_life", "regrow_rounds", "regrow_shrink",
                                       "lod_alpha", "lod_beta"};
         if (std::find(std::begin(known), std::end(known), it.key()) == std::end(known))
           return scene_error(path, "unknown parameter \"" + it.key() + "\" in \"params\"");

@@ -1,6 +1,7 @@
 #include "engine/pack.h"
 
 #include "engine/continuous/growth.h"
+#include "engine/continuous/regrow.h"
 #include "engine/object_geometry.h"
 
 #include <algorithm>
@@ -79,6 +80,19 @@ PackResult pack(const Problem& problem, const Params& params, Observer& observer
 
   state = timed(result.stages, "continuous growth", observer,
                 [&] { return continuous_growth(problem, state, params, observer); });
+
+  // Rounds of shrink-and-regrow while some object is stalled below full
+  // size; the best state seen (full-size volume) is kept.
+  state = timed(result.stages, "regrow", observer, [&] {
+    State best = state;
+    State current = state;
+    for (int round = 0; round < params.growth.regrow_rounds && !observer.should_stop(); ++round) {
+      if (count_full_size(current) == int(current.objects.size())) break;
+      current = regrow_round(problem, current, params, observer);
+      if (more_full_size_volume(problem, current, best)) best = current;
+    }
+    return best;
+  });
   result.stopped_early = observer.should_stop();
   result.grown = state;
 
@@ -87,8 +101,14 @@ PackResult pack(const Problem& problem, const Params& params, Observer& observer
     return certify(problem, std::move(kept), &result.certificate, &result.dropped_by_certificate);
   });
   result.state = std::move(state);
-  observer.on_progress({"done", 1.0, 0, count_full_size(result.state), int(result.state.objects.size()),
-                        coverage(problem, result.state), observer.seconds()});
+  Progress done;
+  done.stage = "done";
+  done.barrier = 1.0;
+  done.full_size = count_full_size(result.state);
+  done.objects = int(result.state.objects.size());
+  done.coverage = coverage(problem, result.state);
+  done.seconds = observer.seconds();
+  observer.on_progress(done);
   return result;
 }
 

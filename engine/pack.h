@@ -30,7 +30,8 @@ struct PackResult {
   bool stopped_early = false;       ///< time limit or cancel
 };
 
-/// Runs: 1 initial placement (§4.1), 2 continuous growth (§4.2), 3 finish:
+/// Runs: 1 initial placement (§4.1), 2 continuous growth (§4.2), 2b regrow
+/// rounds for objects stalled below full size, 3 finish:
 /// keep objects at full size, certify exactly, drop any object the
 /// certificate rejects until it passes. The result is always certified.
 PackResult pack(const Problem& problem, const Params& params, Observer& observer);

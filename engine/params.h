@@ -27,6 +27,8 @@ struct GrowthParams {
   int max_nlp_evaluations = 200;      ///< NLopt evaluation cap per object and step
   int backoff_halvings = 6;           ///< step halvings before an overlapping step is undone
   double sample_spacing = 0.3;        ///< surface sample spacing, times the object's bounding radius
+  int regrow_rounds = 8;              ///< rounds of shrink-and-regrow for objects stalled below full size (N = 8 in the paper's outer loop)
+  double regrow_shrink = 0.9;         ///< scale factor applied to stalled objects at the start of a round (paper §4.5: 0.9)
   int contact_life = 8;               ///< iterations a contact found by the exact guard keeps its separating plane
   double container_sample_spacing = 0.5; ///< container sample spacing, times the mean object sample spacing at current scale
   double jitter = 1e-7;               ///< relative jitter of tetrahedralization sites

@@ -212,8 +212,13 @@ State initial_placement(const Problem& problem, const Params& params, Observer& 
   }
   std::sort(state.unplaced.begin(), state.unplaced.end());
   if (stats) *stats = {int(selected.size()), int(points.size()), worst_error, shrunk};
-  observer.on_progress({"initial placement", 0.0, 0, count_full_size(state), int(state.objects.size()),
-                        coverage(problem, state), observer.seconds()});
+  Progress progress;
+  progress.stage = "initial placement";
+  progress.full_size = count_full_size(state);
+  progress.objects = int(state.objects.size());
+  progress.coverage = coverage(problem, state);
+  progress.seconds = observer.seconds();
+  observer.on_progress(progress);
   return state;
 }
 

@@ -1,0 +1,34 @@
+#include "engine/continuous/regrow.h"
+
+#include "engine/continuous/growth.h"
+#include "engine/continuous/overlap_guard.h"
+
+namespace ipack::engine {
+
+namespace {
+
+double full_size_volume(const Problem& problem, const State& state) {
+  double v = 0.0;
+  for (const ObjectState& o : state.objects)
+    if (o.pose.scale >= 1.0) v += problem.shapes[o.shape].volume;
+  return v;
+}
+
+}  // namespace
+
+bool more_full_size_volume(const Problem& problem, const State& a, const State& b) {
+  return full_size_volume(problem, a) > full_size_volume(problem, b);
+}
+
+State regrow_round(const Problem& problem, const State& state, const Params& params, Observer& observer) {
+  State shrunk = state;
+  for (ObjectState& o : shrunk.objects)
+    if (o.pose.scale < 1.0) {
+      o.pose.scale *= params.growth.regrow_shrink;
+      o.contacts.clear();  // the jam they describe is what the round undoes
+    }
+  const State guarded = guard_step(problem, state, shrunk, params.growth.backoff_halvings);
+  return continuous_growth(problem, guarded, params, observer);
+}
+
+}  // namespace ipack::engine
