@@ -94,8 +94,7 @@ TEST_CASE("growth: a turned cube in a slightly larger box aligns with it", "[gro
 TEST_CASE("growth: eight shrunk, randomly turned cubes in a box of side 1.04", "[growth]") {
   Params params = fast_params();
   params.growth.sample_spacing = Params().growth.sample_spacing;
-  params.growth.iterations_per_barrier = 3;  // keeps the default suite fast; the floor holds either way
-  params.growth.final_iterations = 8;
+  params.growth.final_iterations = 12;  // keeps the default suite fast
   auto problem = box_problem(1.04, geometry::make_cube(0.5), 8, params);
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> angle(-M_PI, M_PI), coord(-1.0, 1.0);
