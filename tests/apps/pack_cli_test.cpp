@@ -1,0 +1,68 @@
+#include "support/fixtures.h"
+
+#include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+using ipack::test::run_ipack;
+using ipack::test::TempDir;
+
+namespace {
+
+const std::string kScenes = std::string(IPACK_SOURCE_DIR) + "/data/scenes/";
+
+}  // namespace
+
+TEST_CASE("ipack pack writes a certified layout, meshes and a report", "[pack_cli]") {
+  TempDir dir("pack_cli");
+  const std::string out = dir.file("out");
+  const auto run = run_ipack("pack --container " + kScenes + "box.off --object " + kScenes +
+                             "cube.off:12 --iterations 2 --regrow-rounds 1 --quiet --seed 3 --out " + out);
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  for (const char* name : {"layout.json", "packed.ply", "packed.3mf", "report.json", "grown.ply"})
+    CHECK(std::filesystem::exists(out + "/" + name));
+  const auto report = nlohmann::json::parse(ipack::test::read_text(out + "/report.json"));
+  CHECK(report["certified"] == true);
+  CHECK(report["counts"]["placed"].get<int>() > 0);
+  CHECK(report["counts"]["placed"].get<int>() + report["counts"]["unplaced"].get<int>() == 12);
+  // The layout stands on its own: the separate certifier agrees.
+  const auto validate = run_ipack("validate " + out + "/layout.json");
+  INFO(validate.output);
+  CHECK(validate.exit_code == 0);
+}
+
+TEST_CASE("ipack pack rejects bad input with exit code 2 and names the problem", "[pack_cli]") {
+  TempDir dir("pack_cli_bad");
+  const std::string out = dir.file("out");
+  SECTION("missing container") {
+    const auto run = run_ipack("pack --container " + dir.file("nope.off") + " --object " + kScenes +
+                               "cube.off --out " + out);
+    CHECK(run.exit_code == 2);
+    CHECK(run.output.find("nope.off") != std::string::npos);
+  }
+  SECTION("object larger than the container") {
+    const auto run = run_ipack("pack --container " + kScenes + "cube.off --object " + kScenes + "box.off --out " + out);
+    CHECK(run.exit_code == 2);
+    CHECK(run.output.find("box.off") != std::string::npos);
+  }
+  SECTION("bad copy count") {
+    const auto run = run_ipack("pack --container " + kScenes + "box.off --object " + kScenes + "cube.off:zero --out " + out);
+    CHECK(run.exit_code == 2);
+    CHECK(run.output.find("count") != std::string::npos);
+  }
+  SECTION("scene file with an unknown parameter") {
+    const std::string scene = dir.write(
+        "scene.json", "{\"container\": \"" + kScenes + "box.off\", \"objects\": [{\"mesh\": \"" + kScenes +
+                          "cube.off\"}], \"params\": {\"itn_max\": 3}}");
+    const auto run = run_ipack("pack " + scene + " --out " + out);
+    CHECK(run.exit_code == 2);
+    CHECK(run.output.find("itn_max") != std::string::npos);
+  }
+  SECTION("defective mesh") {
+    const std::string open_mesh = dir.write("open.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+    const auto run = run_ipack("pack --container " + kScenes + "box.off --object " + open_mesh + " --out " + out);
+    CHECK(run.exit_code == 2);
+    CHECK(run.output.find("open.off") != std::string::npos);
+  }
+  CHECK_FALSE(std::filesystem::exists(out + "/layout.json"));
+}
