@@ -3,6 +3,7 @@
 
 #include "apps/cli_parse.h"
 #include "apps/commands.h"
+#include "apps/param_table.h"
 #include "apps/progress_printer.h"
 #include "apps/scene_file.h"
 #include "engine/layout_io.h"
@@ -33,44 +34,12 @@ extern "C" void on_interrupt(int) {
 }
 
 void add_param_flags(CLI::App& app, Params& p) {
-  app.add_option("--initial-coverage", p.placement.initial_coverage,
-                 "r: objects are selected until their volume would pass r * V(container) (paper: 0.3)")
-      ->capture_default_str()->check(CLI::Range(0.001, 1.0));
-  app.add_option("--initial-scale", p.placement.initial_scale, "start scale of every object (paper: 0.1)")
-      ->capture_default_str()->check(CLI::Range(1e-4, 1.0));
-  app.add_option("--samples-per-object", p.placement.samples_per_object,
-                 "interior points per object of the discrete power diagram")
-      ->capture_default_str()->check(CLI::Range(8, 100000));
-  app.add_option("--lloyd-rounds", p.placement.lloyd_rounds, "centroid steps of the power diagram")
-      ->capture_default_str()->check(CLI::Range(0, 1000));
-  app.add_option("--initial-rotation", p.placement.initial_rotation,
-                 "start orientations: uniformly random when >= pi, else the mesh's own orientation turned by at most "
-                 "this many radians (the paper's 'rotation disturbance' of Fig. 12/14)")
-      ->capture_default_str()->check(CLI::Range(0.0, 3.2));
-  app.add_option("--barrier-step", p.growth.barrier_step, "interval between scale barriers (paper: 0.1)")
-      ->capture_default_str()->check(CLI::Range(0.01, 1.0));
-  app.add_option("--iterations", p.growth.iterations_per_barrier, "itn_max: growth iterations per barrier")
-      ->capture_default_str()->check(CLI::Range(1, 1000));
-  app.add_option("--final-iterations", p.growth.final_iterations,
-                 "iteration cap at the last barrier (1.0); it stops earlier when progress stalls")
-      ->capture_default_str()->check(CLI::Range(1, 100000));
-  app.add_option("--max-rotation", p.growth.max_rotation, "rotation bound per step and axis, radians (paper: pi/12)")
-      ->capture_default_str()->check(CLI::Range(0.0, 3.14159));
-  app.add_option("--sample-spacing", p.growth.sample_spacing,
-                 "surface sample spacing, times each object's bounding radius")
-      ->capture_default_str()->check(CLI::Range(0.005, 1.0));
-  app.add_option("--regrow-rounds", p.growth.regrow_rounds,
-                 "rounds that shrink objects stalled below full size by --regrow-shrink and regrow them")
-      ->capture_default_str()->check(CLI::Range(0, 1000));
-  app.add_option("--regrow-shrink", p.growth.regrow_shrink, "scale factor of a regrow round (paper: 0.9)")
-      ->capture_default_str()->check(CLI::Range(0.1, 0.999));
-  app.add_option("--contact-life", p.growth.contact_life,
-                 "iterations a contact found by the exact overlap guard keeps its separating plane (0 = off)")
-      ->capture_default_str()->check(CLI::Range(0, 1000));
-  app.add_option("--lod-alpha", p.lod.alpha, "alpha of the level-of-detail curve rho(k) (paper: 0.05)")
-      ->capture_default_str()->check(CLI::Range(1e-4, 1.0));
-  app.add_option("--lod-beta", p.lod.beta, "beta of rho(k), in (0,1) (paper: 0.5)")
-      ->capture_default_str()->check(CLI::Range(0.01, 0.99));
+  for (const ParamField& f : param_fields(p))
+    std::visit(
+        [&](auto* field) {
+          app.add_option(std::string("--") + f.name, *field, f.help)->capture_default_str()->check(CLI::Range(f.lo, f.hi));
+        },
+        f.field);
 }
 
 // Loads every mesh, checking it; a defect is a one-line error naming the file.
@@ -111,8 +80,10 @@ engine::Layout make_layout(const engine::Problem& problem, const engine::PackRes
   return layout;
 }
 
-nlohmann::json make_report(const engine::Problem& problem, const engine::PackResult& result, const Params& p,
+nlohmann::json make_report(const engine::Problem& problem, const engine::PackResult& result, Params p,
                            const engine::Layout& layout, int threads) {
+  nlohmann::json params_json;
+  for (const ParamField& f : param_fields(p)) std::visit([&](auto* field) { params_json[json_key(f)] = *field; }, f.field);
   nlohmann::json stages = nlohmann::json::array();
   for (const engine::StageTime& s : result.stages) stages.push_back({{"stage", s.name}, {"seconds", s.seconds}});
   return {
@@ -135,22 +106,7 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
       {"min_clearance", std::isfinite(result.certificate.min_clearance) ? nlohmann::json(result.certificate.min_clearance)
                                                                        : nlohmann::json(nullptr)},
       {"stages", stages},
-      {"params",
-       {{"initial_coverage", p.placement.initial_coverage},
-        {"initial_scale", p.placement.initial_scale},
-        {"samples_per_object", p.placement.samples_per_object},
-        {"lloyd_rounds", p.placement.lloyd_rounds},
-        {"initial_rotation", p.placement.initial_rotation},
-        {"barrier_step", p.growth.barrier_step},
-        {"iterations_per_barrier", p.growth.iterations_per_barrier},
-        {"final_iterations", p.growth.final_iterations},
-        {"max_rotation", p.growth.max_rotation},
-        {"sample_spacing", p.growth.sample_spacing},
-        {"contact_life", p.growth.contact_life},
-        {"regrow_rounds", p.growth.regrow_rounds},
-        {"regrow_shrink", p.growth.regrow_shrink},
-        {"lod_alpha", p.lod.alpha},
-        {"lod_beta", p.lod.beta}}},
+      {"params", params_json},
   };
 }
 

@@ -1,5 +1,7 @@
 #include "apps/scene_file.h"
 
+#include "apps/param_table.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -79,33 +81,16 @@ Result<Scene> read_scene(const std::string& path, engine::Params& params, double
     if (j.contains("params")) {
       const auto& p = j["params"];
       if (!p.is_object()) return scene_error(path, "\"params\" must be an object");
-      auto set = [&](const char* key, auto& field) {
-        const std::string flag = "--" + std::string(key);
-        std::string json_key = key;
-        for (char& c : json_key) c = c == '-' ? '_' : c;
-        if (p.contains(json_key) && !given(flag)) field = p[json_key].get<std::decay_t<decltype(field)>>();
-      };
-      set("initial-coverage", params.placement.initial_coverage);
-      set("initial-scale", params.placement.initial_scale);
-      set("samples-per-object", params.placement.samples_per_object);
-      set("lloyd-rounds", params.placement.lloyd_rounds);
-      set("initial-rotation", params.placement.initial_rotation);
-      set("barrier-step", params.growth.barrier_step);
-      set("iterations", params.growth.iterations_per_barrier);
-      set("final-iterations", params.growth.final_iterations);
-      set("max-rotation", params.growth.max_rotation);
-      set("sample-spacing", params.growth.sample_spacing);
-      set("contact-life", params.growth.contact_life);
-      set("regrow-rounds", params.growth.regrow_rounds);
-      set("regrow-shrink", params.growth.regrow_shrink);
-      set("lod-alpha", params.lod.alpha);
-      set("lod-beta", params.lod.beta);
+      const std::vector<ParamField> fields = param_fields(params);
       for (auto it = p.begin(); it != p.end(); ++it) {
-        static const char* known[] = {"initial_coverage", "initial_scale", "samples_per_object", "lloyd_rounds",
-                                      "initial_rotation", "barrier_step", "iterations", "final_iterations", "max_rotation", "sample_spacing", "contact_life", "regrow_rounds", "regrow_shrink",
-                                      "lod_alpha", "lod_beta"};
-        if (std::find(std::begin(known), std::end(known), it.key()) == std::end(known))
-          return scene_error(path, "unknown parameter \"" + it.key() + "\" in \"params\"");
+        const auto f = std::find_if(fields.begin(), fields.end(), [&](const ParamField& x) { return json_key(x) == it.key(); });
+        if (f == fields.end()) return scene_error(path, "unknown parameter \"" + it.key() + "\" in \"params\"");
+        if (given(std::string("--") + f->name)) continue;
+        const double value = it.value().get<double>();
+        if (!(value >= f->lo && value <= f->hi))
+          return scene_error(path, "parameter \"" + it.key() + "\" = " + it.value().dump() + " is outside [" +
+                                       std::to_string(f->lo) + ", " + std::to_string(f->hi) + "]");
+        std::visit([&](auto* field) { *field = static_cast<std::decay_t<decltype(*field)>>(value); }, f->field);
       }
     }
     return scene;

@@ -1,0 +1,41 @@
+#include "apps/param_table.h"
+
+namespace ipack::apps {
+
+std::vector<ParamField> param_fields(engine::Params& p) {
+  return {
+      {"initial-coverage", "r: objects are selected until their volume would pass r * V(container) (paper: 0.3)",
+       &p.placement.initial_coverage, 0.001, 1.0},
+      {"initial-scale", "start scale of every object (paper: 0.1)", &p.placement.initial_scale, 1e-4, 1.0},
+      {"samples-per-object", "interior points per object of the discrete power diagram",
+       &p.placement.samples_per_object, 8, 100000},
+      {"lloyd-rounds", "centroid steps of the power diagram", &p.placement.lloyd_rounds, 0, 1000},
+      {"initial-rotation",
+       "start orientations: uniformly random when >= pi, else the mesh's own orientation turned by at most this "
+       "many radians (the paper's 'rotation disturbance' of Fig. 12/14)",
+       &p.placement.initial_rotation, 0.0, 3.2},
+      {"barrier-step", "interval between scale barriers (paper: 0.1)", &p.growth.barrier_step, 0.01, 1.0},
+      {"iterations", "itn_max: growth iterations per barrier", &p.growth.iterations_per_barrier, 1, 1000},
+      {"final-iterations", "iteration cap at the last barrier (1.0); it stops earlier when progress stalls",
+       &p.growth.final_iterations, 1, 100000},
+      {"max-rotation", "rotation bound per step and axis, radians (paper: pi/12)", &p.growth.max_rotation, 0.0,
+       3.14159},
+      {"sample-spacing", "surface sample spacing, times each object's bounding radius", &p.growth.sample_spacing,
+       0.005, 1.0},
+      {"regrow-rounds", "rounds that shrink objects stalled below full size by --regrow-shrink and regrow them",
+       &p.growth.regrow_rounds, 0, 1000},
+      {"regrow-shrink", "scale factor of a regrow round (paper: 0.9)", &p.growth.regrow_shrink, 0.1, 0.999},
+      {"contact-life", "iterations a contact found by the exact overlap guard keeps its separating plane (0 = off)",
+       &p.growth.contact_life, 0, 1000},
+      {"lod-alpha", "alpha of the level-of-detail curve rho(k) (paper: 0.05)", &p.lod.alpha, 1e-4, 1.0},
+      {"lod-beta", "beta of rho(k), in (0,1) (paper: 0.5)", &p.lod.beta, 0.01, 0.99},
+  };
+}
+
+std::string json_key(const ParamField& field) {
+  std::string key = field.name;
+  for (char& c : key) c = c == '-' ? '_' : c;
+  return key;
+}
+
+}  // namespace ipack::apps
