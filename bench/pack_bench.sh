@@ -2,7 +2,8 @@
 # Issue-3 paper scenes through `ipack pack`, each result re-checked by `ipack validate`.
 #   bench/pack_bench.sh [IPACK_OR_BUILD_DIR] [fig12|fig10a|fig14 ...]   (default build/bin/ipack, all scenes)
 # Environment: RUNS=N repeats per scene with seeds SEED..SEED+N-1 (default 1; the table shows
-# medians), SEED (default 1), TIME_LIMIT seconds per run (default 300), OUT (default out/bench/pack).
+# medians), SEED (default 1), TIME_LIMIT seconds per run (default 300), OUT (default out/bench/pack),
+# EXTRA_ARGS further `ipack pack` flags appended to every scene (e.g. "--initial-coverage 0.45").
 # Prints one markdown table row per scene; logs, layouts and reports stay under OUT/SCENE/seedN/.
 # Exit 1 if any run crashed or any layout failed validation.
 set -euo pipefail
@@ -17,6 +18,7 @@ runs=${RUNS:-1}
 seed0=${SEED:-1}
 time_limit=${TIME_LIMIT:-300}
 out=${OUT:-$root/out/bench/pack}
+read -r -a extra <<< "${EXTRA_ARGS:-}"
 scenes_dir=$root/data/scenes
 mkdir -p "$out"
 
@@ -63,7 +65,7 @@ for scene in "${scenes[@]}"; do
     dir=$out/$scene/seed$seed
     rm -rf "$dir"
     mkdir -p "$dir"
-    cmd=("$ipack" pack "${args[@]}" --seed "$seed" --time-limit "$time_limit" --out "$dir/result" -v)
+    cmd=("$ipack" pack "${args[@]}" ${extra[@]+"${extra[@]}"} --seed "$seed" --time-limit "$time_limit" --out "$dir/result" -v)
     printf '%q ' "${cmd[@]}" > "$dir/command.txt"
     echo >> "$dir/command.txt"
     echo "pack_bench: $scene seed $seed: ${cmd[*]}" >&2
@@ -109,7 +111,7 @@ for scene in "${scenes[@]}"; do
     "$(paper "$scene")" "${notes:-}")")
 done
 
-echo "ipack $ipack, $state, $(date -u '+%Y-%m-%d %H:%M UTC'), RUNS=$runs, --time-limit $time_limit"
+echo "ipack $ipack, $state, $(date -u '+%Y-%m-%d %H:%M UTC'), RUNS=$runs, --time-limit $time_limit${EXTRA_ARGS:+, extra flags: $EXTRA_ARGS}"
 echo
 echo "| scene | selected | full size / candidates | coverage | coverage grown (last iteration) | wall time | stopped by time limit | certified (validate) | paper / target | notes |"
 echo "|---|---|---|---|---|---|---|---|---|---|"
