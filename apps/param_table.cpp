@@ -22,7 +22,8 @@ std::vector<ParamField> param_fields(engine::Params& p) {
        3.14159},
       {"sample-spacing", "surface sample spacing, times each object's bounding radius", &p.growth.sample_spacing,
        0.005, 1.0},
-      {"regrow-rounds", "rounds that shrink objects stalled below full size by --regrow-shrink and regrow them",
+      {"regrow-rounds", "rounds that shrink objects stalled below full size by --regrow-shrink and regrow them; with "
+       "--time-limit, rounds go on until the limit or this many rounds in a row without improvement",
        &p.growth.regrow_rounds, 0, 1000},
       {"regrow-shrink", "scale factor of a regrow round (paper: 0.9)", &p.growth.regrow_shrink, 0.1, 0.999},
       {"contact-life", "iterations a contact found by the exact overlap guard keeps its separating plane (0 = off)",
