@@ -278,19 +278,31 @@ Vec3 MeshQuery::closest_point(const Vec3& p) const {
   return Vec3(CGAL::to_double(c.x()), CGAL::to_double(c.y()), CGAL::to_double(c.z()));
 }
 
+namespace {
+
+// Boxes of the given faces of `mesh`, inflated by `inflate`; `region` gets
+// the union of the uninflated boxes.
+std::vector<TriBox> boxes_of_faces(const PlacedMesh& mesh, const std::vector<int>& faces, double inflate,
+                                   Box3& region) {
+  std::vector<TriBox> boxes;
+  boxes.reserve(faces.size());
+  for (int f : faces) {
+    const Box3 b = triangle_box(mesh, f);
+    region.extend(b);
+    boxes.emplace_back(to_bbox(b, inflate), f, std::size_t(f));
+  }
+  return boxes;
+}
+
+}  // namespace
+
 bool MeshQuery::intersects(const PlacedMesh& other) const {
   const PlacedMesh& self = *impl_->mesh;
   if (other.box.empty() || self.box.empty() || !self.box.overlaps(other.box)) return false;
   const std::vector<int> mine = impl_->faces_meeting(other.box, 0.0);
   if (mine.empty()) return false;
-  std::vector<TriBox> boxes_a;
-  boxes_a.reserve(mine.size());
   Box3 region;
-  for (int f : mine) {
-    const Box3 b = triangle_box(self, f);
-    region.extend(b);
-    boxes_a.emplace_back(to_bbox(b), f, std::size_t(f));
-  }
+  std::vector<TriBox> boxes_a = boxes_of_faces(self, mine, 0.0, region);
   std::vector<TriBox> boxes_b = boxes_in(other, region, 0.0, 0.0, self.faces->size());
   return first_pair(boxes_a, self, boxes_b, other).has_value();
 }
@@ -301,14 +313,8 @@ double MeshQuery::surface_distance(const PlacedMesh& other, double cutoff) const
   if (other.box.empty() || self.box.empty() || !self.box.overlaps(other.box, cutoff)) return inf;
   const std::vector<int> mine = impl_->faces_meeting(other.box, cutoff);
   if (mine.empty()) return inf;
-  std::vector<TriBox> boxes_a;
-  boxes_a.reserve(mine.size());
   Box3 region;
-  for (int f : mine) {
-    const Box3 b = triangle_box(self, f);
-    region.extend(b);
-    boxes_a.emplace_back(to_bbox(b, cutoff), f, std::size_t(f));
-  }
+  std::vector<TriBox> boxes_a = boxes_of_faces(self, mine, cutoff, region);
   std::vector<TriBox> boxes_b = boxes_in(other, region, cutoff, 0.0, self.faces->size());
   return min_distance(boxes_a, self, boxes_b, other);
 }

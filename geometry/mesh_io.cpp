@@ -593,40 +593,41 @@ Status write_atomic(const std::string& path, const std::string& bytes) {
   return Ok{};
 }
 
+// One "x y z" line per vertex, after `prefix` ("v " for OBJ).
+void append_vertex_lines(std::string& s, const Mesh& m, const char* prefix) {
+  for (const Vec3& v : m.vertices) {
+    s += prefix;
+    append_number(s, v[0]); s += ' ';
+    append_number(s, v[1]); s += ' ';
+    append_number(s, v[2]); s += '\n';
+  }
+}
+
+// One face line per triangle: `prefix` then the indices plus `base` (1 for OBJ).
+void append_face_lines(std::string& s, const Mesh& m, const char* prefix, int base) {
+  for (const Face& f : m.faces) {
+    s += prefix;
+    append_int(s, f[0] + base); s += ' ';
+    append_int(s, f[1] + base); s += ' ';
+    append_int(s, f[2] + base); s += '\n';
+  }
+}
+
 std::string format_off(const Mesh& m) {
   std::string s = "OFF\n";
   append_int(s, (long long)m.vertices.size());
   s += ' ';
   append_int(s, (long long)m.faces.size());
   s += " 0\n";
-  for (const Vec3& v : m.vertices) {
-    append_number(s, v[0]); s += ' ';
-    append_number(s, v[1]); s += ' ';
-    append_number(s, v[2]); s += '\n';
-  }
-  for (const Face& f : m.faces) {
-    s += "3 ";
-    append_int(s, f[0]); s += ' ';
-    append_int(s, f[1]); s += ' ';
-    append_int(s, f[2]); s += '\n';
-  }
+  append_vertex_lines(s, m, "");
+  append_face_lines(s, m, "3 ", 0);
   return s;
 }
 
 std::string format_obj(const Mesh& m) {
   std::string s = "# written by ipack\n";
-  for (const Vec3& v : m.vertices) {
-    s += "v ";
-    append_number(s, v[0]); s += ' ';
-    append_number(s, v[1]); s += ' ';
-    append_number(s, v[2]); s += '\n';
-  }
-  for (const Face& f : m.faces) {
-    s += "f ";
-    append_int(s, f[0] + 1); s += ' ';
-    append_int(s, f[1] + 1); s += ' ';
-    append_int(s, f[2] + 1); s += '\n';
-  }
+  append_vertex_lines(s, m, "v ");
+  append_face_lines(s, m, "f ", 1);
   return s;
 }
 
@@ -636,17 +637,8 @@ std::string format_ply(const Mesh& m) {
   s += "\nproperty double x\nproperty double y\nproperty double z\nelement face ";
   append_int(s, (long long)m.faces.size());
   s += "\nproperty list uchar int vertex_indices\nend_header\n";
-  for (const Vec3& v : m.vertices) {
-    append_number(s, v[0]); s += ' ';
-    append_number(s, v[1]); s += ' ';
-    append_number(s, v[2]); s += '\n';
-  }
-  for (const Face& f : m.faces) {
-    s += "3 ";
-    append_int(s, f[0]); s += ' ';
-    append_int(s, f[1]); s += ' ';
-    append_int(s, f[2]); s += '\n';
-  }
+  append_vertex_lines(s, m, "");
+  append_face_lines(s, m, "3 ", 0);
   return s;
 }
 
