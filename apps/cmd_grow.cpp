@@ -6,6 +6,7 @@
 #include "apps/commands.h"
 #include "engine/continuous/growth.h"
 #include "engine/continuous/overlap_guard.h"
+#include "engine/object_geometry.h"
 #include "engine/layout_io.h"
 #include "geometry/mesh_check.h"
 #include "geometry/mesh_io.h"
@@ -139,7 +140,7 @@ int run_grow(int argc, char** argv) {
   grown.shape = 0;
   grown.pose = {0.5 * depth / shape.radius, geometry::Mat3::Identity(), start};
   state.objects.push_back(grown);
-  for (int k = 0; k < 60 && !engine::inside_container(problem, engine::guard_placed_object(problem, state.objects[0]));
+  for (int k = 0; k < 60 && !engine::inside_container(problem, engine::placed_object(problem, state.objects[0]));
        ++k)
     state.objects[0].pose.scale *= 0.5;
   const double initial_scale = state.objects[0].pose.scale;
@@ -187,7 +188,7 @@ int run_grow(int argc, char** argv) {
       return kExitBadInput;
     }
     // The grown mesh holds exactly the points the guard certified.
-    const geometry::PlacedMesh placed = engine::guard_placed_object(problem, state.objects[0]);
+    const geometry::PlacedMesh placed = engine::placed_object(problem, state.objects[0]);
     geometry::Mesh grown{placed.points, shape.mesh.faces};
     const std::string dir = out_dir + "/";
     for (auto [path, mesh] : {std::pair{dir + "grown.off", &grown}, std::pair{dir + "container.off", &problem.container}}) {

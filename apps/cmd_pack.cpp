@@ -110,17 +110,22 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
   };
 }
 
-// All objects of `state` in one mesh, each at its own scale (1 in a final state).
-geometry::Mesh merged_items(const engine::Problem& problem, const engine::State& state) {
-  geometry::Mesh merged;
-  for (const engine::ObjectState& o : state.objects) {
-    const engine::Shape& shape = problem.shapes[o.shape];
-    const int base = int(merged.vertices.size());
-    const geometry::PlacedMesh placed = engine::placed_object(problem, o);
-    for (const geometry::Vec3& v : placed.points) merged.vertices.push_back(v);
-    for (const geometry::Face& f : shape.mesh.faces) merged.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+// Every object of `state` at its pose (scale 1 in a final state), as the checks saw it.
+std::vector<geometry::Mesh> placed_meshes(const engine::Problem& problem, const engine::State& state) {
+  std::vector<geometry::Mesh> meshes;
+  for (const engine::ObjectState& o : state.objects)
+    meshes.push_back({engine::placed_object(problem, o).points, problem.shapes[o.shape].mesh.faces});
+  return meshes;
+}
+
+geometry::Mesh merged(const std::vector<geometry::Mesh>& meshes) {
+  geometry::Mesh out;
+  for (const geometry::Mesh& m : meshes) {
+    const int base = int(out.vertices.size());
+    out.vertices.insert(out.vertices.end(), m.vertices.begin(), m.vertices.end());
+    for (const geometry::Face& f : m.faces) out.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
   }
-  return merged;
+  return out;
 }
 
 }  // namespace
@@ -218,18 +223,11 @@ int run_pack(int argc, char** argv) {
   const engine::Layout layout = make_layout(*problem.value(), result, out_dir, observer.seconds(), params.seed);
   const fs::path dir(out_dir);
   Status written = engine::write_layout((dir / "layout.json").string(), layout);
-  const geometry::Mesh merged = merged_items(*problem.value(), result.state);
-  if (written && !merged.faces.empty()) written = geometry::write_mesh((dir / "packed.ply").string(), merged);
-  const geometry::Mesh grown = merged_items(*problem.value(), result.grown);
+  const std::vector<geometry::Mesh> parts = placed_meshes(*problem.value(), result.state);
+  if (written && !parts.empty()) written = geometry::write_mesh((dir / "packed.ply").string(), merged(parts));
+  if (written && !parts.empty()) written = geometry::write_3mf((dir / "packed.3mf").string(), parts);
+  const geometry::Mesh grown = merged(placed_meshes(*problem.value(), result.grown));
   if (written && !grown.faces.empty()) written = geometry::write_mesh((dir / "grown.ply").string(), grown);
-  if (written && !merged.faces.empty()) {
-    std::vector<geometry::Mesh> parts;
-    for (const engine::ObjectState& o : result.state.objects) {
-      const engine::Shape& shape = problem.value()->shapes[o.shape];
-      parts.push_back({geometry::transformed_vertices(shape.mesh, o.pose.rigid(shape.centroid)), shape.mesh.faces});
-    }
-    written = geometry::write_3mf((dir / "packed.3mf").string(), parts);
-  }
   if (written)
     written = engine::write_file_atomically(
         (dir / "report.json").string(), make_report(*problem.value(), result, params, layout, used_threads).dump(2) + "\n");

@@ -1,5 +1,6 @@
 #include "engine/continuous/initial_placement.h"
 
+#include "engine/continuous/overlap_guard.h"
 #include "engine/object_geometry.h"
 
 #include <tbb/parallel_for.h>
@@ -60,17 +61,9 @@ double worst_relative_error(const std::vector<int>& counts, const std::vector<do
 // object (already accepted), and does not sit inside one.
 bool start_pose_is_free(const Problem& problem, const State& state, size_t j) {
   const geometry::PlacedMesh mine = placed_object(problem, state.objects[j]);
-  if (problem.container_query->intersects(mine)) return false;
-  if (problem.container_query->side(state.objects[j].pose.position) != geometry::Side::kInside) return false;
-  for (size_t k = 0; k < j; ++k) {
-    const geometry::PlacedMesh other = placed_object(problem, state.objects[k]);
-    if (!mine.box.overlaps(other.box)) continue;
-    if (geometry::surfaces_intersect(mine, other)) return false;
-    const geometry::MeshQuery other_query(other);
-    if (other_query.side(mine.points.front()) != geometry::Side::kOutside) return false;
-    const geometry::MeshQuery my_query(mine);
-    if (my_query.side(other.points.front()) != geometry::Side::kOutside) return false;
-  }
+  if (!inside_container(problem, mine)) return false;
+  for (size_t k = 0; k < j; ++k)
+    if (!objects_disjoint(mine, placed_object(problem, state.objects[k]))) return false;
   return true;
 }
 

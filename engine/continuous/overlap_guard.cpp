@@ -115,10 +115,6 @@ geometry::ScaledPose interpolate_pose(const geometry::ScaledPose& from, const ge
   return out;
 }
 
-geometry::PlacedMesh guard_placed_object(const Problem& problem, const ObjectState& object) {
-  return placed_object(problem, object);
-}
-
 bool inside_container(const Problem& problem, const geometry::PlacedMesh& object) {
   if (object.points.empty()) return false;
   if (!box_inside(object.box, problem.container_box)) return false;
@@ -141,7 +137,7 @@ State guard_step(const Problem& problem, const State& old, const State& proposed
   State cur = proposed;
   std::vector<int> halvings(n, 0);
   std::vector<geometry::PlacedMesh> placed(n);
-  tbb::parallel_for(0, n, [&](int j) { placed[j] = guard_placed_object(problem, cur.objects[j]); });
+  tbb::parallel_for(0, n, [&](int j) { placed[j] = placed_object(problem, cur.objects[j]); });
   // Only objects changed since the last round need new checks against the
   // container; pairs are re-checked when either side changed.
   std::vector<char> dirty(n, 0);
@@ -215,7 +211,7 @@ State guard_step(const Problem& problem, const State& old, const State& proposed
     }
     if (!any) break;
     tbb::parallel_for(0, n, [&](int j) {
-      if (dirty[j]) placed[j] = guard_placed_object(problem, cur.objects[j]);
+      if (dirty[j]) placed[j] = placed_object(problem, cur.objects[j]);
     });
     // A reverted object equals its old pose: its checks against unmoved
     // objects are known to pass, but checks against moved ones are not.

@@ -23,11 +23,6 @@ struct GuardStats {
 /// position linear, rotation by quaternion slerp.
 geometry::ScaledPose interpolate_pose(const geometry::ScaledPose& from, const geometry::ScaledPose& to, double lambda);
 
-/// The object's original mesh where the checks see it: at scale exactly 1
-/// with the layout's arithmetic (R·v + (p − R·c0), placed_object_rigid),
-/// otherwise x = p + s·R·(v − c0).
-geometry::PlacedMesh guard_placed_object(const Problem& problem, const ObjectState& object);
-
 /// True when the placed object's surface does not meet the container's and
 /// the object lies inside it (exact).
 bool inside_container(const Problem& problem, const geometry::PlacedMesh& object);

@@ -34,7 +34,7 @@ Mat3 axis_rotation(const Vec3& axis, double angle) { return Eigen::AngleAxisd(an
 // Exact check of the whole state: every object inside, no pair touching.
 bool intersection_free(const Problem& problem, const State& state) {
   std::vector<geometry::PlacedMesh> placed;
-  for (const ObjectState& o : state.objects) placed.push_back(guard_placed_object(problem, o));
+  for (const ObjectState& o : state.objects) placed.push_back(placed_object(problem, o));
   for (std::size_t a = 0; a < placed.size(); ++a) {
     if (!inside_container(problem, placed[a])) return false;
     for (std::size_t b = a + 1; b < placed.size(); ++b)
