@@ -24,10 +24,12 @@ constexpr double kCapTolerance = 1e-9;
 
 // A facet's plane is a faithful bound only near the facet. The 2+2 tets
 // between a skew object edge and wall edge give planes whose extension cuts
-// far in front of the sample (measured: a cube alone in a box reached 1.46 of
-// 2 after 14 iterations with all planes, 1.81 with this filter, at a quarter
-// of the NLP time). Planes that the sample does not face (angle between n and
-// x − q above 60°) are dropped; the exact guard keeps the step safe.
+// far in front of the sample (measured before the wall planes below existed:
+// a cube alone in a box reached 1.46 of 2 after 14 iterations with all
+// planes, 1.81 with this filter; on the 80-object scene of the README, all
+// planes gave 43 % grown coverage on Fig. 12 against 50 % with it). Planes
+// that the sample does not face (angle between n and x − q above 60°) are
+// dropped; the exact guard keeps the step safe.
 // Samples closer to the wall than this, times the object's current radius,
 // get the wall's exact tangent plane instead of CAT facets toward the wall.
 constexpr double kWallReach = 0.5;
