@@ -26,8 +26,8 @@ constexpr double kCapTolerance = 1e-9;
 // between a skew object edge and wall edge give planes whose extension cuts
 // far in front of the sample (measured before the wall planes below existed:
 // a cube alone in a box reached 1.46 of 2 after 14 iterations with all
-// planes, 1.81 with this filter; on the 80-object scene of the README, all
-// planes gave 43 % grown coverage on Fig. 12 against 50 % with it). Planes
+// planes, 1.81 with this filter; on Fig. 12 all planes gave 43 % grown
+// coverage against 50 % with it). Planes
 // that the sample does not face (angle between n and x − q above 60°) are
 // dropped; the exact guard keeps the step safe.
 // Samples closer to the wall than this, times the object's current radius,
