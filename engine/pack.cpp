@@ -81,24 +81,8 @@ PackResult pack(const Problem& problem, const Params& params, Observer& observer
   state = timed(result.stages, "continuous growth", observer,
                 [&] { return continuous_growth(problem, state, params, observer); });
 
-  // Rounds of shrink-and-regrow while some object is stalled below full
-  // size; the best state seen (full-size volume) is kept. Without a time
-  // limit there are regrow_rounds of them; with one, rounds go on until the
-  // limit, or until regrow_rounds rounds in a row bring no improvement.
-  state = timed(result.stages, "regrow", observer, [&] {
-    State best = state;
-    State current = state;
-    int since_best = 0;
-    for (int round = 0; !observer.should_stop(); ++round) {
-      if (params.growth.regrow_rounds <= 0 || count_full_size(current) == int(current.objects.size())) break;
-      if (observer.has_time_limit() ? since_best >= params.growth.regrow_rounds : round >= params.growth.regrow_rounds)
-        break;
-      current = regrow_round(problem, current, params, observer);
-      ++since_best;
-      if (more_full_size_volume(problem, current, best)) best = current, since_best = 0;
-    }
-    return best;
-  });
+  // Shrink-and-regrow rounds while some object is stalled below full size.
+  state = timed(result.stages, "regrow", observer, [&] { return regrow_stalled(problem, state, params, observer); });
   result.stopped_early = observer.should_stop();
   result.grown = state;
 

@@ -278,6 +278,28 @@ Vec3 MeshQuery::closest_point(const Vec3& p) const {
   return Vec3(CGAL::to_double(c.x()), CGAL::to_double(c.y()), CGAL::to_double(c.z()));
 }
 
+void MeshQuery::nearby_points(const Vec3& p, double radius, std::vector<Vec3>& out) const {
+  out.clear();
+  if (impl_->triangles.empty() || !(radius > 0.0)) return;
+  Box3 around;
+  around.extend(p);
+  std::vector<SoupTree::Primitive_id> hits;
+  impl_->tree.all_intersected_primitives(to_bbox(around, radius), std::back_inserter(hits));
+  const Point q = to_point(p);
+  const double r2 = radius * radius;
+  // Points closer than this are one point (a shared edge or vertex, up to round-off).
+  const double same2 = 1e-24 * r2;
+  const K::Construct_projected_point_3 project;
+  for (const auto& it : hits) {
+    const Point c = project(*it, q);
+    const Vec3 cv(CGAL::to_double(c.x()), CGAL::to_double(c.y()), CGAL::to_double(c.z()));
+    if ((cv - p).squaredNorm() >= r2) continue;
+    bool repeat = false;
+    for (const Vec3& o : out) repeat = repeat || (o - cv).squaredNorm() <= same2;
+    if (!repeat) out.push_back(cv);
+  }
+}
+
 namespace {
 
 // Boxes of the given faces of `mesh`, inflated by `inflate`; `region` gets

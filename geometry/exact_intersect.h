@@ -56,6 +56,14 @@ class MeshQuery {
   double distance(const Vec3& p) const;
   /// Closest point of the surface to p (double precision); p itself for an empty mesh.
   Vec3 closest_point(const Vec3& p) const;
+  /// Closest points of every triangle closer to p than `radius`, without
+  /// repeats (neighbouring triangles share a closest point on a common edge
+  /// or vertex): the local tangent planes of the surface around p, where the
+  /// single closest point gives only one of the faces of a corner.
+  /// @param p query point
+  /// @param radius search distance
+  /// @param out receives the points (cleared first)
+  void nearby_points(const Vec3& p, double radius, std::vector<Vec3>& out) const;
   /// True when any triangle of `other` meets a triangle of this mesh (exact).
   bool intersects(const PlacedMesh& other) const;
   /// Smallest distance from this surface to `other`'s, over triangle pairs

@@ -3,6 +3,7 @@
 #include "engine/continuous/growth_nlp.h"
 #include "engine/continuous/overlap_guard.h"
 #include "engine/object_geometry.h"
+#include "geometry/exact_intersect.h"
 #include "geometry/samples.h"
 #include "geometry/tetrahedralize.h"
 
@@ -12,6 +13,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <memory>
 
 namespace ipack::engine {
 namespace {
@@ -33,9 +36,15 @@ constexpr double kCapTolerance = 1e-9;
 // Samples closer to the wall than this, times the object's current radius,
 // get the wall's exact tangent plane instead of CAT facets toward the wall.
 constexpr double kWallReach = 0.5;
-
+// Likewise near a neighbour (closer than this times the object's current
+// radius): the sparse samples' CAT facets between two nearly touching
+// objects tilt with the sample pattern, the neighbour's mesh does not.
+constexpr double kNeighbourReach = 0.25;
 
 constexpr double kMinFacingCos = 0.5;
+// The solver looks for the largest copy up to this multiple of the cap (the
+// cell closes it long before); the applied step is cut to the cap.
+constexpr double kSolverReach = 100.0;
 // Iterations without progress after which the last barrier stops.
 constexpr int kPatience = 3;
 
@@ -151,12 +160,30 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
   const geometry::PointConstraints pc = geometry::cat_point_constraints(*tets);
   st.seconds_constraints = since(t0);
 
+  // Exact surfaces of the objects at their current poses: near a neighbour,
+  // a sample gets the plane halfway to the neighbour's true surface instead
+  // of the CAT facets toward it (see kNeighbourReach).
+  t0 = Clock::now();
+  std::vector<geometry::PlacedMesh> placed(n);
+  std::vector<std::unique_ptr<geometry::MeshQuery>> surface(n);
+  in_arena(params.threads, [&] {
+    tbb::parallel_for(0, n, [&](int j) {
+      placed[j] = placed_object(problem, state.objects[j]);
+      surface[j] = std::make_unique<geometry::MeshQuery>(placed[j]);
+    });
+  });
+  st.seconds_constraints += since(t0);
+
   // 3. Every object's program, in parallel; each solve depends only on its
   // own inputs, so the result does not depend on scheduling.
   t0 = Clock::now();
-  std::vector<int> solve;
-  for (int j = 0; j < n; ++j)
-    if (state.objects[j].pose.scale < cap * (1.0 - kCapTolerance)) solve.push_back(j);
+  // Every object is solved, also those at the barrier (Algorithm 1 applies
+  // T(b/s, θ, t)): the largest copy's θ and t centre the object in its cell.
+  // Measured on eight cubes in a box of 1.04: 2 of 8 at full size when
+  // objects at their cap kept still; with this and the exact wall and
+  // neighbour planes below, 8 of 8 for every orientation seed tried.
+  std::vector<int> solve(n);
+  for (int j = 0; j < n; ++j) solve[j] = j;
   State proposed = state;
   std::vector<long> counts(solve.size(), 0), evals(solve.size(), 0);
   std::vector<double> fractions(solve.size(), 1.0);
@@ -170,7 +197,8 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
       pr.scale = o.pose.scale;
       pr.rotation = o.pose.rotation;
       pr.position = o.pose.position;
-      pr.f_max = cap / o.pose.scale;
+      pr.f_cap = cap / o.pose.scale;
+      pr.f_max = std::min(std::max(pr.f_cap, 1.0) * kSolverReach, std::numeric_limits<double>::max());
       pr.max_rotation = params.growth.max_rotation;
       pr.max_evaluations = params.growth.max_nlp_evaluations;
       pr.length_scale = std::max(shape.radius * o.pose.scale, 1e-300);
@@ -178,19 +206,22 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
       if (static_cast<std::size_t>(hi) < pc.offsets.size()) {
         pr.constraints.reserve(pc.offsets[hi] - pc.offsets[lo]);
         const double wall_reach = kWallReach * shape.radius * o.pose.scale;
+        const double neighbour_reach = kNeighbourReach * shape.radius * o.pose.scale;
+        std::vector<int> near, far;
+        std::vector<Vec3> nearby;
         for (int p = lo; p < hi; ++p) {
           const Vec3 x = o.pose.position + o.pose.scale * pr.samples[p - lo];
           // The container is known exactly: near it, its tangent plane at
           // the closest point replaces the CAT facets toward the wall, which
           // would stop the sample halfway and miss the wall between sites.
-          bool near_wall = false;
-          {
-            const Vec3 c = problem.container_query->closest_point(x);
+          // Every wall triangle within reach gives its plane: in a corner
+          // the single closest point would guard one wall and let the sample
+          // through the other.
+          problem.container_query->nearby_points(x, wall_reach, nearby);
+          const bool near_wall = !nearby.empty();
+          for (const Vec3& c : nearby) {
             const double dist = (x - c).norm();
-            if (dist > 0.0 && dist < wall_reach) {
-              near_wall = true;
-              pr.constraints.push_back({p - lo, c, (x - c) / dist});
-            }
+            if (dist > 0.0) pr.constraints.push_back({p - lo, c, (x - c) / dist});
           }
           // A recent contact: the point may not advance toward what it
           // touched (a tiny slack keeps the identity step strictly feasible).
@@ -200,8 +231,30 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
             if (ct.age < params.growth.contact_life && ct.normal.squaredNorm() > 0)
               pr.constraints.push_back({p - lo, x - 1e-6 * pr.length_scale * ct.normal, ct.normal});
           }
+          // Neighbours within reach: the plane through the midpoint to the
+          // closest point of the neighbour's mesh, facing the sample. The
+          // neighbour does the same from its side, so each takes half the gap.
+          near.clear();
+          for (int c = pc.offsets[p]; c < pc.offsets[p + 1]; ++c) {
+            const int other = pc.planes[c].other;
+            if (other <= 0 || std::find(near.begin(), near.end(), other) != near.end()) continue;
+            if (std::find(far.begin(), far.end(), other) != far.end()) continue;
+            const geometry::Box3& box = placed[other - 1].box;
+            if (box.distance(x) >= neighbour_reach) {
+              far.push_back(other);
+              continue;
+            }
+            surface[other - 1]->nearby_points(x, neighbour_reach, nearby);
+            if (!nearby.empty()) near.push_back(other);
+            for (const Vec3& cp : nearby) {
+              const double dist = (x - cp).norm();
+              if (dist > 0.0) pr.constraints.push_back({p - lo, 0.5 * (x + cp), (x - cp) / dist});
+            }
+          }
+          far.clear();
           for (int c = pc.offsets[p]; c < pc.offsets[p + 1]; ++c) {
             if (near_wall && pc.planes[c].other == 0) continue;
+            if (pc.planes[c].other > 0 && std::find(near.begin(), near.end(), pc.planes[c].other) != near.end()) continue;
             const Vec3 d = x - pc.planes[c].q;
             if (d.dot(pc.planes[c].n) < kMinFacingCos * d.norm()) continue;
             pr.constraints.push_back({p - lo, pc.planes[c].q, pc.planes[c].n});

@@ -223,8 +223,13 @@ GrowthNlpResult solve_growth_nlp(const GrowthNlpProblem& pr) {
   const double f_star = std::clamp(x[0], 1.0, f_max);
   const Vec3 th_star = Vec3(x[1], x[2], x[3]).cwiseMax(-rot).cwiseMin(rot);
   const Vec3 t_star = pr.length_scale * Vec3(x[4], x[5], x[6]);
+  // The applied f is cut to the cap; the constraints are linear in f between
+  // the pivot (inside the cell) and the solver's f, so the cut step is
+  // feasible in exact arithmetic, and the check below confirms it in double.
+  const double f_cap = std::max(1.0, pr.f_cap);
+  auto applied_f = [&](double lam) { return std::min(1.0 + lam * (f_star - 1.0), f_cap); };
   auto feasible = [&](double lam) {
-    return min_growth_constraint(pr, 1.0 + lam * (f_star - 1.0), lam * th_star, lam * t_star) >= 0.0;
+    return min_growth_constraint(pr, applied_f(lam), lam * th_star, lam * t_star) >= 0.0;
   };
   double lam = 1.0;
   if (!feasible(lam)) {
@@ -249,7 +254,7 @@ GrowthNlpResult solve_growth_nlp(const GrowthNlpProblem& pr) {
   }
   if (lam <= 0.0) return out;
   out.step_fraction = lam;
-  out.f = 1.0 + lam * (f_star - 1.0);
+  out.f = applied_f(lam);
   out.theta = lam * th_star;
   out.t = lam * t_star;
   out.pose = pose_after(pr, out.f, out.theta, out.t);

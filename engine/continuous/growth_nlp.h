@@ -5,6 +5,7 @@
 
 #include "geometry/transform.h"
 
+#include <limits>
 #include <vector>
 
 namespace ipack::engine {
@@ -26,7 +27,12 @@ struct GrowthNlpProblem {
   double scale = 1.0;             ///< s, current scale
   Mat3 rotation = Mat3::Identity();  ///< R, current rotation
   Vec3 position = Vec3::Zero();   ///< p, current pivot position
-  double f_max = 1.0;             ///< upper bound of f (barrier / s); values <= 1 mean "no growth, still may not move"
+  double f_max = 1.0;             ///< solver's bound of f; values <= 1 mean "no growth, still may not move"
+  /// Cap applied to the answer (barrier / s, Algorithm 1): the solver looks
+  /// for the largest copy up to f_max, and the step keeps its θ and t with f
+  /// cut to this cap — so an object at its barrier still centres and turns
+  /// in its cell, making room for its neighbours. Infinity: no cut.
+  double f_cap = std::numeric_limits<double>::infinity();
   double max_rotation = 0.2617993877991494;  ///< |θ_k| bound (π/12)
   int max_evaluations = 200;      ///< NLopt evaluation cap
   double length_scale = 1.0;      ///< typical size of the object now (s · radius): scales t for the solver

@@ -2,6 +2,7 @@
 
 #include "engine/continuous/growth.h"
 #include "engine/continuous/overlap_guard.h"
+#include "engine/object_geometry.h"
 
 namespace ipack::engine {
 
@@ -29,6 +30,21 @@ State regrow_round(const Problem& problem, const State& state, const Params& par
     }
   const State guarded = guard_step(problem, state, shrunk, params.growth.backoff_halvings);
   return continuous_growth(problem, guarded, params, observer);
+}
+
+State regrow_stalled(const Problem& problem, const State& state, const Params& params, Observer& observer) {
+  State best = state;
+  State current = state;
+  int since_best = 0;
+  for (int round = 0; !observer.should_stop(); ++round) {
+    if (params.growth.regrow_rounds <= 0 || count_full_size(current) == int(current.objects.size())) break;
+    if (observer.has_time_limit() ? since_best >= params.growth.regrow_rounds : round >= params.growth.regrow_rounds)
+      break;
+    current = regrow_round(problem, current, params, observer);
+    ++since_best;
+    if (more_full_size_volume(problem, current, best)) best = current, since_best = 0;
+  }
+  return best;
 }
 
 }  // namespace ipack::engine

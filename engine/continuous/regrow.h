@@ -2,7 +2,8 @@
 // Regrowth rounds: objects that stalled below full size are shrunk a little
 // (paper §4.5 shrinks a replaced object's neighbours to 0.9 of their scale
 // before regrowing them) and the last barrier is run again, which frees them
-// to turn and slide into room the jam hid. Full-size objects keep still.
+// to turn and slide into room the jam hid. Full-size objects keep their
+// size but still centre themselves in their cells.
 
 #include "engine/observer.h"
 #include "engine/params.h"
@@ -17,6 +18,15 @@ namespace ipack::engine {
 /// @param state an intersection-free state
 /// @return an intersection-free state
 State regrow_round(const Problem& problem, const State& state, const Params& params, Observer& observer);
+
+/// Rounds of regrow_round while some object is below full size, keeping the
+/// best state seen (more_full_size_volume). Without a time limit there are
+/// params.growth.regrow_rounds rounds; with one, rounds go on until the limit
+/// or until that many rounds in a row bring no improvement. Returns at
+/// observer.should_stop() after a completed round.
+/// @param state an intersection-free state
+/// @return the best intersection-free state seen
+State regrow_stalled(const Problem& problem, const State& state, const Params& params, Observer& observer);
 
 /// Better of two states for the finish: more volume at full size.
 bool more_full_size_volume(const Problem& problem, const State& a, const State& b);

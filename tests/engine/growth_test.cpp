@@ -1,5 +1,6 @@
 #include "engine/continuous/growth.h"
 #include "engine/continuous/overlap_guard.h"
+#include "engine/continuous/regrow.h"
 #include "engine/object_geometry.h"
 #include "geometry/shapes.h"
 
@@ -50,9 +51,6 @@ double alignment(const Mat3& r) {
   return worst;
 }
 
-// Measured 2026-12-13 with the default parameters: see the test below.
-constexpr int kEightCubesFloor = 1;
-
 }  // namespace
 
 TEST_CASE("growth: a cube alone in a box grows to the box", "[growth]") {
@@ -88,15 +86,15 @@ TEST_CASE("growth: a turned cube in a slightly larger box aligns with it", "[gro
   CHECK(intersection_free(*problem, state));
 }
 
-// Issue 3 asks for all 8 at full size from uniformly random orientations; the
-// continuous stage alone does not get there (randomly turned cubes jam, see
-// BENCHMARKS.md). This guards what it does reach: a floor, not the goal.
-TEST_CASE("growth: eight shrunk, randomly turned cubes in a box of side 1.04", "[growth]") {
+// Issue 3: eight cubes of side 0.5, shrunk and uniformly randomly turned,
+// regrow to full size in a box of side 1.04 (each must end within about 2°
+// of the box's axes), certified.
+TEST_CASE("growth: eight shrunk, randomly turned cubes in a box of side 1.04 all regrow to full size", "[growth]") {
   Params params = fast_params();
   params.growth.sample_spacing = Params().growth.sample_spacing;
-  params.growth.final_iterations = 12;  // keeps the default suite fast
   auto problem = box_problem(1.04, geometry::make_cube(0.5), 8, params);
-  std::mt19937_64 rng(7);
+  const int seed = GENERATE(7, 8, 9, 10, 11);
+  std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> angle(-M_PI, M_PI), coord(-1.0, 1.0);
   State state;
   for (int k = 0; k < 8; ++k) {
@@ -106,9 +104,12 @@ TEST_CASE("growth: eight shrunk, randomly turned cubes in a box of side 1.04", "
   }
   REQUIRE(intersection_free(*problem, state));
   Observer observer;
+  // The pipeline's growth stages: continuous growth, then regrow rounds
+  // (engine/pack.cpp) while a cube is stalled below full size.
   state = continuous_growth(*problem, state, params, observer);
-  WARN("full size: " << count_full_size(state) << " of 8");
-  CHECK(count_full_size(state) >= kEightCubesFloor);
+  state = regrow_stalled(*problem, state, params, observer);
+  INFO("orientation seed " << seed);
+  CHECK(count_full_size(state) == 8);
   CHECK(intersection_free(*problem, state));
 }
 
