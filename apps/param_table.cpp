@@ -10,6 +10,8 @@ std::vector<ParamField> param_fields(engine::Params& p) {
       {"samples-per-object", "interior points per object of the discrete power diagram",
        &p.placement.samples_per_object, 8, 100000},
       {"lloyd-rounds", "centroid steps of the power diagram", &p.placement.lloyd_rounds, 0, 1000},
+      {"grid-start", "1: power-diagram sites start at grid cell centres inside the container (orders equal "
+       "objects into a lattice); 0: at random interior points", &p.placement.grid_start, 0, 1},
       {"initial-rotation",
        "start orientations: uniformly random when >= pi, else the mesh's own orientation turned by at most this "
        "many radians (the paper's 'rotation disturbance' of Fig. 12/14)",

@@ -12,6 +12,7 @@ struct PlacementParams {
   double initial_scale = 0.1;       ///< objects start shrunk to this scale (§4.1, "10 %")
   int samples_per_object = 200;     ///< interior points of the discrete power diagram per object
   int lloyd_rounds = 30;            ///< centroid (Lloyd) steps of the power diagram
+  int grid_start = 1;               ///< 1: diagram sites start on a grid inside the container; 0: at random interior points
   double capacity_tolerance = 0.03; ///< relative error allowed on each cell's capacity
   /// Start orientation: uniformly random when >= π, otherwise the input
   /// orientation turned by at most this angle (radians) about a random axis —

@@ -2,12 +2,17 @@
 
 #include "geometry/samples.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace ipack::engine {
 
 namespace {
+
+constexpr double kContainerVoxelsPerRadius = 24.0;
+constexpr double kContainerVoxelBudget = 2e7;
 
 double max_distance_from(const Mesh& mesh, const Vec3& c) {
   double r = 0.0;
@@ -68,10 +73,19 @@ Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh 
     for (const geometry::LodLevel& level : shape.lods)
       shape.lod_samples.push_back(geometry::surface_samples(level.mesh, spacing));
 
+    shape.level_set = std::make_shared<vdb::LevelSet>(shape.mesh, shape.radius / vdb::kVoxelsPerRadius);
+
     const int shape_index = int(problem->shapes.size());
     problem->shapes.push_back(std::move(shape));
     for (int k = 0; k < input.count; ++k) problem->candidates.push_back(shape_index);
   }
+  // The container's field resolves the smallest object at full size, within
+  // a voxel budget for large containers (the band over its area).
+  double min_radius = std::numeric_limits<double>::infinity();
+  for (const Shape& shape : problem->shapes) min_radius = std::min(min_radius, shape.radius);
+  const double area = geometry::surface_area(problem->container);
+  const double voxel = std::max(min_radius / kContainerVoxelsPerRadius, std::sqrt(2.0 * vdb::kHalfWidth * area / kContainerVoxelBudget));
+  problem->container_level_set = std::make_unique<vdb::LevelSet>(problem->container, voxel);
   return problem;
 }
 

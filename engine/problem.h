@@ -6,6 +6,7 @@
 #include "geometry/exact_intersect.h"
 #include "geometry/lod.h"
 #include "geometry/result.h"
+#include "vdb/level_set.h"
 
 #include <memory>
 #include <string>
@@ -26,6 +27,9 @@ struct Shape {
   std::vector<geometry::LodLevel> lods;  ///< coarsest first, original last
   /// Surface samples (rest coordinates) of each LOD level, vertices first.
   std::vector<std::vector<Vec3>> lod_samples;
+  /// Signed distance field of the original mesh in rest coordinates (voxel
+  /// radius / vdb::kVoxelsPerRadius), for the guard's overlap screen.
+  std::shared_ptr<const vdb::LevelSet> level_set;
 };
 
 struct Problem {
@@ -35,6 +39,7 @@ struct Problem {
   geometry::Box3 container_box;
   std::unique_ptr<geometry::PlacedMesh> container_placed;  ///< identity placement
   std::unique_ptr<geometry::MeshQuery> container_query;    ///< exact side/intersection queries
+  std::unique_ptr<vdb::LevelSet> container_level_set;       ///< for the guard's inside screen
   std::vector<Shape> shapes;
   std::vector<int> candidates;  ///< shape index of every candidate object
 };

@@ -278,7 +278,8 @@ Vec3 MeshQuery::closest_point(const Vec3& p) const {
   return Vec3(CGAL::to_double(c.x()), CGAL::to_double(c.y()), CGAL::to_double(c.z()));
 }
 
-void MeshQuery::nearby_points(const Vec3& p, double radius, std::vector<Vec3>& out) const {
+void MeshQuery::nearby_points(const Vec3& p, double radius, double same_direction_cos,
+                              std::vector<Vec3>& out) const {
   out.clear();
   if (impl_->triangles.empty() || !(radius > 0.0)) return;
   Box3 around;
@@ -286,17 +287,27 @@ void MeshQuery::nearby_points(const Vec3& p, double radius, std::vector<Vec3>& o
   std::vector<SoupTree::Primitive_id> hits;
   impl_->tree.all_intersected_primitives(to_bbox(around, radius), std::back_inserter(hits));
   const Point q = to_point(p);
-  const double r2 = radius * radius;
-  // Points closer than this are one point (a shared edge or vertex, up to round-off).
-  const double same2 = 1e-24 * r2;
   const K::Construct_projected_point_3 project;
+  std::vector<std::pair<double, Vec3>> found;  // (squared distance, point)
+  found.reserve(hits.size());
   for (const auto& it : hits) {
     const Point c = project(*it, q);
     const Vec3 cv(CGAL::to_double(c.x()), CGAL::to_double(c.y()), CGAL::to_double(c.z()));
-    if ((cv - p).squaredNorm() >= r2) continue;
-    bool repeat = false;
-    for (const Vec3& o : out) repeat = repeat || (o - cv).squaredNorm() <= same2;
-    if (!repeat) out.push_back(cv);
+    const double d2 = (cv - p).squaredNorm();
+    if (d2 < radius * radius && d2 > 0.0) found.emplace_back(d2, cv);
+  }
+  std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) {
+    return a.first < b.first || (a.first == b.first && std::lexicographical_compare(a.second.data(), a.second.data() + 3,
+                                                                                     b.second.data(), b.second.data() + 3));
+  });
+  std::vector<Vec3> directions;
+  for (const auto& [d2, c] : found) {
+    const Vec3 u = (c - p) / std::sqrt(d2);
+    bool seen = false;
+    for (const Vec3& w : directions) seen = seen || u.dot(w) > same_direction_cos;
+    if (seen) continue;
+    directions.push_back(u);
+    out.push_back(c);
   }
 }
 

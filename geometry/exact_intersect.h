@@ -56,14 +56,17 @@ class MeshQuery {
   double distance(const Vec3& p) const;
   /// Closest point of the surface to p (double precision); p itself for an empty mesh.
   Vec3 closest_point(const Vec3& p) const;
-  /// Closest points of every triangle closer to p than `radius`, without
-  /// repeats (neighbouring triangles share a closest point on a common edge
-  /// or vertex): the local tangent planes of the surface around p, where the
-  /// single closest point gives only one of the faces of a corner.
-  /// @param p query point
+  /// Closest points of the triangles closer to p than `radius`, one per
+  /// direction seen from p: nearest first, a point is skipped when its
+  /// direction from p is within acos(same_direction_cos) of one already
+  /// taken. These are the local tangent planes of the surface around p: in a
+  /// corner the single closest point gives only one of its faces, while on a
+  /// smooth, finely meshed surface every nearby triangle says the same.
+  /// @param p query point (not on the surface)
   /// @param radius search distance
-  /// @param out receives the points (cleared first)
-  void nearby_points(const Vec3& p, double radius, std::vector<Vec3>& out) const;
+  /// @param same_direction_cos cosine under which two directions are distinct
+  /// @param out receives the points, nearest first (cleared first)
+  void nearby_points(const Vec3& p, double radius, double same_direction_cos, std::vector<Vec3>& out) const;
   /// True when any triangle of `other` meets a triangle of this mesh (exact).
   bool intersects(const PlacedMesh& other) const;
   /// Smallest distance from this surface to `other`'s, over triangle pairs

@@ -40,6 +40,9 @@ constexpr double kWallReach = 0.5;
 // radius): the sparse samples' CAT facets between two nearly touching
 // objects tilt with the sample pattern, the neighbour's mesh does not.
 constexpr double kNeighbourReach = 0.25;
+// Nearby surface points seen from a sample within this angle (cos 0.95: 18°)
+// of a nearer one give one plane: the nearer, which binds first.
+constexpr double kSameDirectionCos = 0.95;
 
 constexpr double kMinFacingCos = 0.5;
 // The solver looks for the largest copy up to this multiple of the cap (the
@@ -76,9 +79,10 @@ void in_arena(int threads, F&& f) {
 std::string describe(const GrowthStats& s) {
   char line[512];
   std::snprintf(line, sizeof line,
-                "%d sites, %d tets, %ld constraints, %d solved, %d grown, %d backed off, %d reverted, %d contacts | "
-                "samples %.2fs tets %.2fs cat %.2fs nlp %.2fs guard %.2fs total %.2fs",
-                s.points, s.tets, s.constraints, s.solved, s.grown, s.backed_off, s.reverted, s.contacts, s.seconds_samples,
+                "%d sites, %d tets, %ld constraints, %d solved, %d grown, %d backed off, %d reverted, %d contacts, "
+                "%d checks (%d screened) | samples %.2fs tets %.2fs cat %.2fs nlp %.2fs guard %.2fs total %.2fs",
+                s.points, s.tets, s.constraints, s.solved, s.grown, s.backed_off, s.reverted, s.contacts,
+                s.guard_checks, s.guard_screened, s.seconds_samples,
                 s.seconds_tetrahedralize, s.seconds_constraints, s.seconds_nlp, s.seconds_guard, s.seconds_total);
   return line;
 }
@@ -217,7 +221,7 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
           // Every wall triangle within reach gives its plane: in a corner
           // the single closest point would guard one wall and let the sample
           // through the other.
-          problem.container_query->nearby_points(x, wall_reach, nearby);
+          problem.container_query->nearby_points(x, wall_reach, kSameDirectionCos, nearby);
           const bool near_wall = !nearby.empty();
           for (const Vec3& c : nearby) {
             const double dist = (x - c).norm();
@@ -244,7 +248,7 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
               far.push_back(other);
               continue;
             }
-            surface[other - 1]->nearby_points(x, neighbour_reach, nearby);
+            surface[other - 1]->nearby_points(x, neighbour_reach, kSameDirectionCos, nearby);
             if (!nearby.empty()) near.push_back(other);
             for (const Vec3& cp : nearby) {
               const double dist = (x - cp).norm();
@@ -290,6 +294,8 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
         ++out.objects[j].contacts[c].age;
   st.backed_off = gs.backed_off;
   st.contacts = gs.contacts;
+  st.guard_checks = gs.checks;
+  st.guard_screened = gs.screened;
   st.reverted = gs.reverted;
   st.seconds_guard = since(t0);
   for (int j = 0; j < n; ++j) {

@@ -20,6 +20,8 @@ struct GrowthStats {
   int backed_off = 0;         ///< objects whose step the guard halved at least once
   int reverted = 0;           ///< objects the guard put back to their old pose
   int contacts = 0;           ///< contact points the guard added as samples
+  int guard_checks = 0;       ///< the guard's object/object and object/container checks
+  int guard_screened = 0;     ///< of those, settled by the level-set screen
   double max_scale_gain = 0.0; ///< largest relative scale increase s_new/s_old − 1
   long nlp_evaluations = 0;   ///< NLopt evaluations over all solved objects
   double min_step_fraction = 1.0;  ///< smallest verified λ of a solved object (1 = solver's answer kept)

@@ -69,6 +69,33 @@ bool start_pose_is_free(const Problem& problem, const State& state, size_t j) {
 
 }  // namespace
 
+std::vector<Vec3> grid_sites(const Problem& problem, int count, std::mt19937_64& rng) {
+  const geometry::Box3& box = problem.container_box;
+  const Vec3 size = box.size();
+  const double longest = size.maxCoeff();
+  std::vector<Vec3> nodes;
+  // Shrink the spacing until enough cell centres lie inside; the grid is
+  // centred in the box, so a box container of k³ equal cells gets exactly
+  // its k×k×k lattice.
+  for (double h = longest; h > longest * 1e-3 && static_cast<int>(nodes.size()) < count; h *= 0.98) {
+    nodes.clear();
+    int m[3];
+    for (int a = 0; a < 3; ++a) m[a] = std::max(1, static_cast<int>(std::floor(size[a] / h * (1.0 + 1e-9))));
+    for (int i = 0; i < m[0]; ++i)
+      for (int j = 0; j < m[1]; ++j)
+        for (int k = 0; k < m[2]; ++k) {
+          const Vec3 idx(i - 0.5 * (m[0] - 1), j - 0.5 * (m[1] - 1), k - 0.5 * (m[2] - 1));
+          const Vec3 x = box.center() + h * idx;
+          if (problem.container_query->side(x) == geometry::Side::kInside) nodes.push_back(x);
+        }
+  }
+  if (static_cast<int>(nodes.size()) > count) {  // more centres than objects: a random subset
+    std::shuffle(nodes.begin(), nodes.end(), rng);
+    nodes.resize(count);
+  }
+  return nodes;
+}
+
 std::vector<Vec3> interior_samples(const Problem& problem, int count, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   const geometry::Box3& box = problem.container_box;
@@ -162,7 +189,9 @@ State initial_placement(const Problem& problem, const Params& params, Observer& 
   std::vector<double> capacities;
   for (int c : selected) capacities.push_back(problem.shapes[problem.candidates[c]].volume / selected_volume * points.size());
   std::vector<Vec3> sites;
-  {
+  if (params.placement.grid_start) sites = grid_sites(problem, static_cast<int>(selected.size()), rng);
+  if (sites.size() != selected.size()) {
+    sites.clear();
     std::vector<size_t> pick(points.size());
     std::iota(pick.begin(), pick.end(), 0);
     std::shuffle(pick.begin(), pick.end(), rng);

@@ -9,6 +9,8 @@
 #include "engine/problem.h"
 #include "engine/state.h"
 
+#include <random>
+
 namespace ipack::engine {
 
 /// Statistics of the power diagram, for the report and tests.
@@ -29,6 +31,15 @@ struct PlacementStats {
 std::vector<Vec3> capacity_power_diagram(const std::vector<Vec3>& points, const std::vector<double>& capacities,
                                          std::vector<Vec3> sites, const PlacementParams& params,
                                          std::vector<int>* assignment = nullptr, double* worst_error = nullptr);
+
+/// Start sites of the power diagram: `count` centres of a regular grid of
+/// cubes, centred in the container's box, that lie inside the container, at
+/// the coarsest spacing giving enough of them (a random subset when there
+/// are more). Lloyd steps from random points leave equal cells disordered,
+/// which jams equal cubes; a lattice start is a fixed point for a box
+/// container (measured on Fig. 12, see README "Design decisions"). Fewer
+/// than `count` only for a container too thin for the finest grid tried.
+std::vector<Vec3> grid_sites(const Problem& problem, int count, std::mt19937_64& rng);
 
 /// Points uniformly distributed inside the container (rejection sampling
 /// against the exact side test), seeded.

@@ -1,5 +1,6 @@
 #include "engine/continuous/overlap_guard.h"
 
+#include "engine/continuous/overlap_screen.h"
 #include "engine/object_geometry.h"
 
 #include <tbb/parallel_for.h>
@@ -158,14 +159,22 @@ State guard_step(const Problem& problem, const State& old, const State& proposed
       }
     }
     if (checks.empty()) break;
-    std::vector<char> bad(checks.size(), 0);
+    std::vector<char> bad(checks.size(), 0), screened(checks.size(), 0);
     std::vector<std::optional<SurfaceContact>> contact(checks.size());
     tbb::parallel_for(0, static_cast<int>(checks.size()), [&](int c) {
       const Check& ck = checks[c];
-      bad[c] = ck.b < 0 ? !inside_container(problem, placed[ck.a]) : !objects_disjoint(placed[ck.a], placed[ck.b]);
+      // The level-set screen first; the exact test only for what it cannot clear.
+      if (ck.b < 0) {
+        screened[c] = screen_inside_container(problem, placed[ck.a]);
+        bad[c] = !screened[c] && !inside_container(problem, placed[ck.a]);
+      } else {
+        screened[c] = screen_apart(problem, cur.objects[ck.a], placed[ck.a], cur.objects[ck.b], placed[ck.b]);
+        bad[c] = !screened[c] && !objects_disjoint(placed[ck.a], placed[ck.b]);
+      }
       if (bad[c]) contact[c] = surface_contact(placed[ck.a], ck.b < 0 ? *problem.container_placed : placed[ck.b]);
     });
     st.checks += static_cast<int>(checks.size());
+    for (char sc : screened) st.screened += sc;
     // Remember where they touched, in each side's rest frame (the poses of
     // this round are the ones checked), with the separating direction
     // estimated from both triangles' normals.

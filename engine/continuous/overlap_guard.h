@@ -13,7 +13,8 @@ namespace ipack::engine {
 /// What the guard did.
 struct GuardStats {
   int rounds = 0;      ///< check rounds (1 when the step was clean)
-  int checks = 0;      ///< exact object/object and object/container tests
+  int checks = 0;      ///< object/object and object/container checks
+  int screened = 0;    ///< checks the level-set screen settled without an exact test
   int backed_off = 0;  ///< objects whose step was halved at least once
   int reverted = 0;    ///< objects put back to their old pose
   int contacts = 0;    ///< contact points recorded as new samples

@@ -1,0 +1,65 @@
+#include "engine/continuous/overlap_guard.h"
+#include "engine/continuous/overlap_screen.h"
+#include "engine/object_geometry.h"
+#include "geometry/shapes.h"
+
+#include <catch2/catch.hpp>
+
+#include <random>
+
+using namespace ipack;
+using namespace ipack::engine;
+using geometry::Vec3;
+
+namespace {
+
+std::unique_ptr<Problem> sphere_problem() {
+  Params params;
+  params.lod.edge_ratios = {};
+  const Vec3 h = Vec3::Constant(2.0);
+  auto pr = build_problem("box.off", geometry::make_box(-h, h),
+                          {{"sphere.off", geometry::make_ellipsoid(0.5, 0.3, 0.2, 32, 16), 2}}, params);
+  REQUIRE(pr.ok());
+  return std::move(pr.value());
+}
+
+}  // namespace
+
+TEST_CASE("overlap screen: it never clears a pair the exact test finds touching", "[screen]") {
+  auto problem = sphere_problem();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> coord(-1.0, 1.0);
+  int cleared = 0, touching = 0;
+  for (int k = 0; k < 400; ++k) {
+    ObjectState a{0, 0, {1.0, Eigen::AngleAxisd(3 * coord(rng), Vec3(coord(rng), coord(rng), 1).normalized()).toRotationMatrix(),
+                         Vec3::Zero()}};
+    ObjectState b{1, 0, {0.5 + 0.5 * std::abs(coord(rng)),
+                         Eigen::AngleAxisd(3 * coord(rng), Vec3(1, coord(rng), coord(rng)).normalized()).toRotationMatrix(),
+                         Vec3(coord(rng), 0.6 * coord(rng), 0.4 * coord(rng))}};
+    const auto pa = placed_object(*problem, a), pb = placed_object(*problem, b);
+    const bool apart = objects_disjoint(pa, pb);
+    touching += !apart;
+    if (screen_apart(*problem, a, pa, b, pb)) {
+      ++cleared;
+      REQUIRE(apart);
+    }
+  }
+  CHECK(touching > 50);  // the sample has both kinds
+  CHECK(cleared > 50);   // and the screen settles a good share
+}
+
+TEST_CASE("overlap screen: inside-container answers agree with the exact test", "[screen]") {
+  auto problem = sphere_problem();
+  std::mt19937_64 rng(6);
+  std::uniform_real_distribution<double> coord(-2.2, 2.2);
+  int cleared = 0;
+  for (int k = 0; k < 400; ++k) {
+    ObjectState a{0, 0, {1.0, geometry::Mat3::Identity(), Vec3(coord(rng), coord(rng), coord(rng))}};
+    const auto pa = placed_object(*problem, a);
+    if (screen_inside_container(*problem, pa)) {
+      ++cleared;
+      REQUIRE(inside_container(*problem, pa));
+    }
+  }
+  CHECK(cleared > 50);
+}
