@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Issue-3 paper scenes through `ipack pack`, each result re-checked by `ipack validate`.
-#   bench/pack_bench.sh [IPACK_OR_BUILD_DIR] [fig12|fig10a|fig14 ...]   (default build/bin/ipack, all scenes)
+#   bench/pack_bench.sh [IPACK_OR_BUILD_DIR] [fig12|fig10a|fig10a-r45|fig14 ...]   (default build/bin/ipack, all scenes)
 # Environment: RUNS=N repeats per scene with seeds SEED..SEED+N-1 (default 1; the table shows
 # medians), SEED (default 1), TIME_LIMIT seconds per run (default 300), OUT (default out/bench/pack),
 # EXTRA_ARGS further `ipack pack` flags appended to every scene (e.g. "--initial-coverage 0.45").
@@ -13,7 +13,7 @@ ipack=$(resolve_ipack "${1:-}")
 state=${TREE_STATE:-$(tree_state)}  # at start: the tree may move during a long run
 shift || true
 scenes=("$@")
-[ ${#scenes[@]} -gt 0 ] || scenes=(fig12 fig10a fig14)
+[ ${#scenes[@]} -gt 0 ] || scenes=(fig12 fig10a fig10a-r45 fig14)
 runs=${RUNS:-1}
 seed0=${SEED:-1}
 time_limit=${TIME_LIMIT:-300}
@@ -40,15 +40,19 @@ scene_args() {
     fig12) printf '%s\n' --container "$scenes_dir/fig12_container.off" --object "$scenes_dir/fig12_cube.off:64" \
              --initial-coverage 1.0 --initial-rotation 0.3 ;;
     fig10a) printf '%s\n' --container "$out/fig10a_container.off" --object "$root/data/cgal/bunny00.off:40" ;;
+    # The same with r = 0.45 (25 bunnies selected): 38 % needs 22 of them at
+    # full size, and r = 0.3 selects 16 (28.8 % at most) before any insertion stage.
+    fig10a-r45) printf '%s\n' --container "$out/fig10a_container.off" --object "$root/data/cgal/bunny00.off:40" \
+             --initial-coverage 0.45 ;;
     fig14) printf '%s\n' --container "$scenes_dir/fig14_container.off" --object "$scenes_dir/l_piece_0.off:4" \
              --object "$scenes_dir/l_piece_1.off:4" --initial-coverage 1.0 --initial-rotation 0.3 ;;
-    *) echo "pack_bench: unknown scene '$1' (fig12, fig10a, fig14)" >&2; exit 2 ;;
+    *) echo "pack_bench: unknown scene '$1' (fig12, fig10a, fig10a-r45, fig14)" >&2; exit 2 ;;
   esac
 }
 paper() {
   case $1 in
     fig12) echo "64/64 in 50 min; target ≥ 60/64 in ≤ 5 min" ;;
-    fig10a) echo "45 % in 28 min; target ≥ 38 % in ≤ 5 min" ;;
+    fig10a | fig10a-r45) echo "45 % in 28 min; target ≥ 38 % in ≤ 5 min" ;;
     fig14) echo "69.9 % in 21 min" ;;
   esac
 }
@@ -57,7 +61,7 @@ failed=0
 rows=()
 for scene in "${scenes[@]}"; do
   scene_args "$scene" > /dev/null
-  [ "$scene" = fig10a ] && bunny_box
+  case $scene in fig10a*) bunny_box ;; esac
   mapfile -t args < <(scene_args "$scene")
   cov=() placed=() wall=() grown=() certified=0 early=0 selected="" candidates="" notes=""
   for ((i = 0; i < runs; ++i)); do

@@ -11,8 +11,8 @@ namespace ipack::engine {
 
 namespace {
 
-constexpr double kContainerVoxelsPerRadius = 24.0;
-constexpr double kContainerVoxelBudget = 2e7;
+constexpr double kContainerVoxelsPerRadius = 12.0;
+constexpr double kContainerVoxelBudget = 2e6;  // bounds build time and memory on large containers
 
 double max_distance_from(const Mesh& mesh, const Vec3& c) {
   double r = 0.0;

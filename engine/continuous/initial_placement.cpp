@@ -19,6 +19,8 @@ namespace {
 constexpr int kMaxDiagramPoints = 20000;
 constexpr int kWeightIterations = 12;
 constexpr int kMaxShrinkSteps = 8;
+// Finest grid tried for the start sites (cells along the longest side).
+constexpr int kMaxGridCells = 200;
 
 // Uniform on SO(3) when max_angle >= π (normalised Gaussian quaternion),
 // otherwise a turn by an angle uniform in [0, max_angle] about a uniform axis.
@@ -74,18 +76,22 @@ std::vector<Vec3> grid_sites(const Problem& problem, int count, std::mt19937_64&
   const Vec3 size = box.size();
   const double longest = size.maxCoeff();
   std::vector<Vec3> nodes;
-  // Shrink the spacing until enough cell centres lie inside; the grid is
-  // centred in the box, so a box container of k³ equal cells gets exactly
-  // its k×k×k lattice.
-  for (double h = longest; h > longest * 1e-3 && static_cast<int>(nodes.size()) < count; h *= 0.98) {
+  // k cells along the box's longest side, as many of about the same size
+  // along the others, each axis split evenly: a box container of k³ equal
+  // objects gets exactly its k×k×k lattice. k grows until enough cell
+  // centres lie inside the container.
+  for (int k = 1; k <= kMaxGridCells && static_cast<int>(nodes.size()) < count; ++k) {
     nodes.clear();
     int m[3];
-    for (int a = 0; a < 3; ++a) m[a] = std::max(1, static_cast<int>(std::floor(size[a] / h * (1.0 + 1e-9))));
+    Vec3 step;
+    for (int a = 0; a < 3; ++a) {
+      m[a] = std::max(1, static_cast<int>(std::lround(size[a] / longest * k)));
+      step[a] = size[a] / m[a];
+    }
     for (int i = 0; i < m[0]; ++i)
       for (int j = 0; j < m[1]; ++j)
-        for (int k = 0; k < m[2]; ++k) {
-          const Vec3 idx(i - 0.5 * (m[0] - 1), j - 0.5 * (m[1] - 1), k - 0.5 * (m[2] - 1));
-          const Vec3 x = box.center() + h * idx;
+        for (int l = 0; l < m[2]; ++l) {
+          const Vec3 x = box.lo + Vec3((i + 0.5) * step.x(), (j + 0.5) * step.y(), (l + 0.5) * step.z());
           if (problem.container_query->side(x) == geometry::Side::kInside) nodes.push_back(x);
         }
   }

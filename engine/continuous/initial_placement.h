@@ -32,10 +32,10 @@ std::vector<Vec3> capacity_power_diagram(const std::vector<Vec3>& points, const 
                                          std::vector<Vec3> sites, const PlacementParams& params,
                                          std::vector<int>* assignment = nullptr, double* worst_error = nullptr);
 
-/// Start sites of the power diagram: `count` centres of a regular grid of
-/// cubes, centred in the container's box, that lie inside the container, at
-/// the coarsest spacing giving enough of them (a random subset when there
-/// are more). Lloyd steps from random points leave equal cells disordered,
+/// Start sites of the power diagram: `count` centres of the cells of a
+/// regular grid over the container's box (each axis split evenly into cells
+/// of about the same size) that lie inside the container, for the coarsest
+/// grid giving enough of them (a random subset when there are more). Lloyd steps from random points leave equal cells disordered,
 /// which jams equal cubes; a lattice start is a fixed point for a box
 /// container (measured on Fig. 12, see README "Design decisions"). Fewer
 /// than `count` only for a container too thin for the finest grid tried.

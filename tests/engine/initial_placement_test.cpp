@@ -6,7 +6,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <array>
+#include <cmath>
 #include <random>
+#include <set>
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -104,4 +107,36 @@ TEST_CASE("initial placement is deterministic for a seed", "[placement]") {
     CHECK(a.objects[i].pose.position == b.objects[i].pose.position);
     CHECK(a.objects[i].pose.rotation == b.objects[i].pose.rotation);
   }
+}
+
+TEST_CASE("grid start: 64 equal objects in a box container start on its 4x4x4 lattice", "[placement]") {
+  Params params;
+  params.lod.edge_ratios = {};
+  auto problem = cube_problem(1.0, 0.2, 64, params);
+  std::mt19937_64 rng(1);
+  const std::vector<Vec3> sites = grid_sites(*problem, 64, rng);
+  REQUIRE(sites.size() == 64);
+  std::set<std::array<int, 3>> cells;
+  for (const Vec3& s : sites) {
+    // Centres of the lattice cells of side 0.25: 0.125, 0.375, 0.625, 0.875.
+    std::array<int, 3> idx{};
+    for (int a = 0; a < 3; ++a) {
+      idx[a] = static_cast<int>(std::floor(s[a] / 0.25));
+      CHECK(s[a] == Approx(0.125 + 0.25 * idx[a]).margin(1e-9));
+    }
+    cells.insert(idx);
+  }
+  CHECK(cells.size() == 64);
+}
+
+TEST_CASE("grid start: in a torus the sites are inside and as many as the objects", "[placement]") {
+  Params params;
+  params.lod.edge_ratios = {};
+  auto pr = build_problem("torus.off", geometry::make_torus(1.0, 0.4, 48, 24),
+                          {{"cube.off", geometry::make_cube(0.1), 30}}, params);
+  REQUIRE(pr.ok());
+  std::mt19937_64 rng(2);
+  const std::vector<Vec3> sites = grid_sites(*pr.value(), 30, rng);
+  REQUIRE(sites.size() == 30);
+  for (const Vec3& s : sites) CHECK(pr.value()->container_query->side(s) == geometry::Side::kInside);
 }
