@@ -1,5 +1,6 @@
 #include "engine/pack.h"
 
+#include "engine/combinatorial/hole_filling.h"
 #include "engine/continuous/growth.h"
 #include "engine/continuous/regrow.h"
 #include "engine/object_geometry.h"
@@ -83,6 +84,9 @@ PackResult pack(const Problem& problem, const Params& params, Observer& observer
 
   // Shrink-and-regrow rounds while some object is stalled below full size.
   state = timed(result.stages, "regrow", observer, [&] { return regrow_stalled(problem, state, params, observer); });
+
+  // Unplaced objects into the largest holes left, while time remains.
+  state = timed(result.stages, "hole filling", observer, [&] { return fill_holes(problem, state, params, observer); });
   result.stopped_early = observer.should_stop();
   result.grown = state;
 

@@ -31,7 +31,8 @@ struct PackResult {
 };
 
 /// Runs: 1 initial placement (§4.1), 2 continuous growth (§4.2), 2b regrow
-/// rounds for objects stalled below full size, 3 finish:
+/// rounds for objects stalled below full size, 2c hole filling (§4.6) with
+/// unplaced objects, 3 finish:
 /// keep objects at full size, certify exactly, drop any object the
 /// certificate rejects until it passes. The result is always certified.
 PackResult pack(const Problem& problem, const Params& params, Observer& observer);

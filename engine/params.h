@@ -35,6 +35,12 @@ struct GrowthParams {
   double jitter = 1e-7;               ///< relative jitter of tetrahedralization sites
 };
 
+struct FillParams {
+  int max_failures = 3;    ///< failed insertions in a row after which hole filling stops (0 = none)
+  int probes = 4000;       ///< interior points probed for the largest empty ball
+  int max_rounds = 0;      ///< insertion attempts in all (0 = until max_failures or the time limit)
+};
+
 struct LodParams {
   double alpha = 0.05;   ///< α of ρ(k) (§4.2.3)
   double beta = 0.5;     ///< β of ρ(k)
@@ -45,6 +51,7 @@ struct Params {
   PlacementParams placement;
   GrowthParams growth;
   LodParams lod;
+  FillParams fill;
   std::uint64_t seed = 1;  ///< every random choice derives from it
   int threads = 0;         ///< 0 = all cores (TBB default)
 };

@@ -25,16 +25,8 @@ double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock:
 // Objects closer than this (relative) to their cap count as having reached it.
 constexpr double kCapTolerance = 1e-9;
 
-// A facet's plane is a faithful bound only near the facet. The 2+2 tets
-// between a skew object edge and wall edge give planes whose extension cuts
-// far in front of the sample (measured before the wall planes below existed:
-// a cube alone in a box reached 1.46 of 2 after 14 iterations with all
-// planes, 1.81 with this filter; on Fig. 12 all planes gave 43 % grown
-// coverage against 50 % with it). Planes
-// that the sample does not face (angle between n and x − q above 60°) are
-// dropped; the exact guard keeps the step safe.
 // Samples closer to the wall than this, times the object's current radius,
-// get the wall's exact tangent plane instead of CAT facets toward the wall.
+// get the wall's exact tangent planes instead of CAT facets toward the wall.
 constexpr double kWallReach = 0.5;
 // Likewise near a neighbour (closer than this times the object's current
 // radius): the sparse samples' CAT facets between two nearly touching
@@ -43,7 +35,14 @@ constexpr double kNeighbourReach = 0.25;
 // Nearby surface points seen from a sample within this angle (cos 0.95: 18°)
 // of a nearer one give one plane: the nearer, which binds first.
 constexpr double kSameDirectionCos = 0.95;
-
+// A facet's plane is a faithful bound only near the facet. The 2+2 tets
+// between a skew object edge and wall edge give planes whose extension cuts
+// far in front of the sample (measured before the wall planes above existed:
+// a cube alone in a box reached 1.46 of 2 after 14 iterations with all
+// planes, 1.81 with this filter; on Fig. 12 all planes gave 43 % grown
+// coverage against 50 % with it). Planes that the sample does not face
+// (angle between n and x − q above 60°) are dropped; the exact guard keeps
+// the step safe.
 constexpr double kMinFacingCos = 0.5;
 // The solver looks for the largest copy up to this multiple of the cap (the
 // cell closes it long before); the applied step is cut to the cap.
@@ -85,6 +84,57 @@ std::string describe(const GrowthStats& s) {
                 s.guard_checks, s.guard_screened, s.seconds_samples,
                 s.seconds_tetrahedralize, s.seconds_constraints, s.seconds_nlp, s.seconds_guard, s.seconds_total);
   return line;
+}
+
+// What the constraints of one object's samples are built from, plus scratch.
+struct SampleContext {
+  const Problem& problem;
+  const geometry::PointConstraints& cat;                                 ///< per-site CAT half-spaces
+  const std::vector<geometry::PlacedMesh>& placed;                        ///< objects at their current poses
+  const std::vector<std::unique_ptr<geometry::MeshQuery>>& surfaces;     ///< queries on `placed`
+  double wall_reach = 0.0;
+  double neighbour_reach = 0.0;
+  std::vector<int> near;      ///< labels whose CAT facets the exact planes replaced
+  std::vector<Vec3> nearby;   ///< scratch of nearby_points
+};
+
+// Half-spaces of one sample (site p, sample i of its object, world position
+// x): exact planes toward the container and toward neighbours within reach,
+// the separating plane of a recent contact, and the CAT facets toward
+// everything else.
+void add_sample_constraints(SampleContext& ctx, int p, int i, const Vec3& x, const Contact* contact,
+                            double length_scale, std::vector<SampleConstraint>& out) {
+  // The container is known exactly: near it, the tangent planes at the
+  // closest points of the wall triangles in reach (one per direction: a
+  // corner gives each of its walls) replace the CAT facets toward the wall,
+  // which would stop the sample halfway and miss the wall between sites.
+  ctx.problem.container_query->nearby_points(x, ctx.wall_reach, kSameDirectionCos, ctx.nearby);
+  const bool near_wall = !ctx.nearby.empty();
+  for (const Vec3& c : ctx.nearby) out.push_back({i, c, (x - c).normalized()});
+  // A recent contact: the point may not advance toward what it touched (a
+  // tiny slack keeps the identity step strictly feasible).
+  if (contact) out.push_back({i, x - 1e-6 * length_scale * contact->normal, contact->normal});
+  // Neighbours within reach: the planes halfway to the neighbour's mesh,
+  // facing the sample. The neighbour does the same from its side, so each
+  // takes half the gap.
+  ctx.near.clear();
+  const geometry::PointConstraints& cat = ctx.cat;
+  for (int c = cat.offsets[p]; c < cat.offsets[p + 1]; ++c) {
+    const int other = cat.planes[c].other;
+    if (other <= 0 || std::find(ctx.near.begin(), ctx.near.end(), other) != ctx.near.end()) continue;
+    if (ctx.placed[other - 1].box.distance(x) >= ctx.neighbour_reach) continue;
+    ctx.surfaces[other - 1]->nearby_points(x, ctx.neighbour_reach, kSameDirectionCos, ctx.nearby);
+    if (ctx.nearby.empty()) continue;
+    ctx.near.push_back(other);
+    for (const Vec3& cp : ctx.nearby) out.push_back({i, 0.5 * (x + cp), (x - cp).normalized()});
+  }
+  for (int c = cat.offsets[p]; c < cat.offsets[p + 1]; ++c) {
+    const geometry::HalfSpace& h = cat.planes[c];
+    if (h.other == 0 ? near_wall : std::find(ctx.near.begin(), ctx.near.end(), h.other) != ctx.near.end()) continue;
+    const Vec3 d = x - h.q;
+    if (d.dot(h.n) < kMinFacingCos * d.norm()) continue;
+    out.push_back({i, h.q, h.n});
+  }
 }
 
 }  // namespace
@@ -186,14 +236,11 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
   // Measured on eight cubes in a box of 1.04: 2 of 8 at full size when
   // objects at their cap kept still; with this and the exact wall and
   // neighbour planes below, 8 of 8 for every orientation seed tried.
-  std::vector<int> solve(n);
-  for (int j = 0; j < n; ++j) solve[j] = j;
   State proposed = state;
-  std::vector<long> counts(solve.size(), 0), evals(solve.size(), 0);
-  std::vector<double> fractions(solve.size(), 1.0);
+  std::vector<long> counts(n, 0), evals(n, 0);
+  std::vector<double> fractions(n, 1.0);
   in_arena(params.threads, [&] {
-    tbb::parallel_for(0, static_cast<int>(solve.size()), [&](int k) {
-      const int j = solve[k];
+    tbb::parallel_for(0, n, [&](int j) {
       const ObjectState& o = state.objects[j];
       const Shape& shape = problem.shapes[o.shape];
       GrowthNlpProblem pr;
@@ -209,74 +256,32 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
       const int lo = base + first[j], hi = base + first[j + 1];
       if (static_cast<std::size_t>(hi) < pc.offsets.size()) {
         pr.constraints.reserve(pc.offsets[hi] - pc.offsets[lo]);
-        const double wall_reach = kWallReach * shape.radius * o.pose.scale;
-        const double neighbour_reach = kNeighbourReach * shape.radius * o.pose.scale;
-        std::vector<int> near, far;
-        std::vector<Vec3> nearby;
+        SampleContext ctx{problem, pc, placed, surface, kWallReach * shape.radius * o.pose.scale,
+                          kNeighbourReach * shape.radius * o.pose.scale, {}, {}};
         for (int p = lo; p < hi; ++p) {
-          const Vec3 x = o.pose.position + o.pose.scale * pr.samples[p - lo];
-          // The container is known exactly: near it, its tangent plane at
-          // the closest point replaces the CAT facets toward the wall, which
-          // would stop the sample halfway and miss the wall between sites.
-          // Every wall triangle within reach gives its plane: in a corner
-          // the single closest point would guard one wall and let the sample
-          // through the other.
-          problem.container_query->nearby_points(x, wall_reach, kSameDirectionCos, nearby);
-          const bool near_wall = !nearby.empty();
-          for (const Vec3& c : nearby) {
-            const double dist = (x - c).norm();
-            if (dist > 0.0) pr.constraints.push_back({p - lo, c, (x - c) / dist});
-          }
-          // A recent contact: the point may not advance toward what it
-          // touched (a tiny slack keeps the identity step strictly feasible).
-          const int contact_index = p - lo - lod_count[j];
-          if (contact_index >= 0) {
-            const Contact& ct = o.contacts[contact_index];
-            if (ct.age < params.growth.contact_life && ct.normal.squaredNorm() > 0)
-              pr.constraints.push_back({p - lo, x - 1e-6 * pr.length_scale * ct.normal, ct.normal});
-          }
-          // Neighbours within reach: the plane through the midpoint to the
-          // closest point of the neighbour's mesh, facing the sample. The
-          // neighbour does the same from its side, so each takes half the gap.
-          near.clear();
-          for (int c = pc.offsets[p]; c < pc.offsets[p + 1]; ++c) {
-            const int other = pc.planes[c].other;
-            if (other <= 0 || std::find(near.begin(), near.end(), other) != near.end()) continue;
-            if (std::find(far.begin(), far.end(), other) != far.end()) continue;
-            const geometry::Box3& box = placed[other - 1].box;
-            if (box.distance(x) >= neighbour_reach) {
-              far.push_back(other);
-              continue;
-            }
-            surface[other - 1]->nearby_points(x, neighbour_reach, kSameDirectionCos, nearby);
-            if (!nearby.empty()) near.push_back(other);
-            for (const Vec3& cp : nearby) {
-              const double dist = (x - cp).norm();
-              if (dist > 0.0) pr.constraints.push_back({p - lo, 0.5 * (x + cp), (x - cp) / dist});
-            }
-          }
-          far.clear();
-          for (int c = pc.offsets[p]; c < pc.offsets[p + 1]; ++c) {
-            if (near_wall && pc.planes[c].other == 0) continue;
-            if (pc.planes[c].other > 0 && std::find(near.begin(), near.end(), pc.planes[c].other) != near.end()) continue;
-            const Vec3 d = x - pc.planes[c].q;
-            if (d.dot(pc.planes[c].n) < kMinFacingCos * d.norm()) continue;
-            pr.constraints.push_back({p - lo, pc.planes[c].q, pc.planes[c].n});
-          }
+          const int i = p - lo;
+          const int contact_index = i - lod_count[j];
+          const Contact* contact = contact_index >= 0 ? &o.contacts[contact_index] : nullptr;
+          if (contact && !(contact->age < params.growth.contact_life && contact->normal.squaredNorm() > 0))
+            contact = nullptr;
+          add_sample_constraints(ctx, p, i, o.pose.position + o.pose.scale * pr.samples[i], contact, pr.length_scale,
+                                 pr.constraints);
         }
       }
-      counts[k] = static_cast<long>(pr.constraints.size());
+      counts[j] = static_cast<long>(pr.constraints.size());
       GrowthNlpResult res = solve_growth_nlp(pr);
-      evals[k] = res.evaluations;
-      fractions[k] = res.step_fraction;
+      evals[j] = res.evaluations;
+      fractions[j] = res.step_fraction;
       geometry::ScaledPose pose = res.pose;
       // Algorithm 1: s·f is capped at the barrier; snap to it when within
       // round-off so that "at full size" means scale == 1 exactly.
-      if (pose.scale >= cap * (1.0 - kCapTolerance)) pose.scale = cap;
+      // (An object above the barrier — hole filling starts the schedule
+      // below its neighbours — keeps its scale: the applied f is at least 1.)
+      if (pose.scale >= cap * (1.0 - kCapTolerance) && pose.scale <= cap * (1.0 + kCapTolerance)) pose.scale = cap;
       proposed.objects[j].pose = pose;
     });
   });
-  st.solved = static_cast<int>(solve.size());
+  st.solved = n;
   for (long c : counts) st.constraints += c;
   for (long e : evals) st.nlp_evaluations += e;
   for (double f : fractions) st.min_step_fraction = std::min(st.min_step_fraction, f);
@@ -314,7 +319,8 @@ State grow_iteration(const Problem& problem, const State& state, double barrier,
   return grow_step(problem, state, options, params, observer, stats);
 }
 
-State continuous_growth(const Problem& problem, const State& state, const Params& params, Observer& observer) {
+State continuous_growth(const Problem& problem, const State& state, const Params& params, Observer& observer,
+                        double from_scale) {
   State cur = state;
   if (cur.objects.empty()) return cur;
   const double step = params.growth.barrier_step > 0.0 ? params.growth.barrier_step : 0.1;
@@ -324,8 +330,9 @@ State continuous_growth(const Problem& problem, const State& state, const Params
     barriers.push_back(b);
     if (b >= 1.0) break;
   }
-  double max_scale = 0.0;
-  for (const ObjectState& o : cur.objects) max_scale = std::max(max_scale, o.pose.scale);
+  double max_scale = from_scale;
+  if (max_scale < 0.0)
+    for (const ObjectState& o : cur.objects) max_scale = std::max(max_scale, o.pose.scale);
   std::size_t start = 0;
   while (start + 1 < barriers.size() && barriers[start] <= max_scale * (1.0 + kCapTolerance)) ++start;
 

@@ -68,7 +68,10 @@ State grow_iteration(const Problem& problem, const State& state, double barrier,
 /// "growth") after every iteration and returns at observer.should_stop()
 /// after a completed iteration.
 /// @param state an intersection-free state
+/// @param from_scale the schedule starts above this scale (default: the
+///        largest object scale); objects above a barrier keep their size
 /// @return an intersection-free state
-State continuous_growth(const Problem& problem, const State& state, const Params& params, Observer& observer);
+State continuous_growth(const Problem& problem, const State& state, const Params& params, Observer& observer,
+                        double from_scale = -1.0);
 
 }  // namespace ipack::engine

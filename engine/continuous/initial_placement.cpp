@@ -22,20 +22,6 @@ constexpr int kMaxShrinkSteps = 8;
 // Finest grid tried for the start sites (cells along the longest side).
 constexpr int kMaxGridCells = 200;
 
-// Uniform on SO(3) when max_angle >= π (normalised Gaussian quaternion),
-// otherwise a turn by an angle uniform in [0, max_angle] about a uniform axis.
-Mat3 random_rotation(std::mt19937_64& rng, double max_angle) {
-  std::normal_distribution<double> normal;
-  if (max_angle >= M_PI) {
-    Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
-    q.normalize();
-    return q.toRotationMatrix();
-  }
-  const Vec3 axis = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
-  const double angle = std::uniform_real_distribution<double>(0.0, max_angle)(rng);
-  return Eigen::AngleAxisd(angle, axis).toRotationMatrix();
-}
-
 // Power cell of every point: argmin_j |x − p_j|² − w_j.
 void assign_cells(const std::vector<Vec3>& points, const std::vector<Vec3>& sites, const std::vector<double>& weights,
                   std::vector<int>& cell) {
@@ -70,6 +56,18 @@ bool start_pose_is_free(const Problem& problem, const State& state, size_t j) {
 }
 
 }  // namespace
+
+Mat3 random_rotation(std::mt19937_64& rng, double max_angle) {
+  std::normal_distribution<double> normal;
+  if (max_angle >= M_PI) {
+    Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
+    q.normalize();
+    return q.toRotationMatrix();
+  }
+  const Vec3 axis = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
+  const double angle = std::uniform_real_distribution<double>(0.0, max_angle)(rng);
+  return Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+}
 
 std::vector<Vec3> grid_sites(const Problem& problem, int count, std::mt19937_64& rng) {
   const geometry::Box3& box = problem.container_box;

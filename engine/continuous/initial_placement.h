@@ -32,6 +32,10 @@ std::vector<Vec3> capacity_power_diagram(const std::vector<Vec3>& points, const 
                                          std::vector<Vec3> sites, const PlacementParams& params,
                                          std::vector<int>* assignment = nullptr, double* worst_error = nullptr);
 
+/// Uniform on SO(3) when max_angle >= π (normalised Gaussian quaternion),
+/// otherwise a turn by an angle uniform in [0, max_angle] about a uniform axis.
+Mat3 random_rotation(std::mt19937_64& rng, double max_angle);
+
 /// Start sites of the power diagram: `count` centres of the cells of a
 /// regular grid over the container's box (each axis split evenly into cells
 /// of about the same size) that lie inside the container, for the coarsest

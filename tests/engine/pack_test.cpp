@@ -23,6 +23,7 @@ std::unique_ptr<Problem> small_problem(const Params& params) {
 Params fast_params() {
   Params params;
   params.growth.iterations_per_barrier = 2;
+  params.fill.max_rounds = 1;  // one hole-filling round keeps the suite fast
   params.seed = 5;
   return params;
 }
@@ -42,7 +43,7 @@ TEST_CASE("pack returns a certified layout of full-size objects", "[pack]") {
   const ValidationReport again = validate_items(problem->container, validate_items_of(*problem, result.state), {});
   CHECK(again.certified);
   CHECK(again.coverage == Approx(coverage(*problem, result.state)));
-  const std::vector<std::string> names = {"initial placement", "continuous growth", "regrow", "finish"};
+  const std::vector<std::string> names = {"initial placement", "continuous growth", "regrow", "hole filling", "finish"};
   REQUIRE(result.stages.size() == names.size());
   for (size_t i = 0; i < names.size(); ++i) CHECK(result.stages[i].name == names[i]);
 }

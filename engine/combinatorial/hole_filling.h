@@ -1,0 +1,46 @@
+#pragma once
+// Hole filling (paper §4.6), after the continuous stages: the largest empty
+// ball left in the container takes an unplaced object, shrunk to fit half
+// the ball, its neighbours shrink a little and the last growth barrier runs
+// again; the round stays if the volume at full size grew. Repeated while
+// unplaced objects and time remain.
+
+#include "engine/observer.h"
+#include "engine/params.h"
+#include "engine/problem.h"
+#include "engine/state.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace ipack::engine {
+
+/// An empty ball of the container: inside it, clear of every object.
+struct Hole {
+  Vec3 centre = Vec3::Zero();
+  double radius = 0.0;  ///< 0: none found
+};
+
+/// The largest empty ball among `probe_count` interior points (seeded): for
+/// each point outside every object, the distance to the nearest surface (the
+/// container's or an object's, exact closest points).
+/// The paper takes CDT circumspheres as approximate medial spheres; probing
+/// interior points gives the same answer for a dense enough sample and needs
+/// no dense tetrahedralization.
+/// Probes inside a ball of `exclude` are skipped.
+Hole largest_hole(const Problem& problem, const State& state, int probe_count, std::uint64_t seed,
+                  const std::vector<Hole>& exclude = {});
+
+/// Rounds of: find the largest hole (away from holes that failed before);
+/// insert the largest unplaced candidate whose volume's ball radius is at
+/// most kMaxObjectPerHole times the hole's, at the hole's centre, randomly
+/// turned, scaled to half the hole; shrink the objects around the hole by
+/// params.growth.regrow_shrink; grow at the last barrier; keep the round when
+/// the volume at full size grew, else undo it. Stops at
+/// observer.should_stop(), when no candidate fits the largest hole, or after
+/// params.fill.max_failures failed insertions in a row.
+/// @param state an intersection-free state
+/// @return an intersection-free state with at least the full-size objects of `state`
+State fill_holes(const Problem& problem, const State& state, const Params& params, Observer& observer);
+
+}  // namespace ipack::engine

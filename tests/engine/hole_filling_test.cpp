@@ -1,0 +1,76 @@
+#include "engine/combinatorial/hole_filling.h"
+#include "engine/continuous/overlap_guard.h"
+#include "engine/object_geometry.h"
+#include "geometry/shapes.h"
+
+#include <catch2/catch.hpp>
+
+using namespace ipack;
+using namespace ipack::engine;
+using geometry::Vec3;
+
+namespace {
+
+std::unique_ptr<Problem> box_with_cubes(double big, double small, int small_count) {
+  Params params;
+  params.lod.edge_ratios = {};
+  auto pr = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3::Constant(1.0)),
+                          {{"big.off", geometry::make_cube(big), 1}, {"small.off", geometry::make_cube(small), small_count}},
+                          params);
+  REQUIRE(pr.ok());
+  return std::move(pr.value());
+}
+
+}  // namespace
+
+TEST_CASE("largest hole: an empty box's is its inscribed ball; an object moves it away", "[fill]") {
+  auto problem = box_with_cubes(0.5, 0.2, 1);
+  State empty;
+  const Hole a = largest_hole(*problem, empty, 4000, 1);
+  CHECK(a.radius == Approx(0.5).margin(0.06));
+  CHECK((a.centre - Vec3::Constant(0.5)).norm() < 0.15);
+  // The big cube in the corner [0, 0.5]^3: the hole is the ball in the far
+  // corner, radius about (√3·0.5 − ... ) bounded by the walls: at most 0.5.
+  State one;
+  one.objects.push_back({0, 0, {1.0, geometry::Mat3::Identity(), Vec3::Constant(0.251)}});
+  const Hole b = largest_hole(*problem, one, 4000, 1);
+  CHECK(b.radius > 0.2);
+  CHECK(b.radius < 0.5);
+  CHECK((b.centre - Vec3::Constant(0.251)).norm() > 0.4);
+  // Excluding that ball gives another, smaller one.
+  const Hole c = largest_hole(*problem, one, 4000, 1, {b});
+  CHECK(c.radius <= b.radius);
+  CHECK((c.centre - b.centre).norm() >= b.radius);
+}
+
+TEST_CASE("hole filling puts unplaced objects into the space left, at full size, intersection-free", "[fill]") {
+  auto problem = box_with_cubes(0.5, 0.3, 3);
+  State state;
+  state.objects.push_back({0, 0, {1.0, geometry::Mat3::Identity(), Vec3::Constant(0.251)}});
+  state.unplaced = {1, 2, 3};
+  Params params;
+  params.lod.edge_ratios = {};
+  Observer observer;
+  const State filled = fill_holes(*problem, state, params, observer);
+  CHECK(count_full_size(filled) >= 3);  // the big cube and at least two of the three small ones
+  CHECK(filled.objects.front().pose.scale == 1.0);
+  std::vector<geometry::PlacedMesh> placed;
+  for (const ObjectState& o : filled.objects) placed.push_back(placed_object(*problem, o));
+  for (std::size_t i = 0; i < placed.size(); ++i) {
+    CHECK(inside_container(*problem, placed[i]));
+    for (std::size_t k = i + 1; k < placed.size(); ++k) CHECK(objects_disjoint(placed[i], placed[k]));
+  }
+  CHECK(filled.objects.size() + filled.unplaced.size() == 4);
+}
+
+TEST_CASE("hole filling is off with zero failures allowed", "[fill]") {
+  auto problem = box_with_cubes(0.5, 0.3, 1);
+  State state;
+  state.unplaced = {0, 1};
+  Params params;
+  params.fill.max_failures = 0;
+  Observer observer;
+  const State out = fill_holes(*problem, state, params, observer);
+  CHECK(out.objects.empty());
+  CHECK(out.unplaced.size() == 2);
+}
