@@ -127,8 +127,8 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
     if (halvings < kMaxStartHalvings) {
       // Room for the newcomer: its neighbours around the hole shrink a
       // little (the paper's §4.5 shrinks a new object's neighbours to 0.9)
-      // and everything regrows at the last barrier. The round counts only if
-      // the volume at full size grows; otherwise the state before it stays.
+      // and everything regrows. The round counts only if the volume at full
+      // size grows; otherwise the state before it stays.
       State trial = cur;
       trial.objects.push_back(object);
       trial.unplaced.erase(std::find(trial.unplaced.begin(), trial.unplaced.end(), pick));
