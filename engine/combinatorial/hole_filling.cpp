@@ -37,14 +37,6 @@ constexpr int kMaxStartHalvings = 6;
 
 double volume_radius(const Shape& shape) { return std::cbrt(3.0 * shape.volume / (4.0 * M_PI)); }
 
-bool start_is_free(const Problem& problem, const State& state, const ObjectState& object) {
-  const geometry::PlacedMesh placed = placed_object(problem, object);
-  if (!inside_container(problem, placed)) return false;
-  for (const ObjectState& other : state.objects)
-    if (!objects_disjoint(placed, placed_object(problem, other))) return false;
-  return true;
-}
-
 }  // namespace
 
 Hole largest_hole(const Problem& problem, const State& state, int probe_count, std::uint64_t seed,
@@ -119,7 +111,7 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
     object.pose.rotation = random_rotation(rng, M_PI);
     object.pose.scale = std::min(1.0, kStartFraction * hole.radius / problem.shapes[object.shape].radius);
     int halvings = 0;
-    while (!start_is_free(problem, cur, object) && halvings < kMaxStartHalvings) {
+    while (!pose_is_free(problem, object, cur.objects, cur.objects.size()) && halvings < kMaxStartHalvings) {
       object.pose.scale *= 0.5;
       ++halvings;
     }

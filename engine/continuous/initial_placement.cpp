@@ -45,16 +45,6 @@ double worst_relative_error(const std::vector<int>& counts, const std::vector<do
   return worst;
 }
 
-// The object at its start pose touches nothing: not the wall, not another
-// object (already accepted), and does not sit inside one.
-bool start_pose_is_free(const Problem& problem, const State& state, size_t j) {
-  const geometry::PlacedMesh mine = placed_object(problem, state.objects[j]);
-  if (!inside_container(problem, mine)) return false;
-  for (size_t k = 0; k < j; ++k)
-    if (!objects_disjoint(mine, placed_object(problem, state.objects[k]))) return false;
-  return true;
-}
-
 }  // namespace
 
 Mat3 random_rotation(std::mt19937_64& rng, double max_angle) {
@@ -226,7 +216,8 @@ State initial_placement(const Problem& problem, const Params& params, Observer& 
     state.objects.push_back(object);
     // Cells ignore shape: shrink until the start pose touches nothing.
     int steps = 0;
-    while (!start_pose_is_free(problem, state, state.objects.size() - 1) && steps < kMaxShrinkSteps) {
+    while (!pose_is_free(problem, state.objects.back(), state.objects, state.objects.size() - 1) &&
+           steps < kMaxShrinkSteps) {
       state.objects.back().pose.scale *= 0.5;
       ++steps;
     }

@@ -129,6 +129,15 @@ bool objects_disjoint(const geometry::PlacedMesh& a, const geometry::PlacedMesh&
   return !nested_in(a, b) && !nested_in(b, a);
 }
 
+bool pose_is_free(const Problem& problem, const ObjectState& object, const std::vector<ObjectState>& others,
+                  std::size_t count) {
+  const geometry::PlacedMesh placed = placed_object(problem, object);
+  if (!inside_container(problem, placed)) return false;
+  for (std::size_t k = 0; k < count && k < others.size(); ++k)
+    if (!objects_disjoint(placed, placed_object(problem, others[k]))) return false;
+  return true;
+}
+
 State guard_step(const Problem& problem, const State& old, const State& proposed, int backoff_halvings,
                  GuardStats* stats) {
   GuardStats local;

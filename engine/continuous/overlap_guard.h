@@ -31,6 +31,11 @@ bool inside_container(const Problem& problem, const geometry::PlacedMesh& object
 /// True when two placed objects neither touch nor nest (exact).
 bool objects_disjoint(const geometry::PlacedMesh& a, const geometry::PlacedMesh& b);
 
+/// True when `object` lies inside the container and is disjoint from the
+/// first `count` objects of `others` (exact): a start pose that needs no guard.
+bool pose_is_free(const Problem& problem, const ObjectState& object, const std::vector<ObjectState>& others,
+                  std::size_t count);
+
 /// Makes a step intersection-free. Objects whose pose differs between `old`
 /// and `proposed` are checked exactly against the container and against
 /// every object whose box overlaps theirs; each object in a conflict halves
