@@ -15,7 +15,7 @@ struct GrowthStats {
   int points = 0;             ///< tetrahedralization sites (objects + container)
   int tets = 0;               ///< tetrahedra
   long constraints = 0;       ///< half-spaces over all solved objects
-  int solved = 0;             ///< objects whose program was solved (not at their cap)
+  int solved = 0;             ///< objects whose program was solved (all of them)
   int grown = 0;              ///< objects whose scale rose after the guard
   int backed_off = 0;         ///< objects whose step the guard halved at least once
   int reverted = 0;           ///< objects the guard put back to their old pose
@@ -41,10 +41,11 @@ struct GrowthStepOptions {
 };
 
 /// One iteration of Algorithm 1's inner loop: samples of every object's LOD
-/// and of the container, Delaunay tetrahedralization, CAT constraints, every
-/// object's program in parallel (results independent of thread count),
-/// scale capped at the barrier, then the exact overlap guard. Objects at
-/// their cap keep still but stay in the tetrahedralization.
+/// and of the container, Delaunay tetrahedralization, CAT constraints plus
+/// exact planes near the wall and near neighbours, every object's program in
+/// parallel (results independent of thread count), the step applied with the
+/// scale capped at the barrier (objects at or above it keep their size but
+/// may centre and turn), then the overlap guard (level-set screen, exact test).
 /// @param problem the problem (shapes with LOD samples, container queries)
 /// @param state an intersection-free state
 /// @param options barrier and LOD choice; the barrier is used as given (no cap at 1)

@@ -95,3 +95,25 @@ TEST_CASE("growth NLP: an infeasible start gives the identity step", "[growth_nl
   CHECK(res.step_fraction == 0.0);
   CHECK(res.pose.position == pr.position);
 }
+
+TEST_CASE("growth NLP: at its cap an object keeps its size but centres and turns (Algorithm 1)", "[growth_nlp]") {
+  const double a = 10.0 * M_PI / 180.0;
+  Mat3 rz;
+  rz << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
+  GrowthNlpProblem pr;
+  pr.samples = cube_corners(0.5, rz);
+  pr.rotation = rz;
+  pr.scale = 1.0;
+  pr.position = Vec3(0.2, 0.0, 0.0);  // off centre in the box [-1, 1]^3
+  pr.f_max = 10.0;
+  pr.f_cap = 1.0;  // already at the barrier
+  pr.length_scale = 0.5;
+  add_box_planes(pr, Vec3(-1, -1, -1), Vec3(1, 1, 1));
+  const auto res = solve_growth_nlp(pr);
+  CHECK(res.f == 1.0);
+  CHECK(res.pose.scale == 1.0);
+  // The largest copy is axis-aligned and centred: the capped step still turns and moves there.
+  for (int c = 0; c < 3; ++c) CHECK(res.pose.rotation.col(c).cwiseAbs().maxCoeff() == Approx(1.0).epsilon(1e-6));
+  CHECK(res.pose.position.norm() < 1e-4);
+  CHECK(ipack::engine::min_growth_constraint(pr, res.f, res.theta, res.t) >= 0.0);
+}
