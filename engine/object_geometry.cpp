@@ -17,6 +17,11 @@ geometry::PlacedMesh placed_object_rigid(const Problem& problem, const ObjectSta
                                     geometry::transformed_vertices(shape.mesh, object.pose.rigid(shape.centroid)));
 }
 
+Vec3 rest_point(const Problem& problem, const ObjectState& object, const Vec3& world) {
+  return problem.shapes[object.shape].centroid +
+         object.pose.rotation.transpose() * (world - object.pose.position) / object.pose.scale;
+}
+
 double coverage(const Problem& problem, const State& state) {
   double packed = 0.0;
   for (const ObjectState& o : state.objects) packed += std::pow(o.pose.scale, 3) * problem.shapes[o.shape].volume;

@@ -16,6 +16,10 @@ geometry::PlacedMesh placed_object(const Problem& problem, const ObjectState& ob
 /// (x = R·v + (p − R·c0)), exactly what the layout file will define.
 geometry::PlacedMesh placed_object_rigid(const Problem& problem, const ObjectState& object);
 
+/// A world point back in the object's rest frame (its mesh's coordinates):
+/// c0 + Rᵀ·(x − p)/s, the inverse of x = p + s·R·(v − c0).
+Vec3 rest_point(const Problem& problem, const ObjectState& object, const Vec3& world);
+
 /// Σ s³·V(shape) / V(container).
 double coverage(const Problem& problem, const State& state);
 

@@ -81,11 +81,6 @@ std::optional<SurfaceContact> surface_contact(const geometry::PlacedMesh& a, con
   return SurfaceContact{triangle_contact(ta, tb), unit_normal(ta), unit_normal(tb)};
 }
 
-// World point x on the object's surface at `pose`, back in rest coordinates.
-Vec3 to_rest(const Problem& problem, const ObjectState& object, const geometry::ScaledPose& pose, const Vec3& x) {
-  return problem.shapes[object.shape].centroid + pose.rotation.transpose() * (x - pose.position) / pose.scale;
-}
-
 // Keeps contacts apart (a cluster of near-equal points adds constraints,
 // not information) and bounded in number; a repeated contact is renewed.
 constexpr int kMaxContacts = 400;
@@ -198,7 +193,7 @@ State guard_step(const Problem& problem, const State& old, const State& proposed
         if (j < 0) continue;
         ObjectState& o = cur.objects[j];
         const Vec3 normal = ck.b < 0 ? Vec3::Zero() : Vec3(side == 0 ? into_a : -into_a);
-        add_contact(o.contacts, {to_rest(problem, o, o.pose, sc.point), normal, 0},
+        add_contact(o.contacts, {rest_point(problem, o, sc.point), normal, 0},
                     2e-4 * problem.shapes[o.shape].radius);
       }
       ++st.contacts;

@@ -1,5 +1,6 @@
 #include "engine/continuous/overlap_screen.h"
 
+#include "engine/object_geometry.h"
 #include "vdb/level_set.h"
 
 #include <algorithm>
@@ -26,17 +27,11 @@ bool box_meets(const Vec3& lo, const Vec3& hi, const geometry::Box3& box) {
   return (lo.array() <= box.hi.array()).all() && (box.lo.array() <= hi.array()).all();
 }
 
-// World point x in the rest frame of `object`, and the world length of one rest unit.
-Vec3 to_rest(const Problem& problem, const ObjectState& object, const Vec3& x) {
-  return problem.shapes[object.shape].centroid +
-         object.pose.rotation.transpose() * (x - object.pose.position) / object.pose.scale;
-}
-
 // Lower bound of the signed world distance from x to the object's surface (0: unknown).
 double object_distance_bound(const Problem& problem, const ObjectState& object, const Vec3& x) {
   const vdb::LevelSet* ls = problem.shapes[object.shape].level_set.get();
   if (!ls) return 0.0;
-  return object.pose.scale * ls->distance_bound(to_rest(problem, object, x));
+  return object.pose.scale * ls->distance_bound(rest_point(problem, object, x));
 }
 
 }  // namespace

@@ -30,6 +30,22 @@ std::vector<Vec3> cube_corners(double half, const Mat3& r) {
   return out;
 }
 
+// A cube of half-size 0.5, turned 10° about z, at scale 1 in the box [-1, 1]^3.
+GrowthNlpProblem turned_cube_in_box(const Vec3& position) {
+  const double a = 10.0 * M_PI / 180.0;
+  Mat3 rz;
+  rz << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
+  GrowthNlpProblem pr;
+  pr.samples = cube_corners(0.5, rz);
+  pr.rotation = rz;
+  pr.scale = 1.0;
+  pr.position = position;
+  pr.f_max = 10.0;
+  pr.length_scale = 0.5;
+  add_box_planes(pr, Vec3(-1, -1, -1), Vec3(1, 1, 1));
+  return pr;
+}
+
 }  // namespace
 
 TEST_CASE("growth NLP: cube corners in a box of six planes reach the analytic scale", "[growth_nlp]") {
@@ -65,16 +81,7 @@ TEST_CASE("growth NLP: the barrier caps f", "[growth_nlp]") {
 }
 
 TEST_CASE("growth NLP: a rotated cube turns to align with the box", "[growth_nlp]") {
-  const double a = 10.0 * M_PI / 180.0;
-  Mat3 rz;
-  rz << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
-  GrowthNlpProblem pr;
-  pr.samples = cube_corners(0.5, rz);
-  pr.rotation = rz;
-  pr.scale = 1.0;
-  pr.f_max = 10.0;
-  pr.length_scale = 0.5;
-  add_box_planes(pr, Vec3(-1, -1, -1), Vec3(1, 1, 1));
+  const GrowthNlpProblem pr = turned_cube_in_box(Vec3::Zero());
   const auto res = solve_growth_nlp(pr);
   // Unrotated the best is 1 / (0.5 (cos a + sin a)) ≈ 1.70; aligned it is 2.
   CHECK(res.f == Approx(2.0).epsilon(1e-4));
@@ -97,18 +104,8 @@ TEST_CASE("growth NLP: an infeasible start gives the identity step", "[growth_nl
 }
 
 TEST_CASE("growth NLP: at its cap an object keeps its size but centres and turns (Algorithm 1)", "[growth_nlp]") {
-  const double a = 10.0 * M_PI / 180.0;
-  Mat3 rz;
-  rz << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
-  GrowthNlpProblem pr;
-  pr.samples = cube_corners(0.5, rz);
-  pr.rotation = rz;
-  pr.scale = 1.0;
-  pr.position = Vec3(0.2, 0.0, 0.0);  // off centre in the box [-1, 1]^3
-  pr.f_max = 10.0;
+  GrowthNlpProblem pr = turned_cube_in_box(Vec3(0.2, 0.0, 0.0));  // off centre
   pr.f_cap = 1.0;  // already at the barrier
-  pr.length_scale = 0.5;
-  add_box_planes(pr, Vec3(-1, -1, -1), Vec3(1, 1, 1));
   const auto res = solve_growth_nlp(pr);
   CHECK(res.f == 1.0);
   CHECK(res.pose.scale == 1.0);
