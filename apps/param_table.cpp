@@ -30,8 +30,10 @@ std::vector<ParamField> param_fields(engine::Params& p) {
       {"regrow-shrink", "scale factor of a regrow round (paper: 0.9)", &p.growth.regrow_shrink, 0.1, 0.999},
       {"contact-life", "iterations a contact found by the exact overlap guard keeps its separating plane (0 = off)",
        &p.growth.contact_life, 0, 1000},
-      {"fill-failures", "hole filling (paper 4.6): failed insertions of unplaced objects in a row before it stops "
+      {"fill-failures", "hole filling (paper 4.6): rounds in a row that place no unplaced object before it stops "
        "(0 = no hole filling)", &p.fill.max_failures, 0, 1000},
+      {"fill-batch", "hole filling: holes filled at once per round, one object each, the largest holes apart from "
+       "one another (0 = all such holes, up to the unplaced count)", &p.fill.batch, 0, 100000},
       {"lod-alpha", "alpha of the level-of-detail curve rho(k) (paper: 0.05)", &p.lod.alpha, 1e-4, 1.0},
       {"lod-beta", "beta of rho(k), in (0,1) (paper: 0.5)", &p.lod.beta, 0.01, 0.99},
   };

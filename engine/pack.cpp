@@ -1,5 +1,6 @@
 #include "engine/pack.h"
 
+#include "engine/combinatorial/enlargement.h"
 #include "engine/combinatorial/hole_filling.h"
 #include "engine/continuous/growth.h"
 #include "engine/continuous/regrow.h"
@@ -84,6 +85,9 @@ PackResult pack(const Problem& problem, const Params& params, Observer& observer
 
   // Shrink-and-regrow rounds while some object is stalled below full size.
   state = timed(result.stages, "regrow", observer, [&] { return regrow_stalled(problem, state, params, observer); });
+
+  // Objects still stalled grow into the room their neighbours leave (§4.4).
+  state = timed(result.stages, "enlargement", observer, [&] { return enlarge_stalled(problem, state, params, observer); });
 
   // Unplaced objects into the largest holes left, while time remains.
   state = timed(result.stages, "hole filling", observer, [&] { return fill_holes(problem, state, params, observer); });

@@ -36,9 +36,10 @@ struct GrowthParams {
 };
 
 struct FillParams {
-  int max_failures = 3;    ///< failed insertions in a row after which hole filling stops (0 = none)
+  int max_failures = 3;    ///< failed insertion rounds in a row after which hole filling stops (0 = none)
   int probes = 4000;       ///< interior points probed for the largest empty ball
-  int max_rounds = 0;      ///< insertion attempts in all (0 = until max_failures or the time limit)
+  int max_rounds = 0;      ///< insertion rounds in all (0 = until max_failures or the time limit)
+  int batch = 1;           ///< holes filled per round, each with one object (0 = every hole found apart from the others)
 };
 
 struct LodParams {

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <memory>
 #include <random>
@@ -39,8 +40,8 @@ double volume_radius(const Shape& shape) { return std::cbrt(3.0 * shape.volume /
 
 }  // namespace
 
-Hole largest_hole(const Problem& problem, const State& state, int probe_count, std::uint64_t seed,
-                  const std::vector<Hole>& exclude) {
+std::vector<Hole> find_holes(const Problem& problem, const State& state, int probe_count, std::uint64_t seed,
+                             double min_radius, int max_count, const std::vector<Hole>& exclude) {
   const int n = static_cast<int>(state.objects.size());
   std::vector<geometry::PlacedMesh> placed(n);
   std::vector<std::unique_ptr<geometry::MeshQuery>> query(n);
@@ -63,87 +64,144 @@ Hole largest_hole(const Problem& problem, const State& state, int probe_count, s
     }
     free[i] = r;
   });
-  Hole best;
-  for (std::size_t i = 0; i < probes.size(); ++i) {
-    if (free[i] <= best.radius) continue;
-    const bool excluded = std::any_of(exclude.begin(), exclude.end(), [&](const Hole& h) {
-      return (h.centre - probes[i]).norm() < h.radius;
-    });
-    if (!excluded) best = {probes[i], free[i]};
+  // Largest first; ties by probe index keep the choice deterministic.
+  std::vector<int> order(probes.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return free[a] > free[b]; });
+  std::vector<Hole> holes;
+  for (int i : order) {
+    if (static_cast<int>(holes.size()) >= max_count || !(free[i] > 0.0) || free[i] < min_radius) break;
+    const Vec3& x = probes[i];
+    const bool excluded =
+        std::any_of(exclude.begin(), exclude.end(), [&](const Hole& h) { return (h.centre - x).norm() < h.radius; });
+    // The paper keeps the medial spheres not covered or crossed by a bigger one.
+    const bool crossed = std::any_of(holes.begin(), holes.end(),
+                                     [&](const Hole& h) { return (h.centre - x).norm() < h.radius + free[i]; });
+    if (!excluded && !crossed) holes.push_back({x, free[i]});
   }
-  return best;
+  return holes;
+}
+
+Hole largest_hole(const Problem& problem, const State& state, int probe_count, std::uint64_t seed,
+                  const std::vector<Hole>& exclude) {
+  const std::vector<Hole> holes = find_holes(problem, state, probe_count, seed, 0.0, 1, exclude);
+  return holes.empty() ? Hole{} : holes.front();
 }
 
 State fill_holes(const Problem& problem, const State& state, const Params& params, Observer& observer) {
   State cur = state;
   if (params.fill.max_failures <= 0) return cur;
   std::mt19937_64 rng(params.seed ^ 0x5bd1e995ull);
-  std::vector<Hole> failed;  // holes an insertion failed in: probes near them are skipped
+  std::vector<Hole> failed;  // holes whose insertions failed: probes in them are skipped
   int failures = 0;
   for (int round = 0; !cur.unplaced.empty() && failures < params.fill.max_failures && !observer.should_stop() &&
                       (params.fill.max_rounds <= 0 || round < params.fill.max_rounds);
        ++round) {
-    // The largest hole away from those that failed: the state there has not
-    // changed enough to expect another outcome.
-    const Hole hole = largest_hole(problem, cur, params.fill.probes, params.seed + 7919ull * (round + 1), failed);
-    if (!(hole.radius > 0.0)) {
-      observer.on_message("hole filling: no empty space found");
+    // Holes that can take the smallest unplaced object, largest first,
+    // pairwise apart, away from those that failed before: the state there
+    // has not changed enough to expect another outcome.
+    double smallest = std::numeric_limits<double>::infinity();
+    for (int c : cur.unplaced) smallest = std::min(smallest, volume_radius(problem.shapes[problem.candidates[c]]));
+    const int batch = params.fill.batch > 0 ? params.fill.batch : static_cast<int>(cur.unplaced.size());
+    const std::vector<Hole> holes =
+        find_holes(problem, cur, params.fill.probes, params.seed + 7919ull * (round + 1), smallest / kMaxObjectPerHole,
+                   std::min<int>(batch, static_cast<int>(cur.unplaced.size())), failed);
+    if (holes.empty()) {
+      const Hole largest = largest_hole(problem, cur, params.fill.probes, params.seed + 7919ull * (round + 1), failed);
+      observer.on_message(largest.radius > 0.0
+                              ? "hole filling: the largest hole left (radius " + std::to_string(largest.radius) +
+                                    ") is too small for every unplaced object"
+                              : "hole filling: no empty space found");
       break;
     }
 
-    // The largest unplaced candidate the hole can plausibly take.
-    int pick = -1;
-    for (int c : cur.unplaced) {
-      const Shape& shape = problem.shapes[problem.candidates[c]];
-      if (volume_radius(shape) > kMaxObjectPerHole * hole.radius) continue;
-      if (pick < 0 || shape.volume > problem.shapes[problem.candidates[pick]].volume) pick = c;
-    }
-    if (pick < 0) {  // nothing fits the largest hole: no smaller hole will take more
-      observer.on_message("hole filling: the largest hole (radius " + std::to_string(hole.radius) +
-                          ") is too small for every unplaced object");
-      break;
-    }
-
-    ObjectState object;
-    object.candidate = pick;
-    object.shape = problem.candidates[pick];
-    object.pose.position = hole.centre;
-    object.pose.rotation = random_rotation(rng, M_PI);
-    object.pose.scale = std::min(1.0, kStartFraction * hole.radius / problem.shapes[object.shape].radius);
-    int halvings = 0;
-    while (!pose_is_free(problem, object, cur.objects, cur.objects.size()) && halvings < kMaxStartHalvings) {
-      object.pose.scale *= 0.5;
-      ++halvings;
-    }
-    bool kept = false;
-    if (halvings < kMaxStartHalvings) {
-      // Room for the newcomer: its neighbours around the hole shrink a
-      // little (the paper's §4.5 shrinks a new object's neighbours to 0.9)
-      // and everything regrows. The round counts only if the volume at full
-      // size grows; otherwise the state before it stays.
-      State trial = cur;
+    // Each hole takes the largest unplaced candidate it can plausibly hold,
+    // turned at random, its bounding radius half the hole's.
+    State trial = cur;
+    std::vector<int> newcomers;  // indices into trial.objects
+    std::vector<Hole> used;
+    double start_scale = 1.0;
+    for (const Hole& hole : holes) {
+      int pick = -1;
+      for (int c : trial.unplaced) {
+        const Shape& shape = problem.shapes[problem.candidates[c]];
+        if (volume_radius(shape) > kMaxObjectPerHole * hole.radius) continue;
+        if (pick < 0 || shape.volume > problem.shapes[problem.candidates[pick]].volume) pick = c;
+      }
+      if (pick < 0) continue;
+      ObjectState object;
+      object.candidate = pick;
+      object.shape = problem.candidates[pick];
+      object.pose.position = hole.centre;
+      object.pose.rotation = random_rotation(rng, M_PI);
+      object.pose.scale = std::min(1.0, kStartFraction * hole.radius / problem.shapes[object.shape].radius);
+      int halvings = 0;
+      while (!pose_is_free(problem, object, trial.objects, trial.objects.size()) && halvings < kMaxStartHalvings) {
+        object.pose.scale *= 0.5;
+        ++halvings;
+      }
+      if (halvings >= kMaxStartHalvings) continue;
+      newcomers.push_back(static_cast<int>(trial.objects.size()));
       trial.objects.push_back(object);
       trial.unplaced.erase(std::find(trial.unplaced.begin(), trial.unplaced.end(), pick));
+      used.push_back(hole);
+      start_scale = std::min(start_scale, object.pose.scale);
+    }
+
+    bool kept = false;
+    int placed_now = 0;
+    if (!newcomers.empty()) {
+      // Room for the newcomers: the objects around each hole shrink a little
+      // (the paper's §4.5 shrinks a new object's neighbours to 0.9) and
+      // everything regrows, the barriers rising from the smallest newcomer's
+      // size: newcomers grow first while the others hold theirs.
+      // Only the newcomers and the objects they could reach at full size
+      // take part ("let them iteratively grow in local CDT cells"); the rest
+      // hold still, and their far samples leave the tetrahedralization.
       State shrunk = trial;
-      const double reach = kNeighbourhood * hole.radius;
-      for (std::size_t j = 0; j + 1 < shrunk.objects.size(); ++j) {
+      std::vector<char> active(trial.objects.size(), 0);
+      for (std::size_t j = 0; j < trial.objects.size(); ++j) {
+        if (j >= cur.objects.size()) {
+          active[j] = 1;
+          continue;
+        }
         ObjectState& o = shrunk.objects[j];
-        if (placed_object(problem, o).box.distance(hole.centre) < reach) {
-          o.pose.scale *= params.growth.regrow_shrink;
-          o.contacts.clear();
+        const geometry::Box3 box = placed_object(problem, o).box;
+        for (std::size_t h = 0; h < used.size(); ++h) {
+          const double d = box.distance(used[h].centre);
+          const double reach = problem.shapes[trial.objects[newcomers[h]].shape].radius + used[h].radius;
+          if (d < reach) active[j] = 1;
+          if (d < kNeighbourhood * used[h].radius && o.pose.scale == trial.objects[j].pose.scale) {
+            o.pose.scale *= params.growth.regrow_shrink;
+            o.contacts.clear();
+          }
         }
       }
       shrunk = guard_step(problem, trial, shrunk, params.growth.backoff_halvings);
-      // The barriers rise from the newcomer's size: it grows first while the
-      // others hold theirs, then they regrow together (§4.2's schedule).
-      State grown = continuous_growth(problem, shrunk, params, observer, object.pose.scale);
-      // A near miss (one object just short) gets a few regrow rounds.
-      for (int r = 0; r < kRegrowRounds && count_full_size(grown) < int(grown.objects.size()) &&
-                      !more_full_size_volume(problem, grown, cur) && !observer.should_stop();
-           ++r)
-        grown = regrow_round(problem, grown, params, observer);
-      kept = more_full_size_volume(problem, grown, cur);
-      if (kept) cur = std::move(grown);
+      State grown = continuous_growth(problem, shrunk, params, observer, start_scale, active);
+      // Near misses get a few regrow rounds while they help.
+      for (int r = 0; r < kRegrowRounds && count_full_size(grown) < int(grown.objects.size()) && !observer.should_stop();
+           ++r) {
+        State next = regrow_round(problem, grown, params, observer, active);
+        if (!more_full_size_volume(problem, next, grown)) break;
+        grown = std::move(next);
+      }
+      // Newcomers below full size are abandoned (the paper drops them);
+      // removing objects keeps the state intersection-free.
+      State settled;
+      settled.unplaced = grown.unplaced;
+      for (std::size_t j = 0; j < grown.objects.size(); ++j) {
+        const bool newcomer = j >= cur.objects.size();
+        if (newcomer && grown.objects[j].pose.scale < 1.0) {
+          settled.unplaced.push_back(grown.objects[j].candidate);
+        } else {
+          settled.objects.push_back(grown.objects[j]);
+          if (newcomer) ++placed_now;
+        }
+      }
+      std::sort(settled.unplaced.begin(), settled.unplaced.end());
+      kept = more_full_size_volume(problem, settled, cur);
+      if (kept) cur = std::move(settled);
     }
     Progress pg;
     pg.stage = "hole filling";
@@ -153,15 +211,18 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
     pg.objects = static_cast<int>(cur.objects.size());
     pg.coverage = coverage(problem, cur);
     pg.seconds = observer.seconds();
-    pg.detail = "hole radius " + std::to_string(hole.radius) + ", newcomer start scale " +
-                std::to_string(object.pose.scale) + (kept ? ": kept" : ": no gain, round undone");
+    char detail[256];
+    std::snprintf(detail, sizeof detail, "%zu holes (radius %.4g to %.4g), %zu inserted from scale %.3g, %d at full size%s",
+                  holes.size(), holes.back().radius, holes.front().radius, newcomers.size(), start_scale, placed_now,
+                  kept ? ": kept" : ": no gain, round undone");
+    pg.detail = detail;
     observer.on_progress(pg);
     if (kept) {
       failures = 0;
       failed.clear();
     } else {
       ++failures;
-      failed.push_back(hole);
+      failed.insert(failed.end(), used.begin(), used.end());
     }
   }
   return cur;

@@ -1,8 +1,9 @@
 #pragma once
-// Hole filling (paper §4.6), after the continuous stages: the largest empty
-// ball left in the container takes an unplaced object, shrunk to fit half
-// the ball, its neighbours shrink a little and the last growth barrier runs
-// again; the round stays if the volume at full size grew. Repeated while
+// Hole filling (paper §4.6), after the continuous stages: the empty balls
+// left in the container, largest first and apart from one another, each take
+// an unplaced object shrunk to fit half the ball; their neighbours shrink a
+// little and everything grows again; newcomers below full size are dropped
+// and the round stays if the volume at full size grew. Repeated while
 // unplaced objects and time remain.
 
 #include "engine/observer.h"
@@ -31,14 +32,23 @@ struct Hole {
 Hole largest_hole(const Problem& problem, const State& state, int probe_count, std::uint64_t seed,
                   const std::vector<Hole>& exclude = {});
 
-/// Rounds of: find the largest hole (away from holes that failed before);
-/// insert the largest unplaced candidate whose volume's ball radius is at
-/// most kMaxObjectPerHole times the hole's, at the hole's centre, randomly
-/// turned, scaled to half the hole; shrink the objects around the hole by
-/// params.growth.regrow_shrink; grow at the last barrier; keep the round when
-/// the volume at full size grew, else undo it. Stops at
-/// observer.should_stop(), when no candidate fits the largest hole, or after
-/// params.fill.max_failures failed insertions in a row.
+/// Up to `max_count` empty balls among `probe_count` interior points, largest
+/// first, each of radius at least `min_radius`, none crossing a larger one
+/// (the paper keeps the medial spheres "not covered or crossed by other
+/// bigger medial spheres") and none centred in an `exclude` ball.
+std::vector<Hole> find_holes(const Problem& problem, const State& state, int probe_count, std::uint64_t seed,
+                             double min_radius, int max_count, const std::vector<Hole>& exclude = {});
+
+/// Rounds of: find the holes (find_holes, away from holes that failed
+/// before, at most params.fill.batch); put into each the largest unplaced
+/// candidate whose volume's ball radius is at most kMaxObjectPerHole times
+/// the hole's, at the hole's centre, randomly turned, scaled to half the
+/// hole; shrink the objects around the holes by params.growth.regrow_shrink;
+/// grow from the smallest newcomer's scale, with regrow rounds while they
+/// help; drop newcomers below full size; keep the round when the volume at
+/// full size grew, else undo it. Stops at observer.should_stop(), when no
+/// candidate fits the largest hole, or after params.fill.max_failures
+/// rounds in a row without gain.
 /// @param state an intersection-free state
 /// @return an intersection-free state with at least the full-size objects of `state`
 State fill_holes(const Problem& problem, const State& state, const Params& params, Observer& observer);

@@ -32,6 +32,12 @@ constexpr double kWallReach = 0.5;
 // radius): the sparse samples' CAT facets between two nearly touching
 // objects tilt with the sample pattern, the neighbour's mesh does not.
 constexpr double kNeighbourReach = 0.25;
+// Growth in CDT cells (§4.4): the reach toward neighbours, times the
+// object's current radius, within which their exact surfaces bound the
+// samples; and the share of the gap a sample may close per step (all of it
+// would let an edge graze the neighbour, which the guard then backs off).
+constexpr double kCdtNeighbourReach = 1.0;
+constexpr double kCdtGapShare = 0.95;
 // Nearby surface points seen from a sample within this angle (cos 0.95: 18°)
 // of a nearer one give one plane: the nearer, which binds first.
 constexpr double kSameDirectionCos = 0.95;
@@ -47,6 +53,11 @@ constexpr double kMinFacingCos = 0.5;
 // The solver looks for the largest copy up to this multiple of the cap (the
 // cell closes it long before); the applied step is cut to the cap.
 constexpr double kSolverReach = 100.0;
+// A step that solves some objects only (GrowthStepOptions::active)
+// tetrahedralizes the objects and wall sites within this distance, times the
+// largest solved object's full-size radius, of a solved object's box: enough
+// for their cells to close on real neighbours at any size they grow to.
+constexpr double kContextReach = 1.5;
 // Iterations without progress after which the last barrier stops.
 constexpr int kPatience = 3;
 
@@ -94,6 +105,7 @@ struct SampleContext {
   const std::vector<std::unique_ptr<geometry::MeshQuery>>& surfaces;     ///< queries on `placed`
   double wall_reach = 0.0;
   double neighbour_reach = 0.0;
+  double gap_share = 0.5;     ///< how far toward a neighbour's surface its plane lies (CAT: halfway)
   std::vector<int> near;      ///< labels whose CAT facets the exact planes replaced
   std::vector<Vec3> nearby;   ///< scratch of nearby_points
 };
@@ -116,7 +128,8 @@ void add_sample_constraints(SampleContext& ctx, int p, int i, const Vec3& x, con
   if (contact) out.push_back({i, x - 1e-6 * length_scale * contact->normal, contact->normal});
   // Neighbours within reach: the planes halfway to the neighbour's mesh,
   // facing the sample. The neighbour does the same from its side, so each
-  // takes half the gap.
+  // takes half the gap. (In a CDT cell the neighbour holds still and the
+  // plane lies near its surface.)
   ctx.near.clear();
   const geometry::PointConstraints& cat = ctx.cat;
   for (int c = cat.offsets[p]; c < cat.offsets[p + 1]; ++c) {
@@ -126,7 +139,7 @@ void add_sample_constraints(SampleContext& ctx, int p, int i, const Vec3& x, con
     ctx.surfaces[other - 1]->nearby_points(x, ctx.neighbour_reach, kSameDirectionCos, ctx.nearby);
     if (ctx.nearby.empty()) continue;
     ctx.near.push_back(other);
-    for (const Vec3& cp : ctx.nearby) out.push_back({i, 0.5 * (x + cp), (x - cp).normalized()});
+    for (const Vec3& cp : ctx.nearby) out.push_back({i, x + ctx.gap_share * (cp - x), (x - cp).normalized()});
   }
   for (int c = cat.offsets[p]; c < cat.offsets[p + 1]; ++c) {
     const geometry::HalfSpace& h = cat.planes[c];
@@ -156,9 +169,33 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
   std::vector<int> lod_count(n, 0);
   std::vector<int> first(n + 1, 0);
   double spacing_sum = 0.0;
+  // A local step: the solved objects' boxes and the reach of their context.
+  const bool all_active = options.active.empty();
+  std::vector<geometry::Box3> active_boxes;
+  double context = 0.0;
+  if (!all_active) {
+    for (int j = 0; j < n; ++j) {
+      if (!options.active[j]) continue;
+      const ObjectState& o = state.objects[j];
+      active_boxes.push_back(placed_object(problem, o).box);
+      context = std::max(context, kContextReach * problem.shapes[o.shape].radius);
+    }
+  }
+  auto in_context = [&](const geometry::Box3& b) {
+    return std::any_of(active_boxes.begin(), active_boxes.end(), [&](const geometry::Box3& a) {
+      const Vec3 gap = (b.lo - a.hi).cwiseMax(a.lo - b.hi).cwiseMax(0.0);
+      return gap.norm() <= context;
+    });
+  };
+  static const std::vector<Vec3> kNoSamples;
   for (int j = 0; j < n; ++j) {
     const ObjectState& o = state.objects[j];
     const Shape& shape = problem.shapes[o.shape];
+    if (!all_active && !options.active[j] && !in_context(placed_object(problem, o).box)) {
+      rest[j] = &kNoSamples;  // far from every solved object: out of the tetrahedralization
+      first[j + 1] = first[j];
+      continue;
+    }
     int level = static_cast<int>(shape.lod_samples.size()) - 1;
     if (!options.finest_lod) {
       const double ratio = geometry::lod_edge_ratio(std::min(o.pose.scale, 1.0), params.lod.alpha, params.lod.beta);
@@ -177,6 +214,15 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
   const std::size_t object_samples = static_cast<std::size_t>(first[n]);
   std::vector<Vec3> wall = container_sites(problem, params.growth.container_sample_spacing * spacing_sum / n,
                                            object_samples);
+  if (!all_active) {
+    geometry::Box3 site;
+    wall.erase(std::remove_if(wall.begin(), wall.end(),
+                              [&](const Vec3& w) {
+                                site.lo = site.hi = w;
+                                return !in_context(site);
+                              }),
+               wall.end());
+  }
   const int base = static_cast<int>(wall.size());
   std::vector<Vec3> points(wall.size() + object_samples);
   std::vector<int> labels(points.size(), 0);
@@ -241,6 +287,7 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
   std::vector<double> fractions(n, 1.0);
   in_arena(params.threads, [&] {
     tbb::parallel_for(0, n, [&](int j) {
+      if (!all_active && !options.active[j]) return;  // holds still: `proposed` keeps its pose
       const ObjectState& o = state.objects[j];
       const Shape& shape = problem.shapes[o.shape];
       GrowthNlpProblem pr;
@@ -256,8 +303,9 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
       const int lo = base + first[j], hi = base + first[j + 1];
       if (static_cast<std::size_t>(hi) < pc.offsets.size()) {
         pr.constraints.reserve(pc.offsets[hi] - pc.offsets[lo]);
+        const double reach = options.cdt_cells ? kCdtNeighbourReach : kNeighbourReach;
         SampleContext ctx{problem, pc, placed, surface, kWallReach * shape.radius * o.pose.scale,
-                          kNeighbourReach * shape.radius * o.pose.scale, {}, {}};
+                          reach * shape.radius * o.pose.scale, options.cdt_cells ? kCdtGapShare : 0.5, {}, {}};
         for (int p = lo; p < hi; ++p) {
           const int i = p - lo;
           const int contact_index = i - lod_count[j];
@@ -281,7 +329,7 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
       proposed.objects[j].pose = pose;
     });
   });
-  st.solved = n;
+  st.solved = all_active ? n : static_cast<int>(std::count(options.active.begin(), options.active.end(), 1));
   for (long c : counts) st.constraints += c;
   for (long e : evals) st.nlp_evaluations += e;
   for (double f : fractions) st.min_step_fraction = std::min(st.min_step_fraction, f);
@@ -313,14 +361,15 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
 }
 
 State grow_iteration(const Problem& problem, const State& state, double barrier, const Params& params,
-                     Observer& observer, GrowthStats* stats) {
+                     Observer& observer, GrowthStats* stats, const std::vector<char>& active) {
   GrowthStepOptions options;
   options.barrier = std::min(barrier, 1.0);
+  options.active = active;
   return grow_step(problem, state, options, params, observer, stats);
 }
 
 State continuous_growth(const Problem& problem, const State& state, const Params& params, Observer& observer,
-                        double from_scale) {
+                        double from_scale, const std::vector<char>& active) {
   State cur = state;
   if (cur.objects.empty()) return cur;
   const double step = params.growth.barrier_step > 0.0 ? params.growth.barrier_step : 0.1;
@@ -330,17 +379,19 @@ State continuous_growth(const Problem& problem, const State& state, const Params
     barriers.push_back(b);
     if (b >= 1.0) break;
   }
+  auto grows = [&](std::size_t j) { return active.empty() || active[j]; };
   double max_scale = from_scale;
   if (max_scale < 0.0)
-    for (const ObjectState& o : cur.objects) max_scale = std::max(max_scale, o.pose.scale);
+    for (std::size_t j = 0; j < cur.objects.size(); ++j)
+      if (grows(j)) max_scale = std::max(max_scale, cur.objects[j].pose.scale);
   std::size_t start = 0;
   while (start + 1 < barriers.size() && barriers[start] <= max_scale * (1.0 + kCapTolerance)) ++start;
 
   for (std::size_t k = start; k < barriers.size(); ++k) {
     const double b = barriers[k];
     auto all_reached = [&] {
-      for (const ObjectState& o : cur.objects)
-        if (o.pose.scale < b * (1.0 - kCapTolerance)) return false;
+      for (std::size_t j = 0; j < cur.objects.size(); ++j)
+        if (grows(j) && cur.objects[j].pose.scale < b * (1.0 - kCapTolerance)) return false;
       return true;
     };
     if (all_reached()) continue;
@@ -353,7 +404,7 @@ State continuous_growth(const Problem& problem, const State& state, const Params
     std::vector<std::pair<int, double>> history;  // (full size, coverage) after each iteration
     for (int it = 0; it < iterations; ++it) {
       GrowthStats gs;
-      State next = grow_iteration(problem, cur, b, params, observer, &gs);
+      State next = grow_iteration(problem, cur, b, params, observer, &gs, active);
       bool moved = false;
       for (std::size_t j = 0; j < cur.objects.size() && !moved; ++j) {
         const auto& a = cur.objects[j].pose;

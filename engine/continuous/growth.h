@@ -15,7 +15,7 @@ struct GrowthStats {
   int points = 0;             ///< tetrahedralization sites (objects + container)
   int tets = 0;               ///< tetrahedra
   long constraints = 0;       ///< half-spaces over all solved objects
-  int solved = 0;             ///< objects whose program was solved (all of them)
+  int solved = 0;             ///< objects whose program was solved (all, or the active ones)
   int grown = 0;              ///< objects whose scale rose after the guard
   int backed_off = 0;         ///< objects whose step the guard halved at least once
   int reverted = 0;           ///< objects the guard put back to their old pose
@@ -38,6 +38,15 @@ struct GrowthStats {
 struct GrowthStepOptions {
   double barrier = 1.0;     ///< cap of s·f (the stage also caps at 1; `ipack grow` does not)
   bool finest_lod = false;  ///< always use the original mesh's samples (one-object growth)
+  /// Objects solved this step (empty: all); the others keep their poses and
+  /// only bound the solved ones. Objects far from every solved one (see
+  /// kContextReach in growth.cpp) leave the tetrahedralization altogether,
+  /// so a local step costs what its neighbourhood costs.
+  std::vector<char> active;
+  /// Growth in CDT cells (paper §4.4): near a neighbour, a solved object's
+  /// samples may advance up to the neighbour's surface instead of halfway to
+  /// it, with a wider reach. Meant for solved objects with no solved neighbour.
+  bool cdt_cells = false;
 };
 
 /// One iteration of Algorithm 1's inner loop: samples of every object's LOD
@@ -58,9 +67,10 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
 
 /// grow_step with the scale capped at min(barrier, 1) and adaptive LOD.
 /// @param barrier current scale barrier b_i
+/// @param active objects solved (GrowthStepOptions::active; empty: all)
 /// @return an intersection-free state
 State grow_iteration(const Problem& problem, const State& state, double barrier, const Params& params,
-                     Observer& observer, GrowthStats* stats = nullptr);
+                     Observer& observer, GrowthStats* stats = nullptr, const std::vector<char>& active = {});
 
 /// The barrier schedule b = step, 2·step, …, 1: starts at the smallest
 /// barrier above the current largest scale, runs up to
@@ -71,8 +81,10 @@ State grow_iteration(const Problem& problem, const State& state, double barrier,
 /// @param state an intersection-free state
 /// @param from_scale the schedule starts above this scale (default: the
 ///        largest object scale); objects above a barrier keep their size
+/// @param active objects that grow (empty: all); the others hold still, and
+///        barriers count as reached when every active object reached them
 /// @return an intersection-free state
 State continuous_growth(const Problem& problem, const State& state, const Params& params, Observer& observer,
-                        double from_scale = -1.0);
+                        double from_scale = -1.0, const std::vector<char>& active = {});
 
 }  // namespace ipack::engine

@@ -154,8 +154,9 @@ GrowthNlpResult solve_growth_nlp(const GrowthNlpProblem& pr) {
   const double f_max = std::max(1.0, pr.f_max);
   if (f_max <= 1.0 || pr.samples.empty()) return out;  // nothing to gain: keep still
   if (pr.constraints.empty()) {
-    // No facet bounds the object (never happens inside a container): grow to the cap in place.
-    out.f = f_max;
+    // No facet bounds the object (a local step whose context holds nothing
+    // near it): grow to the cap in place; the guard keeps it inside.
+    out.f = std::min(f_max, std::max(1.0, pr.f_cap));
     out.step_fraction = 1.0;
     out.solver_ok = true;
     out.pose = pose_after(pr, out.f, out.theta, out.t);

@@ -21,15 +21,18 @@ bool more_full_size_volume(const Problem& problem, const State& a, const State& 
   return full_size_volume(problem, a) > full_size_volume(problem, b);
 }
 
-State regrow_round(const Problem& problem, const State& state, const Params& params, Observer& observer) {
+State regrow_round(const Problem& problem, const State& state, const Params& params, Observer& observer,
+                   const std::vector<char>& active) {
   State shrunk = state;
-  for (ObjectState& o : shrunk.objects)
-    if (o.pose.scale < 1.0) {
+  for (std::size_t j = 0; j < shrunk.objects.size(); ++j) {
+    ObjectState& o = shrunk.objects[j];
+    if (o.pose.scale < 1.0 && (active.empty() || active[j])) {
       o.pose.scale *= params.growth.regrow_shrink;
       o.contacts.clear();  // the jam they describe is what the round undoes
     }
+  }
   const State guarded = guard_step(problem, state, shrunk, params.growth.backoff_halvings);
-  return continuous_growth(problem, guarded, params, observer);
+  return continuous_growth(problem, guarded, params, observer, -1.0, active);
 }
 
 State regrow_stalled(const Problem& problem, const State& state, const Params& params, Observer& observer) {

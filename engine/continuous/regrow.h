@@ -16,8 +16,10 @@ namespace ipack::engine {
 /// (exactly guarded: a shrink about the pivot can move parts of a non-convex
 /// object into a neighbour), then continuous growth at the last barrier.
 /// @param state an intersection-free state
+/// @param active objects that take part (empty: all); the others hold still
 /// @return an intersection-free state
-State regrow_round(const Problem& problem, const State& state, const Params& params, Observer& observer);
+State regrow_round(const Problem& problem, const State& state, const Params& params, Observer& observer,
+                   const std::vector<char>& active = {});
 
 /// Rounds of regrow_round while some object is below full size, keeping the
 /// best state seen (more_full_size_volume). Without a time limit there are

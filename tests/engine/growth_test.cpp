@@ -158,3 +158,35 @@ TEST_CASE("overlap guard: a step into a neighbour is backed off", "[growth]") {
   CHECK(out2.objects[1].pose.position.x() < 2.0);
 }
 
+
+TEST_CASE("growth: a local step solves only the active objects and leaves far ones out", "[growth]") {
+  const Params params = fast_params();
+  // Four cubes in a row along x in a long box; only the first is active.
+  const Vec3 h(4.0, 0.5, 0.5);
+  auto pr = build_problem("box.off", geometry::make_box(-h, h), {{"object.off", geometry::make_cube(0.5), 4}}, params);
+  REQUIRE(pr.ok());
+  const Problem& problem = *pr.value();
+  State state;
+  for (int k = 0; k < 4; ++k) state.objects.push_back({k, 0, {0.3, Mat3::Identity(), Vec3(-3.0 + 2.0 * k, 0, 0)}});
+  Observer observer;
+  GrowthStepOptions all;
+  all.barrier = 1.0;
+  GrowthStats everything, local;
+  grow_step(problem, state, all, params, observer, &everything);
+  GrowthStepOptions first = all;
+  first.active = {1, 0, 0, 0};
+  const State out = grow_step(problem, state, first, params, observer, &local);
+  CHECK(local.solved == 1);
+  CHECK(out.objects[0].pose.scale > state.objects[0].pose.scale);
+  for (int k = 1; k < 4; ++k) {
+    CHECK(out.objects[k].pose.scale == state.objects[k].pose.scale);
+    CHECK(out.objects[k].pose.position == state.objects[k].pose.position);
+  }
+  // The far cubes (2 and more apart) and the far wall stay out of the tetrahedralization.
+  CHECK(local.points < everything.points / 2);
+  CHECK(intersection_free(problem, out));
+  // continuous_growth with the same mask grows only the first cube, to full size.
+  const State grown = continuous_growth(problem, state, params, observer, -1.0, first.active);
+  CHECK(grown.objects[0].pose.scale == 1.0);
+  for (int k = 1; k < 4; ++k) CHECK(grown.objects[k].pose.scale == state.objects[k].pose.scale);
+}

@@ -74,3 +74,21 @@ TEST_CASE("hole filling is off with zero failures allowed", "[fill]") {
   CHECK(out.objects.empty());
   CHECK(out.unplaced.size() == 2);
 }
+
+TEST_CASE("find_holes: balls apart from one another, largest first, none below the minimum", "[fill]") {
+  auto problem = box_with_cubes(0.5, 0.2, 1);
+  State one;
+  one.objects.push_back({0, 0, {1.0, geometry::Mat3::Identity(), Vec3::Constant(0.251)}});
+  const std::vector<Hole> holes = find_holes(*problem, one, 4000, 1, 0.05, 10);
+  REQUIRE(holes.size() >= 3);
+  CHECK(holes.size() <= 10);
+  for (std::size_t i = 0; i < holes.size(); ++i) {
+    CHECK(holes[i].radius >= 0.05);
+    if (i > 0) CHECK(holes[i].radius <= holes[i - 1].radius);
+    for (std::size_t k = 0; k < i; ++k)
+      CHECK((holes[i].centre - holes[k].centre).norm() >= holes[i].radius + holes[k].radius);
+  }
+  CHECK(holes.front().radius == Approx(largest_hole(*problem, one, 4000, 1).radius));
+  CHECK(find_holes(*problem, one, 4000, 1, 0.05, 2).size() == 2);
+  CHECK(find_holes(*problem, one, 4000, 1, 10.0, 10).empty());
+}
