@@ -30,6 +30,10 @@ std::vector<ParamField> param_fields(engine::Params& p) {
       {"regrow-shrink", "scale factor of a regrow round (paper: 0.9)", &p.growth.regrow_shrink, 0.1, 0.999},
       {"contact-life", "iterations a contact found by the exact overlap guard keeps its separating plane (0 = off)",
        &p.growth.contact_life, 0, 1000},
+      {"replace-trials", "replacement (paper 4.5): random orientations per suitability score of an unplaced object "
+       "in a stalled object's cell (paper: 20; 0 = no replacement)", &p.replace.trials, 0, 1000},
+      {"replace-shapes", "replacement: unplaced shapes scored per stalled object, the closest in volume (0 = all)",
+       &p.replace.max_shapes, 0, 100000},
       {"fill-failures", "hole filling (paper 4.6): rounds in a row that place no unplaced object before it stops "
        "(0 = no hole filling)", &p.fill.max_failures, 0, 1000},
       {"fill-batch", "hole filling: holes filled at once per round, one object each, the largest holes apart from "

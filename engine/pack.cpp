@@ -2,6 +2,7 @@
 
 #include "engine/combinatorial/enlargement.h"
 #include "engine/combinatorial/hole_filling.h"
+#include "engine/combinatorial/replacement.h"
 #include "engine/continuous/growth.h"
 #include "engine/continuous/regrow.h"
 #include "engine/object_geometry.h"
@@ -88,6 +89,9 @@ PackResult pack(const Problem& problem, const Params& params, Observer& observer
 
   // Objects still stalled grow into the room their neighbours leave (§4.4).
   state = timed(result.stages, "enlargement", observer, [&] { return enlarge_stalled(problem, state, params, observer); });
+
+  // Objects still stalled make way for better-suited unplaced ones or leave (§4.5).
+  state = timed(result.stages, "replacement", observer, [&] { return replace_stalled(problem, state, params, observer); });
 
   // Unplaced objects into the largest holes left, while time remains.
   state = timed(result.stages, "hole filling", observer, [&] { return fill_holes(problem, state, params, observer); });

@@ -42,6 +42,11 @@ struct FillParams {
   int batch = 1;           ///< holes filled per round, each with one object (0 = every hole found apart from the others)
 };
 
+struct ReplaceParams {
+  int trials = 4;       ///< random orientations per suitability score (paper Algorithm 2: 20; 0 = no replacement)
+  int max_shapes = 3;   ///< unplaced shapes scored per stalled object, the closest in volume (0 = all)
+};
+
 struct LodParams {
   double alpha = 0.05;   ///< α of ρ(k) (§4.2.3)
   double beta = 0.5;     ///< β of ρ(k)
@@ -52,6 +57,7 @@ struct Params {
   PlacementParams placement;
   GrowthParams growth;
   LodParams lod;
+  ReplaceParams replace;
   FillParams fill;
   std::uint64_t seed = 1;  ///< every random choice derives from it
   int threads = 0;         ///< 0 = all cores (TBB default)

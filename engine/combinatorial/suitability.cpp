@@ -1,0 +1,69 @@
+#include "engine/combinatorial/suitability.h"
+
+#include "engine/continuous/growth.h"
+#include "engine/continuous/initial_placement.h"
+#include "engine/continuous/overlap_guard.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+namespace ipack::engine {
+namespace {
+
+// Start size: the newcomer's bounding radius is this fraction of the leaving
+// object's current one ("shrink object B' and translate it to the centre").
+constexpr double kStartFraction = 0.5;
+// Start-pose halvings before a trial counts as failed.
+constexpr int kMaxStartHalvings = 6;
+
+}  // namespace
+
+Fit suitability(const Problem& problem, const State& state, int slot, int candidate, int trials, std::uint64_t seed,
+                const Params& params, Observer& observer) {
+  Fit best;
+  best.object.candidate = candidate;
+  best.object.shape = problem.candidates[candidate];
+  const ObjectState& leaving = state.objects[slot];
+  const Shape& shape = problem.shapes[best.object.shape];
+  const double leaving_radius = problem.shapes[leaving.shape].radius * leaving.pose.scale;
+  const double step = params.growth.barrier_step > 0.0 ? params.growth.barrier_step : 0.1;
+  std::vector<ObjectState> others = state.objects;  // what the newcomer must clear
+  others.erase(others.begin() + slot);
+  std::mt19937_64 rng(seed);
+  for (int trial = 0; trial < std::max(1, trials); ++trial) {
+    State cell = state;
+    ObjectState& b = cell.objects[slot];
+    b = ObjectState{};
+    b.candidate = candidate;
+    b.shape = best.object.shape;
+    b.pose.position = leaving.pose.position;
+    b.pose.rotation = random_rotation(rng, M_PI);
+    b.pose.scale = std::min(1.0, kStartFraction * leaving_radius / shape.radius);
+    int halvings = 0;
+    while (!pose_is_free(problem, b, others, others.size()) && halvings < kMaxStartHalvings) {
+      b.pose.scale *= 0.5;
+      ++halvings;
+    }
+    if (halvings >= kMaxStartHalvings) continue;
+    GrowthStepOptions options;
+    options.cdt_cells = true;
+    options.active.assign(cell.objects.size(), 0);
+    options.active[slot] = 1;
+    // One growth step per barrier, as Algorithm 2.
+    for (int k = 1;; ++k) {
+      options.barrier = std::min(1.0, k * step);
+      if (options.barrier <= cell.objects[slot].pose.scale && options.barrier < 1.0) continue;
+      cell = grow_step(problem, cell, options, params, observer);
+      if (options.barrier >= 1.0 || observer.should_stop()) break;
+    }
+    if (cell.objects[slot].pose.scale > best.scale) {
+      best.scale = cell.objects[slot].pose.scale;
+      best.object = cell.objects[slot];
+    }
+    if (best.scale >= 1.0 || observer.should_stop()) break;
+  }
+  return best;
+}
+
+}  // namespace ipack::engine
