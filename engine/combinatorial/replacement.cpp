@@ -96,10 +96,12 @@ State replace_stalled(const Problem& problem, const State& state, const Params& 
         }
         shrunk = guard_step(problem, trial, shrunk, params.growth.backoff_halvings);
         const State grown = continuous_growth(problem, shrunk, params, observer, best.scale, active);
-        // No neighbour may pay for the newcomer.
+        // No neighbour may pay for the newcomer: those at full size before
+        // are at full size again. (Stalled ones only count once they reach
+        // full size, so they may end a little smaller than they started.)
         bool fair = grown.objects[slot].pose.scale >= 1.0;
         for (std::size_t j = 0; j < grown.objects.size() && fair; ++j)
-          if (static_cast<int>(j) != slot) fair = grown.objects[j].pose.scale >= trial.objects[j].pose.scale;
+          if (static_cast<int>(j) != slot && trial.objects[j].pose.scale >= 1.0) fair = grown.objects[j].pose.scale >= 1.0;
         if (fair) {
           cur = grown;
           kept = true;
@@ -107,8 +109,16 @@ State replace_stalled(const Problem& problem, const State& state, const Params& 
         }
       }
       if (!kept) {
+        const Vec3 freed = cur.objects[slot].pose.position;
+        const double reach = kNeighbourReach * problem.shapes[cur.objects[slot].shape].radius;
         remove_object(cur, slot);
         outcome = "deleted (best fit " + std::to_string(best.scale) + ")";
+        // The stalled neighbours grow into the room it leaves.
+        std::vector<char> active(cur.objects.size(), 0);
+        for (std::size_t j = 0; j < cur.objects.size(); ++j)
+          active[j] = cur.objects[j].pose.scale < 1.0 && placed_object(problem, cur.objects[j]).box.distance(freed) < reach;
+        if (std::count(active.begin(), active.end(), 1) > 0 && !observer.should_stop())
+          cur = continuous_growth(problem, cur, params, observer, -1.0, active);
       }
     }
     Progress pg;

@@ -50,12 +50,21 @@ Fit suitability(const Problem& problem, const State& state, int slot, int candid
     options.cdt_cells = true;
     options.active.assign(cell.objects.size(), 0);
     options.active[slot] = 1;
-    // One growth step per barrier, as Algorithm 2.
+    // One growth step per barrier, as Algorithm 2; at the last barrier more
+    // steps while the object still grows (one step rarely closes the last
+    // per mille, and "nearly 1" does not count as full size).
     for (int k = 1;; ++k) {
       options.barrier = std::min(1.0, k * step);
       if (options.barrier <= cell.objects[slot].pose.scale && options.barrier < 1.0) continue;
       cell = grow_step(problem, cell, options, params, observer);
       if (options.barrier >= 1.0 || observer.should_stop()) break;
+    }
+    for (int it = 1; it < params.growth.iterations_per_barrier && cell.objects[slot].pose.scale < 1.0 &&
+                     !observer.should_stop();
+         ++it) {
+      const double before = cell.objects[slot].pose.scale;
+      cell = grow_step(problem, cell, options, params, observer);
+      if (!(cell.objects[slot].pose.scale > before)) break;
     }
     if (cell.objects[slot].pose.scale > best.scale) {
       best.scale = cell.objects[slot].pose.scale;

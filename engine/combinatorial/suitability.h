@@ -22,7 +22,8 @@ struct Fit {
 /// at its centre, randomly turned and shrunk until the start pose is free,
 /// and grown with only itself solved, in its CDT cell (up to its neighbours'
 /// surfaces; GrowthStepOptions::cdt_cells), one step per barrier from its
-/// start scale to 1. `trials` random orientations (paper: 20), seeded;
+/// start scale to 1, then up to params.growth.iterations_per_barrier − 1
+/// more at 1 while it grows. `trials` random orientations (paper: 20), seeded;
 /// the largest scale reached wins. The pose is intersection-free with every
 /// object of `state` except `slot`.
 /// @param state an intersection-free state

@@ -45,7 +45,11 @@ State regrow_stalled(const Problem& problem, const State& state, const Params& p
       break;
     current = regrow_round(problem, current, params, observer);
     ++since_best;
-    if (more_full_size_volume(problem, current, best)) best = current, since_best = 0;
+    // More volume at full size wins; at equal volume, more grown coverage
+    // (what the later stages start from).
+    const bool better = more_full_size_volume(problem, current, best) ||
+                        (!more_full_size_volume(problem, best, current) && coverage(problem, current) > coverage(problem, best));
+    if (better) best = current, since_best = 0;
   }
   return best;
 }
