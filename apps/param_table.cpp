@@ -34,8 +34,11 @@ std::vector<ParamField> param_fields(engine::Params& p) {
        "in a stalled object's cell (paper: 20; 0 = no replacement)", &p.replace.trials, 0, 1000},
       {"replace-shapes", "replacement: unplaced shapes scored per stalled object, the closest in volume (0 = all)",
        &p.replace.max_shapes, 0, 100000},
-      {"fill-failures", "hole filling (paper 4.6): rounds in a row that place no unplaced object before it stops "
-       "(0 = no hole filling)", &p.fill.max_failures, 0, 1000},
+      {"fill-failures", "hole filling (paper 4.6): rounds in a row that place no unplaced object before it stops, "
+       "without --time-limit (with one it runs until the limit or no hole is left; 0 = no hole filling)",
+       &p.fill.max_failures, 0, 1000},
+      {"fill-compaction", "hole filling: steps in which objects at full size settle downward (-z) before each "
+       "round, gathering the free space into holes at the top (0 = none)", &p.fill.compaction_steps, 0, 1000},
       {"fill-batch", "hole filling: holes filled at once per round, one object each, the largest holes apart from "
        "one another (0 = all such holes, up to the unplaced count)", &p.fill.batch, 0, 100000},
       {"lod-alpha", "alpha of the level-of-detail curve rho(k) (paper: 0.05)", &p.lod.alpha, 1e-4, 1.0},

@@ -36,9 +36,10 @@ struct GrowthParams {
 };
 
 struct FillParams {
-  int max_failures = 3;    ///< failed insertion rounds in a row after which hole filling stops (0 = none)
+  int max_failures = 3;    ///< rounds in a row without gain after which hole filling stops when there is no time limit (0 = no hole filling)
   int probes = 4000;       ///< interior points probed for the largest empty ball
   int max_rounds = 0;      ///< insertion rounds in all (0 = until max_failures or the time limit)
+  int compaction_steps = 10;  ///< steps objects at full size settle downward before each round (0 = none)
   int batch = 1;           ///< holes filled per round, each with one object (0 = every hole found apart from the others)
 };
 

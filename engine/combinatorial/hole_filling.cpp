@@ -1,5 +1,6 @@
 #include "engine/combinatorial/hole_filling.h"
 
+#include "engine/combinatorial/compaction.h"
 #include "engine/continuous/growth.h"
 #include "engine/continuous/initial_placement.h"
 #include "engine/continuous/overlap_guard.h"
@@ -35,6 +36,11 @@ constexpr double kNeighbourhood = 1.5;
 constexpr int kRegrowRounds = 3;
 // Start-pose halvings before an insertion counts as failed.
 constexpr int kMaxStartHalvings = 6;
+// Start pose search: random turns tried, bisection steps on the scale, and
+// the share of the largest free scale the object starts at (room to turn).
+constexpr int kStartTurns = 8;
+constexpr int kStartBisections = 8;
+constexpr double kStartMargin = 0.9;
 
 double volume_radius(const Shape& shape) { return std::cbrt(3.0 * shape.volume / (4.0 * M_PI)); }
 
@@ -94,9 +100,18 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
   std::mt19937_64 rng(params.seed ^ 0x5bd1e995ull);
   std::vector<Hole> failed;  // holes whose insertions failed: probes in them are skipped
   int failures = 0;
-  for (int round = 0; !cur.unplaced.empty() && failures < params.fill.max_failures && !observer.should_stop() &&
+  // With a time limit the rounds go on until it (failed holes are skipped,
+  // so they end when no hole is left); without, after max_failures in a row.
+  auto give_up = [&] { return !observer.has_time_limit() && failures >= params.fill.max_failures; };
+  for (int round = 0; !cur.unplaced.empty() && !give_up() && !observer.should_stop() &&
                       (params.fill.max_rounds <= 0 || round < params.fill.max_rounds);
        ++round) {
+    // Objects at full size settle downward first: the room spread evenly
+    // between them gathers at the top into holes that can take an object.
+    if (params.fill.compaction_steps > 0) {
+      cur = compact(problem, cur, Vec3(0, 0, -1), params.fill.compaction_steps, params, observer);
+      if (observer.should_stop()) break;
+    }
     // Holes that can take the smallest unplaced object, largest first,
     // pairwise apart, away from those that failed before: the state there
     // has not changed enough to expect another outcome.
@@ -133,14 +148,42 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
       object.candidate = pick;
       object.shape = problem.candidates[pick];
       object.pose.position = hole.centre;
-      object.pose.rotation = random_rotation(rng, M_PI);
-      object.pose.scale = std::min(1.0, kStartFraction * hole.radius / problem.shapes[object.shape].radius);
-      int halvings = 0;
-      while (!pose_is_free(problem, object, trial.objects, trial.objects.size()) && halvings < kMaxStartHalvings) {
-        object.pose.scale *= 0.5;
-        ++halvings;
+      // The turn, of a few random ones, at which the object fits the hole
+      // largest, and a bit less than that size (bisection on free poses):
+      // the paper's "half the medial sphere" start wastes barriers when the
+      // object is thin.
+      const double half = std::min(1.0, kStartFraction * hole.radius / problem.shapes[object.shape].radius);
+      double best_scale = 0.0;
+      for (int turn = 0; turn < kStartTurns; ++turn) {
+        ObjectState probe = object;
+        probe.pose.rotation = random_rotation(rng, M_PI);
+        probe.pose.scale = half;
+        if (!pose_is_free(problem, probe, trial.objects, trial.objects.size())) continue;
+        double lo = half, hi = 1.0;
+        probe.pose.scale = hi;
+        if (pose_is_free(problem, probe, trial.objects, trial.objects.size())) lo = hi;
+        for (int k = 0; k < kStartBisections && lo < hi; ++k) {
+          probe.pose.scale = 0.5 * (lo + hi);
+          if (pose_is_free(problem, probe, trial.objects, trial.objects.size())) lo = probe.pose.scale;
+          else hi = probe.pose.scale;
+        }
+        if (lo > best_scale) {
+          best_scale = lo;
+          object.pose.rotation = probe.pose.rotation;
+        }
       }
-      if (halvings >= kMaxStartHalvings) continue;
+      if (best_scale > 0.0) {
+        object.pose.scale = std::max(half, kStartMargin * best_scale);
+      } else {  // no turn fits half the hole: halve the last one until it fits
+        object.pose.rotation = random_rotation(rng, M_PI);
+        object.pose.scale = half;
+        int halvings = 0;
+        while (!pose_is_free(problem, object, trial.objects, trial.objects.size()) && halvings < kMaxStartHalvings) {
+          object.pose.scale *= 0.5;
+          ++halvings;
+        }
+        if (halvings >= kMaxStartHalvings) continue;
+      }
       newcomers.push_back(static_cast<int>(trial.objects.size()));
       trial.objects.push_back(object);
       trial.unplaced.erase(std::find(trial.unplaced.begin(), trial.unplaced.end(), pick));
@@ -179,11 +222,12 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
       }
       shrunk = guard_step(problem, trial, shrunk, params.growth.backoff_halvings);
       State grown = continuous_growth(problem, shrunk, params, observer, start_scale, active);
-      // Near misses get a few regrow rounds while they help.
+      // Near misses get a few regrow rounds while they help (more at full
+      // size, or as many and more grown).
       for (int r = 0; r < kRegrowRounds && count_full_size(grown) < int(grown.objects.size()) && !observer.should_stop();
            ++r) {
         State next = regrow_round(problem, grown, params, observer, active);
-        if (!more_full_size_volume(problem, next, grown)) break;
+        if (!better_state(problem, next, grown)) break;
         grown = std::move(next);
       }
       // Newcomers below full size are abandoned (the paper drops them);

@@ -1,10 +1,10 @@
 #pragma once
-// Hole filling (paper §4.6), after the continuous stages: the empty balls
-// left in the container, largest first and apart from one another, each take
-// an unplaced object shrunk to fit half the ball; their neighbours shrink a
-// little and everything grows again; newcomers below full size are dropped
-// and the round stays if the volume at full size grew. Repeated while
-// unplaced objects and time remain.
+// Hole filling (paper §4.6), after the continuous stages: objects at full
+// size settle downward, then the empty balls left in the container, largest
+// first and apart from one another, each take an unplaced object shrunk to
+// fit; their neighbours shrink a little and the neighbourhood grows again;
+// newcomers below full size are dropped and the round stays if the volume at
+// full size grew. Repeated while unplaced objects and time remain.
 
 #include "engine/observer.h"
 #include "engine/params.h"
@@ -39,16 +39,19 @@ Hole largest_hole(const Problem& problem, const State& state, int probe_count, s
 std::vector<Hole> find_holes(const Problem& problem, const State& state, int probe_count, std::uint64_t seed,
                              double min_radius, int max_count, const std::vector<Hole>& exclude = {});
 
-/// Rounds of: find the holes (find_holes, away from holes that failed
+/// Rounds of: let objects at full size settle downward for
+/// params.fill.compaction_steps steps (compact(), engine/combinatorial/
+/// compaction.h); find the holes (find_holes, away from holes that failed
 /// before, at most params.fill.batch); put into each the largest unplaced
 /// candidate whose volume's ball radius is at most kMaxObjectPerHole times
-/// the hole's, at the hole's centre, randomly turned, scaled to half the
-/// hole; shrink the objects around the holes by params.growth.regrow_shrink;
+/// the hole's, at the hole's centre, at the best of a few random turns and
+/// 0.9 of the largest free scale there (at least half the hole); shrink the
+/// objects around the holes by params.growth.regrow_shrink;
 /// grow from the smallest newcomer's scale, with regrow rounds while they
 /// help; drop newcomers below full size; keep the round when the volume at
 /// full size grew, else undo it. Stops at observer.should_stop(), when no
-/// candidate fits the largest hole, or after params.fill.max_failures
-/// rounds in a row without gain.
+/// candidate fits the largest hole, or — without a time limit — after
+/// params.fill.max_failures rounds in a row without gain.
 /// @param state an intersection-free state
 /// @return an intersection-free state with at least the full-size objects of `state`
 State fill_holes(const Problem& problem, const State& state, const Params& params, Observer& observer);

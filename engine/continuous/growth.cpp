@@ -296,6 +296,7 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
       pr.rotation = o.pose.rotation;
       pr.position = o.pose.position;
       pr.f_cap = cap / o.pose.scale;
+      if (o.pose.scale >= cap * (1.0 - kCapTolerance)) pr.drift = options.drift;
       pr.f_max = std::min(std::max(pr.f_cap, 1.0) * kSolverReach, std::numeric_limits<double>::max());
       pr.max_rotation = params.growth.max_rotation;
       pr.max_evaluations = params.growth.max_nlp_evaluations;

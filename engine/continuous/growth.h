@@ -47,6 +47,10 @@ struct GrowthStepOptions {
   /// samples may advance up to the neighbour's surface instead of halfway to
   /// it, with a wider reach. Meant for solved objects with no solved neighbour.
   bool cdt_cells = false;
+  /// Compaction (nonzero unit vector): objects at the barrier move as far
+  /// along it as their cells allow instead of centring (GrowthNlpProblem::drift);
+  /// objects below it grow as usual.
+  Vec3 drift = Vec3::Zero();
 };
 
 /// One iteration of Algorithm 1's inner loop: samples of every object's LOD

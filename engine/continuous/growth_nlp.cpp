@@ -71,6 +71,18 @@ double objective(unsigned, const double* x, double* grad, void*) {
   return x[0];
 }
 
+// Compaction: drift·τ (the translation in units of length_scale).
+double drift_objective(unsigned, const double* x, double* grad, void* data) {
+  const Vec3& d = *static_cast<const Vec3*>(data);
+  if (grad) {
+    std::fill(grad, grad + kVars, 0.0);
+    grad[4] = d.x();
+    grad[5] = d.y();
+    grad[6] = d.z();
+  }
+  return d.x() * x[4] + d.y() * x[5] + d.z() * x[6];
+}
+
 // NLopt convention: result_c = margin − g_c <= 0.
 void constraints(unsigned m, double* result, unsigned, const double* x, double* grad, void* data) {
   Packed& pk = *static_cast<Packed*>(data);
@@ -151,8 +163,10 @@ double scale_only_bound(const GrowthNlpProblem& pr, double f_max) {
 GrowthNlpResult solve_growth_nlp(const GrowthNlpProblem& pr) {
   GrowthNlpResult out;
   out.pose = {pr.scale, pr.rotation, pr.position};
-  const double f_max = std::max(1.0, pr.f_max);
-  if (f_max <= 1.0 || pr.samples.empty()) return out;  // nothing to gain: keep still
+  const bool compact = !pr.drift.isZero(0.0);
+  const double f_max = compact ? 1.0 : std::max(1.0, pr.f_max);
+  if ((f_max <= 1.0 && !compact) || pr.samples.empty()) return out;  // nothing to gain: keep still
+  if (compact && pr.constraints.empty()) return out;                 // nothing to lean on
   if (pr.constraints.empty()) {
     // No facet bounds the object (a local step whose context holds nothing
     // near it): grow to the cap in place; the guard keeps it inside.
@@ -169,12 +183,16 @@ GrowthNlpResult solve_growth_nlp(const GrowthNlpProblem& pr) {
   const double rot = pr.max_rotation;
   // The translation is bounded only to keep the line search sane: a cell is a
   // few object sizes wide at most.
-  const double tau = 1e3;
+  // Compaction moves at most one length scale per step, so that objects
+  // settle together rather than one racing into its neighbour's half.
+  const double tau = compact ? 1.0 : 1e3;
   const double lower[kVars] = {1.0, -rot, -rot, -rot, -tau, -tau, -tau};
   const double upper[kVars] = {f_max, rot, rot, rot, tau, tau, tau};
   nlopt_set_lower_bounds(opt, lower);
   nlopt_set_upper_bounds(opt, upper);
-  nlopt_set_max_objective(opt, objective, nullptr);
+  Vec3 drift = pr.drift;
+  if (compact) nlopt_set_max_objective(opt, drift_objective, &drift);
+  else nlopt_set_max_objective(opt, objective, nullptr);
   // NLopt returns the best point it deems feasible: a zero tolerance rejects
   // the optimum for round-off in the tight constraints. tol < margin keeps g >= 0.
   std::vector<double> tol(pr.constraints.size(), 1e-9 * pr.length_scale);
@@ -189,13 +207,23 @@ GrowthNlpResult solve_growth_nlp(const GrowthNlpProblem& pr) {
   // SLSQP starts from the best pure scaling about the pivot (closed form, so
   // a solver that gives up — NLopt's round-off stop after a stalled line
   // search, seen on a box in a sphere — still leaves that step).
-  const double f_scale = scale_only_bound(pr, f_max);
+  const double f_scale = compact ? 1.0 : scale_only_bound(pr, f_max);
   double x[kVars] = {f_scale, 0, 0, 0, 0, 0, 0};
   double best[kVars] = {f_scale, 0, 0, 0, 0, 0, 0};
   double best_f = f_scale;
   bool any = f_scale > 1.0;
   const int budget = std::max(1, pr.max_evaluations);
-  for (int run = 0; run < 8 && pk.evaluations < budget; ++run) {
+  if (compact) {
+    // One run from the identity step (feasible); the answer is verified below.
+    nlopt_set_maxeval(opt, budget);
+    double fval = 0.0;
+    const nlopt_result rc = nlopt_optimize(opt, x, &fval);
+    bool finite = true;
+    for (double v : x) finite = finite && std::isfinite(v);
+    any = (rc > 0 || rc == NLOPT_ROUNDOFF_LIMITED) && finite && fval > 0.0;
+    if (any) std::copy(x, x + kVars, best);
+  }
+  for (int run = 0; run < 8 && pk.evaluations < budget && !compact; ++run) {
     nlopt_set_maxeval(opt, budget - pk.evaluations);
     double fval = x[0];
     const nlopt_result rc = nlopt_optimize(opt, x, &fval);

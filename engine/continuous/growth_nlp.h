@@ -33,6 +33,10 @@ struct GrowthNlpProblem {
   /// cut to this cap — so an object at its barrier still centres and turns
   /// in its cell, making room for its neighbours. Infinity: no cut.
   double f_cap = std::numeric_limits<double>::infinity();
+  /// Compaction instead of growth when nonzero: the program keeps f = 1 and
+  /// moves the object as far along this unit direction as its cell allows
+  /// (maximizes drift·t), turning freely within the rotation bound.
+  Vec3 drift = Vec3::Zero();
   double max_rotation = 0.2617993877991494;  ///< |θ_k| bound (π/12)
   int max_evaluations = 200;      ///< NLopt evaluation cap
   double length_scale = 1.0;      ///< typical size of the object now (s · radius): scales t for the solver

@@ -21,6 +21,11 @@ bool more_full_size_volume(const Problem& problem, const State& a, const State& 
   return full_size_volume(problem, a) > full_size_volume(problem, b);
 }
 
+bool better_state(const Problem& problem, const State& a, const State& b) {
+  return more_full_size_volume(problem, a, b) ||
+         (!more_full_size_volume(problem, b, a) && coverage(problem, a) > coverage(problem, b));
+}
+
 State regrow_round(const Problem& problem, const State& state, const Params& params, Observer& observer,
                    const std::vector<char>& active) {
   State shrunk = state;
@@ -45,11 +50,7 @@ State regrow_stalled(const Problem& problem, const State& state, const Params& p
       break;
     current = regrow_round(problem, current, params, observer);
     ++since_best;
-    // More volume at full size wins; at equal volume, more grown coverage
-    // (what the later stages start from).
-    const bool better = more_full_size_volume(problem, current, best) ||
-                        (!more_full_size_volume(problem, best, current) && coverage(problem, current) > coverage(problem, best));
-    if (better) best = current, since_best = 0;
+    if (better_state(problem, current, best)) best = current, since_best = 0;
   }
   return best;
 }

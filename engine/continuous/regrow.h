@@ -33,4 +33,8 @@ State regrow_stalled(const Problem& problem, const State& state, const Params& p
 /// Better of two states for the finish: more volume at full size.
 bool more_full_size_volume(const Problem& problem, const State& a, const State& b);
 
+/// Better of two states to go on from: more volume at full size, or as much
+/// and more grown coverage (what the later rounds start from).
+bool better_state(const Problem& problem, const State& a, const State& b);
+
 }  // namespace ipack::engine

@@ -114,3 +114,23 @@ TEST_CASE("growth NLP: at its cap an object keeps its size but centres and turns
   CHECK(res.pose.position.norm() < 1e-4);
   CHECK(ipack::engine::min_growth_constraint(pr, res.f, res.theta, res.t) >= 0.0);
 }
+
+TEST_CASE("growth NLP: with a drift the object keeps its size and moves along it to the wall", "[growth_nlp]") {
+  GrowthNlpProblem pr;
+  pr.samples = cube_corners(0.5, Mat3::Identity());
+  pr.scale = 1.0;
+  pr.position = Vec3(0.1, 0, 0.2);
+  pr.f_max = 10.0;
+  pr.f_cap = 1.0;
+  pr.length_scale = 0.5;
+  pr.drift = Vec3(0, 0, -1);
+  add_box_planes(pr, Vec3(-1, -1, -1), Vec3(1, 1, 1));
+  const auto res = solve_growth_nlp(pr);
+  CHECK(res.pose.scale == 1.0);
+  // At most one length scale (0.5) per step: from z = 0.2 toward the floor at z = -0.5.
+  CHECK(res.pose.position.z() == Approx(0.2 - 0.5).margin(1e-6));
+  CHECK(res.pose.position.x() == Approx(0.1).margin(1e-6));
+  pr.position = res.pose.position;
+  const auto again = solve_growth_nlp(pr);
+  CHECK(again.pose.position.z() == Approx(-0.5).margin(1e-6));  // on the floor, not through it
+}

@@ -1,0 +1,50 @@
+#include "engine/combinatorial/compaction.h"
+
+#include "engine/continuous/growth.h"
+#include "engine/object_geometry.h"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace ipack::engine {
+namespace {
+
+// Settled: no object moved more than this fraction of its radius in a step.
+constexpr double kSettled = 0.01;
+
+}  // namespace
+
+State compact(const Problem& problem, const State& state, const Vec3& direction, int iterations, const Params& params,
+              Observer& observer) {
+  State cur = state;
+  if (cur.objects.empty() || direction.isZero(0.0)) return cur;
+  GrowthStepOptions options;
+  options.barrier = 1.0;
+  options.drift = direction.normalized();
+  for (int it = 0; it < iterations; ++it) {
+    GrowthStats gs;
+    State next = grow_step(problem, cur, options, params, observer, &gs);
+    double moved = 0.0;  // largest move relative to the object's radius
+    for (std::size_t j = 0; j < cur.objects.size(); ++j) {
+      const double r = problem.shapes[cur.objects[j].shape].radius * cur.objects[j].pose.scale;
+      moved = std::max(moved, (next.objects[j].pose.position - cur.objects[j].pose.position).norm() / r);
+    }
+    cur = std::move(next);
+    Progress pg;
+    pg.stage = "compaction";
+    pg.barrier = 1.0;
+    pg.iteration = it + 1;
+    pg.full_size = count_full_size(cur);
+    pg.objects = static_cast<int>(cur.objects.size());
+    pg.coverage = coverage(problem, cur);
+    pg.seconds = observer.seconds();
+    char detail[96];
+    std::snprintf(detail, sizeof detail, "largest move %.3f radii, %d backed off", moved, gs.backed_off);
+    pg.detail = detail;
+    observer.on_progress(pg);
+    if (observer.should_stop() || moved < kSettled) break;
+  }
+  return cur;
+}
+
+}  // namespace ipack::engine
