@@ -139,7 +139,12 @@ void add_sample_constraints(SampleContext& ctx, int p, int i, const Vec3& x, con
     ctx.surfaces[other - 1]->nearby_points(x, ctx.neighbour_reach, kSameDirectionCos, ctx.nearby);
     if (ctx.nearby.empty()) continue;
     ctx.near.push_back(other);
-    for (const Vec3& cp : ctx.nearby) out.push_back({i, x + ctx.gap_share * (cp - x), (x - cp).normalized()});
+    for (const Vec3& cp : ctx.nearby) {
+      // Halfway exactly as 0.5·(x + cp): the packing's trajectory is chaotic, and
+      // this keeps the CAT-cell growth bit-for-bit what it was before CDT cells.
+      const Vec3 q = ctx.gap_share == 0.5 ? Vec3(0.5 * (x + cp)) : Vec3(x + ctx.gap_share * (cp - x));
+      out.push_back({i, q, (x - cp).normalized()});
+    }
   }
   for (int c = cat.offsets[p]; c < cat.offsets[p + 1]; ++c) {
     const geometry::HalfSpace& h = cat.planes[c];
