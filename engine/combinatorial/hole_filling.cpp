@@ -131,7 +131,7 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
     }
 
     // Each hole takes the largest unplaced candidate it can plausibly hold,
-    // turned at random, its bounding radius half the hole's.
+    // at its centre, turned and sized as found below.
     State trial = cur;
     std::vector<int> newcomers;  // indices into trial.objects
     std::vector<Hole> used;
@@ -173,7 +173,10 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
         }
       }
       if (best_scale > 0.0) {
+        // Freedom is not monotone in the scale for a non-convex object (a
+        // neighbour can sit in a concavity), so the margin is checked too.
         object.pose.scale = std::max(half, kStartMargin * best_scale);
+        if (!pose_is_free(problem, object, trial.objects, trial.objects.size())) object.pose.scale = best_scale;
       } else {  // no turn fits half the hole: halve the last one until it fits
         object.pose.rotation = random_rotation(rng, M_PI);
         object.pose.scale = half;
