@@ -34,4 +34,17 @@ int count_full_size(const State& state) {
   return n;
 }
 
+Progress progress_of(const Problem& problem, const State& state, const char* stage, double barrier, int iteration,
+                     const Observer& observer) {
+  Progress pg;
+  pg.stage = stage;
+  pg.barrier = barrier;
+  pg.iteration = iteration;
+  pg.full_size = count_full_size(state);
+  pg.objects = static_cast<int>(state.objects.size());
+  pg.coverage = coverage(problem, state);
+  pg.seconds = observer.seconds();
+  return pg;
+}
+
 }  // namespace ipack::engine

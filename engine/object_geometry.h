@@ -2,6 +2,7 @@
 // World geometry of solver objects: the one place that turns an ObjectState
 // into points, so every check uses the same arithmetic.
 
+#include "engine/observer.h"
 #include "engine/problem.h"
 #include "engine/state.h"
 
@@ -25,5 +26,10 @@ double coverage(const Problem& problem, const State& state);
 
 /// Number of objects at full size (scale 1).
 int count_full_size(const State& state);
+
+/// A progress report of `state`: stage, barrier, iteration, objects at
+/// full size, objects placed, coverage and the observer's clock.
+Progress progress_of(const Problem& problem, const State& state, const char* stage, double barrier, int iteration,
+                     const Observer& observer);
 
 }  // namespace ipack::engine

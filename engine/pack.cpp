@@ -103,13 +103,7 @@ PackResult pack(const Problem& problem, const Params& params, Observer& observer
     return certify(problem, std::move(kept), &result.certificate, &result.dropped_by_certificate);
   });
   result.state = std::move(state);
-  Progress done;
-  done.stage = "done";
-  done.barrier = 1.0;
-  done.full_size = count_full_size(result.state);
-  done.objects = int(result.state.objects.size());
-  done.coverage = coverage(problem, result.state);
-  done.seconds = observer.seconds();
+  const Progress done = progress_of(problem, result.state, "done", 1.0, 0, observer);
   observer.on_progress(done);
   return result;
 }

@@ -64,14 +64,7 @@ State enlarge_stalled(const Problem& problem, const State& state, const Params& 
         all_full &= next.objects[j].pose.scale >= 1.0;
       }
       cur = std::move(next);
-      Progress pg;
-      pg.stage = "enlargement";
-      pg.barrier = 1.0;
-      pg.iteration = it + 1;
-      pg.full_size = count_full_size(cur);
-      pg.objects = static_cast<int>(cur.objects.size());
-      pg.coverage = coverage(problem, cur);
-      pg.seconds = observer.seconds();
+      Progress pg = progress_of(problem, cur, "enlargement", 1.0, it + 1, observer);
       pg.detail = "group " + std::to_string(g + 1) + " of " + std::to_string(groups.size()) + " (" +
                   std::to_string(groups[g].size()) + " objects), " + std::to_string(gs.grown) + " grown, " +
                   std::to_string(gs.reverted) + " reverted";

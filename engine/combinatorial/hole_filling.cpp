@@ -250,14 +250,7 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
       kept = more_full_size_volume(problem, settled, cur);
       if (kept) cur = std::move(settled);
     }
-    Progress pg;
-    pg.stage = "hole filling";
-    pg.barrier = 1.0;
-    pg.iteration = round + 1;
-    pg.full_size = count_full_size(cur);
-    pg.objects = static_cast<int>(cur.objects.size());
-    pg.coverage = coverage(problem, cur);
-    pg.seconds = observer.seconds();
+    Progress pg = progress_of(problem, cur, "hole filling", 1.0, round + 1, observer);
     char detail[256];
     std::snprintf(detail, sizeof detail, "%zu holes (radius %.4g to %.4g), %zu inserted from scale %.3g, %d at full size%s",
                   holes.size(), holes.back().radius, holes.front().radius, newcomers.size(), start_scale, placed_now,

@@ -112,7 +112,9 @@ State replace_stalled(const Problem& problem, const State& state, const Params& 
         const Vec3 freed = cur.objects[slot].pose.position;
         const double reach = kNeighbourReach * problem.shapes[cur.objects[slot].shape].radius;
         remove_object(cur, slot);
-        outcome = "deleted (best fit " + std::to_string(best.scale) + ")";
+        char fit[64];
+        std::snprintf(fit, sizeof fit, "deleted (best fit %.9g)", best.scale);  // 0.99999 is not 1
+        outcome = fit;
         // The stalled neighbours grow into the room it leaves.
         std::vector<char> active(cur.objects.size(), 0);
         for (std::size_t j = 0; j < cur.objects.size(); ++j)
@@ -121,14 +123,7 @@ State replace_stalled(const Problem& problem, const State& state, const Params& 
           cur = continuous_growth(problem, cur, params, observer, -1.0, active);
       }
     }
-    Progress pg;
-    pg.stage = "replacement";
-    pg.barrier = 1.0;
-    pg.iteration = round;
-    pg.full_size = count_full_size(cur);
-    pg.objects = static_cast<int>(cur.objects.size());
-    pg.coverage = coverage(problem, cur);
-    pg.seconds = observer.seconds();
+    Progress pg = progress_of(problem, cur, "replacement", 1.0, round, observer);
     char detail[160];
     std::snprintf(detail, sizeof detail, "object at scale %.3f: ", old_scale);
     pg.detail = detail + outcome;

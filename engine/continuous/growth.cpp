@@ -418,14 +418,7 @@ State continuous_growth(const Problem& problem, const State& state, const Params
         moved = a.scale != c.scale || a.rotation != c.rotation || a.position != c.position;
       }
       cur = std::move(next);
-      Progress pg;
-      pg.stage = "growth";
-      pg.barrier = b;
-      pg.iteration = it + 1;
-      pg.full_size = count_full_size(cur);
-      pg.objects = static_cast<int>(cur.objects.size());
-      pg.coverage = coverage(problem, cur);
-      pg.seconds = observer.seconds();
+      Progress pg = progress_of(problem, cur, "growth", b, it + 1, observer);
       pg.detail = describe(gs);
       observer.on_progress(pg);
       if (observer.should_stop()) return cur;

@@ -229,12 +229,7 @@ State initial_placement(const Problem& problem, const Params& params, Observer& 
   }
   std::sort(state.unplaced.begin(), state.unplaced.end());
   if (stats) *stats = {int(selected.size()), int(points.size()), worst_error, shrunk};
-  Progress progress;
-  progress.stage = "initial placement";
-  progress.full_size = count_full_size(state);
-  progress.objects = int(state.objects.size());
-  progress.coverage = coverage(problem, state);
-  progress.seconds = observer.seconds();
+  const Progress progress = progress_of(problem, state, "initial placement", 0.0, 0, observer);
   observer.on_progress(progress);
   return state;
 }

@@ -2,6 +2,7 @@
 #include "engine/continuous/overlap_guard.h"
 #include "engine/object_geometry.h"
 #include "geometry/shapes.h"
+#include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
 
@@ -11,9 +12,7 @@ using geometry::Mat3;
 using geometry::Vec3;
 
 TEST_CASE("compaction: full-size cubes settle down a tall box, keep their size and stay apart", "[compact]") {
-  Params params;
-  params.lod.edge_ratios = {};
-  params.growth.sample_spacing = 0.15;
+  const Params params = test::box_scene_params();
   // A 1 x 1 x 3 box; two cubes of side 0.5 stacked in the upper half, a third below-size one.
   auto pr = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3(1, 1, 3)),
                           {{"cube.off", geometry::make_cube(0.5), 3}}, params);

@@ -2,6 +2,7 @@
 #include "engine/continuous/overlap_guard.h"
 #include "engine/object_geometry.h"
 #include "geometry/shapes.h"
+#include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
 
@@ -12,12 +13,7 @@ using geometry::Vec3;
 
 namespace {
 
-Params fast_params() {
-  Params p;
-  p.lod.edge_ratios = {};
-  p.growth.sample_spacing = 0.15;
-  return p;
-}
+Params fast_params() { return test::box_scene_params(); }
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 #include "engine/continuous/regrow.h"
 #include "engine/object_geometry.h"
 #include "geometry/shapes.h"
+#include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
 
@@ -16,12 +17,7 @@ using geometry::Vec3;
 
 namespace {
 
-Params fast_params() {
-  Params p;
-  p.lod.edge_ratios = {};  // boxes have nothing to simplify
-  p.growth.sample_spacing = 0.15;
-  return p;
-}
+Params fast_params() { return test::box_scene_params(); }
 
 std::unique_ptr<Problem> box_problem(double box_side, const geometry::Mesh& object, int count, const Params& params) {
   const Vec3 h = Vec3::Constant(box_side / 2);

@@ -3,6 +3,7 @@
 #include "engine/continuous/overlap_guard.h"
 #include "engine/object_geometry.h"
 #include "geometry/shapes.h"
+#include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
 
@@ -13,12 +14,7 @@ using geometry::Vec3;
 
 namespace {
 
-Params fast_params() {
-  Params p;
-  p.lod.edge_ratios = {};
-  p.growth.sample_spacing = 0.15;
-  return p;
-}
+Params fast_params() { return test::box_scene_params(); }
 
 // Unit box; candidate 0 is a cube of side 0.95, candidates 1 and 2 cubes of side `small`.
 std::unique_ptr<Problem> box_problem(double small) {

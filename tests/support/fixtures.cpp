@@ -52,4 +52,11 @@ CliRun run_ipack(const std::string& args) {
 
 geometry::Mesh unit_cube() { return geometry::make_box(geometry::Vec3::Zero(), geometry::Vec3::Ones()); }
 
+engine::Params box_scene_params() {
+  engine::Params p;
+  p.lod.edge_ratios = {};
+  p.growth.sample_spacing = 0.15;
+  return p;
+}
+
 }  // namespace ipack::test

@@ -2,6 +2,7 @@
 // Fixtures shared by the test binaries: scratch directories, runs of the built
 // ipack binary, and the unit cube several geometry tests start from.
 
+#include "engine/params.h"
 #include "geometry/mesh.h"
 
 #include <filesystem>
@@ -31,6 +32,10 @@ struct TempDir {
 
   std::filesystem::path path;  ///< the directory, created by the constructor
 };
+
+/// Engine parameters for the small box-and-cube scenes of the engine tests:
+/// no LOD chain (boxes have nothing to simplify) and samples every 0.15 radii.
+engine::Params box_scene_params();
 
 /// @param path file to read
 /// @return its whole content, "" when it cannot be opened
