@@ -25,6 +25,8 @@ struct Box3 {
   Vec3 center() const { return 0.5 * (lo + hi); }
   /// Distance from p to the box (0 inside).
   double distance(const Vec3& p) const { return (lo - p).cwiseMax(p - hi).cwiseMax(0.0).norm(); }
+  /// Distance between the boxes (0 when they overlap).
+  double distance(const Box3& b) const { return (b.lo - hi).cwiseMax(lo - b.hi).cwiseMax(0.0).norm(); }
 };
 
 /// Closed, consistently oriented (outward normals) triangle mesh after checks.

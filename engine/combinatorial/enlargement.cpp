@@ -29,10 +29,7 @@ std::vector<std::vector<int>> enlargement_groups(const Problem& problem, const S
     radius[j] = problem.shapes[state.objects[j].shape].radius * state.objects[j].pose.scale;
   }
   auto neighbours = [&](int a, int b) {
-    const geometry::Box3& p = box[a];
-    const geometry::Box3& q = box[b];
-    const Vec3 gap = (q.lo - p.hi).cwiseMax(p.lo - q.hi).cwiseMax(0.0);
-    return gap.norm() < kNeighbourGap * std::max(radius[a], radius[b]);
+    return box[a].distance(box[b]) < kNeighbourGap * std::max(radius[a], radius[b]);
   };
   std::vector<std::vector<int>> groups;
   for (int j : stalled) {

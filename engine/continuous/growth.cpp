@@ -167,8 +167,17 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
   if (n == 0) return state;
   const double cap = options.barrier;
 
-  // 1. Samples of every object's level of detail, in world coordinates.
+  // The objects' original meshes at their current poses: their boxes pick a
+  // local step's context, their surfaces give the exact neighbour planes.
   auto t0 = Clock::now();
+  std::vector<geometry::PlacedMesh> placed(n);
+  in_arena(params.threads, [&] {
+    tbb::parallel_for(0, n, [&](int j) { placed[j] = placed_object(problem, state.objects[j]); });
+  });
+  const double seconds_placed = since(t0);
+
+  // 1. Samples of every object's level of detail, in world coordinates.
+  t0 = Clock::now();
   std::vector<const std::vector<Vec3>*> rest(n);
   std::vector<std::vector<Vec3>> with_contacts(n);
   std::vector<int> lod_count(n, 0);
@@ -182,21 +191,20 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
     for (int j = 0; j < n; ++j) {
       if (!options.active[j]) continue;
       const ObjectState& o = state.objects[j];
-      active_boxes.push_back(placed_object(problem, o).box);
+      active_boxes.push_back(placed[j].box);
       context = std::max(context, kContextReach * problem.shapes[o.shape].radius);
     }
   }
   auto in_context = [&](const geometry::Box3& b) {
     return std::any_of(active_boxes.begin(), active_boxes.end(), [&](const geometry::Box3& a) {
-      const Vec3 gap = (b.lo - a.hi).cwiseMax(a.lo - b.hi).cwiseMax(0.0);
-      return gap.norm() <= context;
+      return b.distance(a) <= context;
     });
   };
   static const std::vector<Vec3> kNoSamples;
   for (int j = 0; j < n; ++j) {
     const ObjectState& o = state.objects[j];
     const Shape& shape = problem.shapes[o.shape];
-    if (!all_active && !options.active[j] && !in_context(placed_object(problem, o).box)) {
+    if (!all_active && !options.active[j] && !in_context(placed[j].box)) {
       rest[j] = &kNoSamples;  // far from every solved object: out of the tetrahedralization
       first[j + 1] = first[j];
       continue;
@@ -269,15 +277,11 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
   // a sample gets the plane halfway to the neighbour's true surface instead
   // of the CAT facets toward it (see kNeighbourReach).
   t0 = Clock::now();
-  std::vector<geometry::PlacedMesh> placed(n);
   std::vector<std::unique_ptr<geometry::MeshQuery>> surface(n);
   in_arena(params.threads, [&] {
-    tbb::parallel_for(0, n, [&](int j) {
-      placed[j] = placed_object(problem, state.objects[j]);
-      surface[j] = std::make_unique<geometry::MeshQuery>(placed[j]);
-    });
+    tbb::parallel_for(0, n, [&](int j) { surface[j] = std::make_unique<geometry::MeshQuery>(placed[j]); });
   });
-  st.seconds_constraints += since(t0);
+  st.seconds_constraints += seconds_placed + since(t0);
 
   // 3. Every object's program, in parallel; each solve depends only on its
   // own inputs, so the result does not depend on scheduling.

@@ -26,13 +26,19 @@ std::unique_ptr<Problem> box_problem(double small) {
   return std::move(pr.value());
 }
 
+// The big cube stalled at 0.6 in the middle of the box, both small cubes unplaced.
+State stalled_big_cube() {
+  State state;
+  state.objects.push_back({0, 0, {0.6, Mat3::Identity(), Vec3::Constant(0.5)}});
+  state.unplaced = {1, 2};
+  return state;
+}
+
 }  // namespace
 
 TEST_CASE("suitability: a cube that fits the cell reaches full size there, clear of the rest", "[replace]") {
   auto problem = box_problem(0.5);
-  State state;
-  state.objects.push_back({0, 0, {0.6, Mat3::Identity(), Vec3::Constant(0.5)}});
-  state.unplaced = {1, 2};
+  const State state = stalled_big_cube();
   const Params params = fast_params();
   Observer observer;
   const Fit fit = suitability(*problem, state, 0, 1, 2, 7, params, observer);
@@ -43,9 +49,7 @@ TEST_CASE("suitability: a cube that fits the cell reaches full size there, clear
 
 TEST_CASE("replacement: a stalled object makes way for an unplaced one that fits its cell", "[replace]") {
   auto problem = box_problem(0.5);
-  State state;
-  state.objects.push_back({0, 0, {0.6, Mat3::Identity(), Vec3::Constant(0.5)}});
-  state.unplaced = {1, 2};
+  const State state = stalled_big_cube();
   const Params params = fast_params();
   Observer observer;
   const State out = replace_stalled(*problem, state, params, observer);
@@ -74,9 +78,7 @@ TEST_CASE("replacement: a stalled object nothing can replace is deleted; full-si
 
 TEST_CASE("replacement is off with zero trials", "[replace]") {
   auto problem = box_problem(0.5);
-  State state;
-  state.objects.push_back({0, 0, {0.6, Mat3::Identity(), Vec3::Constant(0.5)}});
-  state.unplaced = {1, 2};
+  const State state = stalled_big_cube();
   Params params = fast_params();
   params.replace.trials = 0;
   Observer observer;
