@@ -278,24 +278,76 @@ Vec3 MeshQuery::closest_point(const Vec3& p) const {
   return Vec3(CGAL::to_double(c.x()), CGAL::to_double(c.y()), CGAL::to_double(c.z()));
 }
 
+namespace {
+
+// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection,
+// §5.1.5: Voronoi regions by dot products). CGAL's Construct_projected_point_3
+// gives the same point through plane projection and orientation tests at
+// about three times the cost; this runs millions of times per growth step.
+Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
+  const Vec3 ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  const Vec3 bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + (d1 / (d1 - d3)) * ab;
+  const Vec3 cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + (d2 / (d2 - d6)) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && (d4 - d3) >= 0.0 && (d5 - d6) >= 0.0) return b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b);
+  const double denom = 1.0 / (va + vb + vc);
+  return a + (vb * denom) * ab + (vc * denom) * ac;
+}
+
+// AABB-tree traversal that collects the closest points of the triangles
+// within `radius` of `p`: nodes are pruned by their distance to the ball,
+// not by a box around it, and a triangle is projected only if its box comes
+// within the radius — a box query lists about three times as many.
+class BallClosestPoints {
+ public:
+  using Node = CGAL::AABB_node<CGAL::AABB_traits<K, SoupPrimitive>>;
+  BallClosestPoints(const Vec3& p, double radius, std::vector<std::pair<double, Vec3>>& found)
+      : p_(p), r2_(radius * radius), found_(found) {}
+  bool go_further() const { return true; }
+  bool do_intersect(const Point&, const Node& node) const { return box_distance2(node.bbox()) < r2_; }
+  void intersection(const Point&, const SoupPrimitive& primitive) {
+    const Triangle& t = *primitive.id();
+    if (box_distance2(t.bbox()) >= r2_) return;
+    auto vec = [](const Point& v) { return Vec3(v.x(), v.y(), v.z()); };
+    const Vec3 cv = closest_on_triangle(p_, vec(t.vertex(0)), vec(t.vertex(1)), vec(t.vertex(2)));
+    const double d2 = (cv - p_).squaredNorm();
+    if (d2 < r2_ && d2 > 0.0) found_.emplace_back(d2, cv);
+  }
+
+ private:
+  double box_distance2(const CGAL::Bbox_3& b) const {
+    double d2 = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double below = b.min(k) - p_[k], above = p_[k] - b.max(k);
+      const double d = std::max({below, above, 0.0});
+      d2 += d * d;
+    }
+    return d2;
+  }
+  Vec3 p_;
+  double r2_;
+  std::vector<std::pair<double, Vec3>>& found_;
+};
+
+}  // namespace
+
 void MeshQuery::nearby_points(const Vec3& p, double radius, double same_direction_cos,
                               std::vector<Vec3>& out) const {
   out.clear();
   if (impl_->triangles.empty() || !(radius > 0.0)) return;
-  Box3 around;
-  around.extend(p);
-  std::vector<SoupTree::Primitive_id> hits;
-  impl_->tree.all_intersected_primitives(to_bbox(around, radius), std::back_inserter(hits));
-  const Point q = to_point(p);
-  const K::Construct_projected_point_3 project;
   std::vector<std::pair<double, Vec3>> found;  // (squared distance, point)
-  found.reserve(hits.size());
-  for (const auto& it : hits) {
-    const Point c = project(*it, q);
-    const Vec3 cv(CGAL::to_double(c.x()), CGAL::to_double(c.y()), CGAL::to_double(c.z()));
-    const double d2 = (cv - p).squaredNorm();
-    if (d2 < radius * radius && d2 > 0.0) found.emplace_back(d2, cv);
-  }
+  BallClosestPoints collect(p, radius, found);
+  impl_->tree.traversal(to_point(p), collect);
   std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) {
     return a.first < b.first || (a.first == b.first && std::lexicographical_compare(a.second.data(), a.second.data() + 3,
                                                                                      b.second.data(), b.second.data() + 3));

@@ -14,6 +14,12 @@ namespace {
 
 constexpr int kVars = 7;  // f, θx, θy, θz, τx, τy, τz with t = length_scale·τ
 
+// Working set of constraints (see solve_growth_nlp).
+constexpr int kWorkingSetMin = 400;     // below this, SLSQP gets every constraint
+constexpr double kWorkingReach = 0.05;  // start: slack below this many length scales (+ scaling travel)
+constexpr double kWorkingTouch = 0.01;  // added: constraints the answer violates or comes this close to
+constexpr int kWorkingRounds = 6;       // solves at most; the λ check covers what is left
+
 // ∂R/∂θ_k of R = Rx Ry Rz (paper's sign convention, geometry::paper_rotation).
 std::array<Mat3, 3> rotation_derivatives(const Vec3& theta) {
   const double cx = std::cos(theta.x()), sx = std::sin(theta.x());
@@ -41,15 +47,16 @@ struct Packed {
   int evaluations = 0;
 };
 
-Packed pack(const GrowthNlpProblem& problem) {
+// Packs the constraints listed in `working` (indices into problem.constraints).
+Packed pack(const GrowthNlpProblem& problem, const std::vector<int>& working) {
   Packed pk;
   pk.problem = &problem;
-  const std::size_t m = problem.constraints.size();
+  const std::size_t m = working.size();
   pk.sample.resize(m);
   pk.n.resize(m);
   pk.b.resize(m);
   for (std::size_t c = 0; c < m; ++c) {
-    const SampleConstraint& sc = problem.constraints[c];
+    const SampleConstraint& sc = problem.constraints[working[c]];
     pk.sample[c] = sc.sample;
     pk.n[c] = sc.n;
     pk.b[c] = sc.n.dot(sc.q - problem.position);
@@ -132,6 +139,151 @@ geometry::ScaledPose pose_after(const GrowthNlpProblem& pr, double f, const Vec3
   return pose;
 }
 
+// Constraint value g_c = (p + t + f·s·R(θ)·u − q)·n at the solver's variables.
+class ConstraintProbe {
+ public:
+  ConstraintProbe(const GrowthNlpProblem& pr, const double* x)
+      : pr_(pr), fs_(x[0] * pr.scale), t_(pr.length_scale * Vec3(x[4], x[5], x[6])),
+        r_(geometry::paper_rotation(Vec3(x[1], x[2], x[3]))) {}
+  double operator()(int c) const {
+    const SampleConstraint& sc = pr_.constraints[c];
+    const Vec3 world = pr_.position + t_ + fs_ * (r_ * pr_.samples[sc.sample]);
+    return (world - sc.q).dot(sc.n);
+  }
+
+ private:
+  const GrowthNlpProblem& pr_;
+  double fs_;
+  Vec3 t_;
+  Mat3 r_;
+};
+
+// The working set starts with the constraints within reach of the start:
+// slack below kWorkingReach length scales plus the sample's travel under the
+// pure scaling SLSQP starts from. Problems with few constraints keep them all.
+std::vector<int> initial_working_set(const GrowthNlpProblem& pr, double f_scale) {
+  const int m = static_cast<int>(pr.constraints.size());
+  std::vector<int> working;
+  if (m <= kWorkingSetMin || !pr.working_set) {
+    working.resize(m);
+    for (int c = 0; c < m; ++c) working[c] = c;
+    return working;
+  }
+  const double x0[kVars] = {1.0, 0, 0, 0, 0, 0, 0};
+  const ConstraintProbe g(pr, x0);
+  const double reach = kWorkingReach * pr.length_scale;
+  const double travel = (f_scale - 1.0) * pr.scale;
+  for (int c = 0; c < m; ++c)
+    if (g(c) <= reach + travel * pr.samples[pr.constraints[c].sample].norm()) working.push_back(c);
+  return working;
+}
+
+// Adds to `working` (kept sorted) every constraint the answer x violates or
+// comes within kWorkingTouch length scales of; false if none.
+bool extend_working_set(const GrowthNlpProblem& pr, const double* x, std::vector<int>& working) {
+  const ConstraintProbe g(pr, x);
+  const double touch = kWorkingTouch * pr.length_scale;
+  std::vector<int> merged;
+  merged.reserve(working.size());
+  std::size_t w = 0;
+  bool added = false;
+  for (int c = 0; c < static_cast<int>(pr.constraints.size()); ++c) {
+    if (w < working.size() && working[w] == c) {
+      merged.push_back(c);
+      ++w;
+    } else if (g(c) < touch) {
+      merged.push_back(c);
+      added = true;
+    }
+  }
+  working.swap(merged);
+  return added;
+}
+
+struct SlsqpAnswer {
+  double x[kVars] = {1.0, 0, 0, 0, 0, 0, 0};
+  bool any = false;  ///< x is a step worth verifying
+  int evaluations = 0;
+};
+
+// SLSQP on the constraints in `working`, from the pure scaling f_scale
+// (growth) or the identity step (compaction).
+SlsqpAnswer run_slsqp(const GrowthNlpProblem& pr, const std::vector<int>& working, double f_max, double f_scale,
+                      bool compact) {
+  SlsqpAnswer answer;
+  Packed pk = pack(pr, working);
+  nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, kVars);
+  if (!opt) return answer;
+  const double rot = pr.max_rotation;
+  // The translation is bounded only to keep the line search sane: a cell is a
+  // few object sizes wide at most.
+  // Compaction moves at most one length scale per step, so that objects
+  // settle together rather than one racing into its neighbour's half.
+  const double tau = compact ? 1.0 : 1e3;
+  const double lower[kVars] = {1.0, -rot, -rot, -rot, -tau, -tau, -tau};
+  const double upper[kVars] = {f_max, rot, rot, rot, tau, tau, tau};
+  nlopt_set_lower_bounds(opt, lower);
+  nlopt_set_upper_bounds(opt, upper);
+  Vec3 drift = pr.drift;
+  if (compact) nlopt_set_max_objective(opt, drift_objective, &drift);
+  else nlopt_set_max_objective(opt, objective, nullptr);
+  // NLopt returns the best point it deems feasible: a zero tolerance rejects
+  // the optimum for round-off in the tight constraints. tol < margin keeps g >= 0.
+  std::vector<double> tol(working.size(), 1e-9 * pr.length_scale);
+  nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(working.size()), constraints, &pk, tol.data());
+  nlopt_set_xtol_rel(opt, 1e-9);
+  nlopt_set_ftol_rel(opt, 1e-10);
+
+  // SLSQP stalls on this nearly linear program once its quasi-Newton model
+  // has absorbed the rotation's curvature (measured: f = 1.95 of 3 on a box).
+  // Restarting from the last iterate resets the model; a few restarts reach
+  // the optimum. The evaluation cap is shared by all runs.
+  // SLSQP starts from the best pure scaling about the pivot (closed form, so
+  // a solver that gives up — NLopt's round-off stop after a stalled line
+  // search, seen on a box in a sphere — still leaves that step).
+  double x[kVars] = {f_scale, 0, 0, 0, 0, 0, 0};
+  std::copy(x, x + kVars, answer.x);
+  double best_f = f_scale;
+  answer.any = f_scale > 1.0;
+  const int budget = std::max(1, pr.max_evaluations);
+  if (compact) {
+    // One run from the identity step (feasible); the answer is verified later.
+    nlopt_set_maxeval(opt, budget);
+    double fval = 0.0;
+    const nlopt_result rc = nlopt_optimize(opt, x, &fval);
+    bool finite = true;
+    for (double v : x) finite = finite && std::isfinite(v);
+    answer.any = (rc > 0 || rc == NLOPT_ROUNDOFF_LIMITED) && finite && fval > 0.0;
+    if (answer.any) std::copy(x, x + kVars, answer.x);
+  }
+  for (int run = 0; run < 8 && pk.evaluations < budget && !compact; ++run) {
+    nlopt_set_maxeval(opt, budget - pk.evaluations);
+    double fval = x[0];
+    const nlopt_result rc = nlopt_optimize(opt, x, &fval);
+    // Round-off and evaluation-cap stops still leave a usable iterate; it is verified later.
+    const bool usable = rc > 0 || rc == NLOPT_ROUNDOFF_LIMITED;
+    bool finite = true;
+    for (double v : x) finite = finite && std::isfinite(v);
+    if (!usable || !finite) break;
+    if (x[0] < best_f) break;  // a failed run can hand back a worse point
+    const double gain = x[0] - best_f;
+    // Keep the restart only if it stays feasible up to the solver's tolerance.
+    if (answer.any) {
+      const ConstraintProbe g(pr, x);
+      bool ok = true;
+      for (int c : working) ok = ok && g(c) >= -1e-9 * pr.length_scale;
+      if (!ok) break;
+    }
+    answer.any = true;
+    std::copy(x, x + kVars, answer.x);
+    best_f = x[0];
+    if (gain <= 1e-7 * best_f || x[0] >= f_max) break;
+  }
+  nlopt_destroy(opt);
+  answer.evaluations = pk.evaluations;
+  return answer;
+}
+
 }  // namespace
 
 double min_growth_constraint(const GrowthNlpProblem& pr, double f, const Vec3& theta, const Vec3& t) {
@@ -177,78 +329,29 @@ GrowthNlpResult solve_growth_nlp(const GrowthNlpProblem& pr) {
     return out;
   }
 
-  Packed pk = pack(pr);
-  nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, kVars);
-  if (!opt) return out;
-  const double rot = pr.max_rotation;
-  // The translation is bounded only to keep the line search sane: a cell is a
-  // few object sizes wide at most.
-  // Compaction moves at most one length scale per step, so that objects
-  // settle together rather than one racing into its neighbour's half.
-  const double tau = compact ? 1.0 : 1e3;
-  const double lower[kVars] = {1.0, -rot, -rot, -rot, -tau, -tau, -tau};
-  const double upper[kVars] = {f_max, rot, rot, rot, tau, tau, tau};
-  nlopt_set_lower_bounds(opt, lower);
-  nlopt_set_upper_bounds(opt, upper);
-  Vec3 drift = pr.drift;
-  if (compact) nlopt_set_max_objective(opt, drift_objective, &drift);
-  else nlopt_set_max_objective(opt, objective, nullptr);
-  // NLopt returns the best point it deems feasible: a zero tolerance rejects
-  // the optimum for round-off in the tight constraints. tol < margin keeps g >= 0.
-  std::vector<double> tol(pr.constraints.size(), 1e-9 * pr.length_scale);
-  nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(pr.constraints.size()), constraints, &pk, tol.data());
-  nlopt_set_xtol_rel(opt, 1e-9);
-  nlopt_set_ftol_rel(opt, 1e-10);
-
-  // SLSQP stalls on this nearly linear program once its quasi-Newton model
-  // has absorbed the rotation's curvature (measured: f = 1.95 of 3 on a box).
-  // Restarting from the last iterate resets the model; a few restarts reach
-  // the optimum. The evaluation cap is shared by all runs.
-  // SLSQP starts from the best pure scaling about the pivot (closed form, so
-  // a solver that gives up — NLopt's round-off stop after a stalled line
-  // search, seen on a box in a sphere — still leaves that step).
   const double f_scale = compact ? 1.0 : scale_only_bound(pr, f_max);
   double x[kVars] = {f_scale, 0, 0, 0, 0, 0, 0};
-  double best[kVars] = {f_scale, 0, 0, 0, 0, 0, 0};
-  double best_f = f_scale;
-  bool any = f_scale > 1.0;
-  const int budget = std::max(1, pr.max_evaluations);
-  if (compact) {
-    // One run from the identity step (feasible); the answer is verified below.
-    nlopt_set_maxeval(opt, budget);
-    double fval = 0.0;
-    const nlopt_result rc = nlopt_optimize(opt, x, &fval);
-    bool finite = true;
-    for (double v : x) finite = finite && std::isfinite(v);
-    any = (rc > 0 || rc == NLOPT_ROUNDOFF_LIMITED) && finite && fval > 0.0;
-    if (any) std::copy(x, x + kVars, best);
-  }
-  for (int run = 0; run < 8 && pk.evaluations < budget && !compact; ++run) {
-    nlopt_set_maxeval(opt, budget - pk.evaluations);
-    double fval = x[0];
-    const nlopt_result rc = nlopt_optimize(opt, x, &fval);
-    // Round-off and evaluation-cap stops still leave a usable iterate; it is verified below.
-    const bool usable = rc > 0 || rc == NLOPT_ROUNDOFF_LIMITED;
-    bool finite = true;
-    for (double v : x) finite = finite && std::isfinite(v);
-    if (!usable || !finite) break;
-    if (x[0] < best_f) break;  // a failed run can hand back a worse point
-    const double gain = x[0] - best_f;
-    // Keep the restart only if it stays feasible up to the solver's tolerance.
-    if (any && min_growth_constraint(pr, x[0], Vec3(x[1], x[2], x[3]), pr.length_scale * Vec3(x[4], x[5], x[6])) <
-                   -1e-9 * pr.length_scale)
-      break;
+  bool any = false;
+  // Working set (constraint generation): SLSQP's cost grows with the number
+  // of constraints, and a full-size object in a jam carries ~10^4 of them,
+  // most far from active. Solve with the constraints a step can plausibly
+  // reach, check every constraint at the answer, add those it violates or
+  // nearly touches, and solve again. The answer is feasible for the whole set
+  // once no constraint is added; whatever is left is cut by the λ check below.
+  std::vector<int> working = initial_working_set(pr, f_scale);
+  for (int round = 0; round < kWorkingRounds; ++round) {
+
+    const SlsqpAnswer answer = run_slsqp(pr, working, f_max, f_scale, compact);
+    out.evaluations += answer.evaluations;
+    if (!answer.any) break;
     any = true;
-    std::copy(x, x + kVars, best);
-    best_f = x[0];
-    if (gain <= 1e-7 * best_f || x[0] >= f_max) break;
+    std::copy(answer.x, answer.x + kVars, x);
+    if (working.size() == pr.constraints.size() || !extend_working_set(pr, x, working)) break;
   }
-  nlopt_destroy(opt);
-  out.evaluations = pk.evaluations;
   out.solver_ok = any;
   if (!any) return out;
-  std::copy(best, best + kVars, x);
 
+  const double rot = pr.max_rotation;
   const double f_star = std::clamp(x[0], 1.0, f_max);
   const Vec3 th_star = Vec3(x[1], x[2], x[3]).cwiseMax(-rot).cwiseMin(rot);
   const Vec3 t_star = pr.length_scale * Vec3(x[4], x[5], x[6]);

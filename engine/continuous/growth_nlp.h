@@ -38,7 +38,10 @@ struct GrowthNlpProblem {
   /// (maximizes drift·t), turning freely within the rotation bound.
   Vec3 drift = Vec3::Zero();
   double max_rotation = 0.2617993877991494;  ///< |θ_k| bound (π/12)
-  int max_evaluations = 200;      ///< NLopt evaluation cap
+  int max_evaluations = 200;      ///< NLopt evaluation cap (per solve of the working set)
+  /// Solve with a working set of the constraints near the start, grown by
+  /// those the answer violates (see solve_growth_nlp); false: all from the start.
+  bool working_set = true;
   double length_scale = 1.0;      ///< typical size of the object now (s · radius): scales t for the solver
 };
 
@@ -57,9 +60,11 @@ struct GrowthNlpResult {
 /// constraints for the step (f, θ, t); +inf without constraints.
 double min_growth_constraint(const GrowthNlpProblem& problem, double f, const Vec3& theta, const Vec3& t);
 
-/// Solves the program with NLopt SLSQP (analytic gradients, all constraints
+/// Solves the program with NLopt SLSQP (analytic gradients, the constraints
 /// as one vector constraint), starting at the identity step (f = 1, θ = 0,
-/// t = 0). The answer is verified in double: if a constraint fails, the step
+/// t = 0). With problem.working_set, SLSQP first sees only the constraints
+/// near the start, then those its answer violates or nearly touches, until
+/// the answer keeps every constraint (at most a few solves). The answer is verified in double: if a constraint fails, the step
 /// is shrunk (bisection on λ, the interpolation from the identity step to the
 /// solver's answer) until all hold. Solver failure gives the identity step.
 /// Deterministic; thread-safe (one call per thread).

@@ -134,3 +134,33 @@ TEST_CASE("growth NLP: with a drift the object keeps its size and moves along it
   const auto again = solve_growth_nlp(pr);
   CHECK(again.pose.position.z() == Approx(-0.5).margin(1e-6));  // on the floor, not through it
 }
+
+TEST_CASE("growth NLP: the working set reaches the optimum of the whole constraint set", "[growth_nlp]") {
+  // 600 samples of a unit sphere (Fibonacci points), off centre in the box
+  // [-2, 2]^3 at scale 0.5: 3,600 constraints, most far from active at the
+  // start. The largest sphere has radius 2: f = 4, centred at the origin.
+  GrowthNlpProblem pr;
+  const int k = 600;
+  for (int i = 0; i < k; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / k, r = std::sqrt(1.0 - z * z), phi = i * M_PI * (3.0 - std::sqrt(5.0));
+    pr.samples.push_back(Vec3(r * std::cos(phi), r * std::sin(phi), z));
+  }
+  pr.scale = 0.5;
+  pr.position = Vec3(0.9, -0.6, 0.4);
+  pr.f_max = 100.0;
+  pr.length_scale = 0.5;
+  pr.max_evaluations = 400;
+  add_box_planes(pr, Vec3(-2, -2, -2), Vec3(2, 2, 2));
+  REQUIRE(pr.constraints.size() > 3000);
+  GrowthNlpProblem full = pr;
+  full.working_set = false;
+  const auto a = solve_growth_nlp(pr);
+  const auto b = solve_growth_nlp(full);
+  REQUIRE(a.solver_ok);
+  REQUIRE(b.solver_ok);
+  // The sphere's samples are a polytope inscribed in it: f is a hair above 4.
+  CHECK(a.f == Approx(4.0).epsilon(2e-3));
+  CHECK(a.f == Approx(b.f).epsilon(1e-6));
+  CHECK(a.pose.position.norm() < 5e-3);
+  CHECK(ipack::engine::min_growth_constraint(pr, a.f, a.theta, a.t) >= 0.0);
+}

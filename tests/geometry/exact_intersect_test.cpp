@@ -109,3 +109,34 @@ TEST_CASE("MeshQuery::intersects agrees with surfaces_intersect on rotated pairs
   CHECK(hits > 0);
   CHECK(misses > 0);
 }
+
+TEST_CASE("MeshQuery::nearby_points: points on the mesh within the radius, the closest first, one per direction",
+          "[exact_intersect]") {
+  const Mesh torus = make_torus(1.0, 0.35, 40, 20);
+  const PlacedMesh placed = place(torus, Vec3(0.1, -0.2, 0.05), rot_z(0.3));
+  const MeshQuery q(placed);
+  const double radius = 0.4, same_direction_cos = 0.95;
+  std::vector<Vec3> found;
+  int nonempty = 0;
+  for (int i = 0; i < 200; ++i) {
+    // Points on a lattice through the torus' box, inside and outside it.
+    const Vec3 p(-1.5 + 0.15 * (i % 20), -1.4 + 0.3 * ((i / 20) % 10), -0.3 + 0.07 * (i % 9));
+    q.nearby_points(p, radius, same_direction_cos, found);
+    const double d = q.distance(p);
+    if (d >= radius) {
+      CHECK(found.empty());
+      continue;
+    }
+    REQUIRE_FALSE(found.empty());
+    ++nonempty;
+    CHECK((found.front() - p).norm() == Approx(d).margin(1e-12));
+    for (std::size_t a = 0; a < found.size(); ++a) {
+      CHECK((found[a] - p).norm() < radius);
+      CHECK(q.distance(found[a]) < 1e-12);  // on the surface
+      if (a > 0) CHECK((found[a] - p).norm() >= (found[a - 1] - p).norm());
+      for (std::size_t b = 0; b < a; ++b)
+        CHECK((found[a] - p).normalized().dot((found[b] - p).normalized()) <= same_direction_cos);
+    }
+  }
+  CHECK(nonempty > 50);
+}
