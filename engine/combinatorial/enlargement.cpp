@@ -43,32 +43,37 @@ std::vector<std::vector<int>> enlargement_groups(const Problem& problem, const S
   return groups;
 }
 
+State enlarge_group(const Problem& problem, const State& state, const std::vector<int>& group, int max_iterations,
+                    const char* stage, const Params& params, Observer& observer) {
+  State cur = state;
+  GrowthStepOptions options;
+  options.barrier = 1.0;
+  options.cdt_cells = true;
+  options.active.assign(cur.objects.size(), 0);
+  for (int j : group) options.active[j] = 1;
+  for (int it = 0; it < std::max(1, max_iterations); ++it) {
+    GrowthStats gs;
+    State next = grow_step(problem, cur, options, params, observer, &gs);
+    bool grew = false, all_full = true;
+    for (int j : group) {
+      grew |= next.objects[j].pose.scale > cur.objects[j].pose.scale;
+      all_full &= next.objects[j].pose.scale >= 1.0;
+    }
+    cur = std::move(next);
+    Progress pg = progress_of(problem, cur, stage, 1.0, it + 1, observer);
+    pg.detail = std::to_string(group.size()) + " objects enlarged, " + std::to_string(gs.grown) + " grown, " +
+                std::to_string(gs.reverted) + " reverted";
+    observer.on_progress(pg);
+    if (observer.should_stop() || !grew || all_full) break;
+  }
+  return cur;
+}
+
 State enlarge_stalled(const Problem& problem, const State& state, const Params& params, Observer& observer) {
   State cur = state;
-  const std::vector<std::vector<int>> groups = enlargement_groups(problem, cur);
-  for (std::size_t g = 0; g < groups.size(); ++g) {
-    GrowthStepOptions options;
-    options.barrier = 1.0;
-    options.cdt_cells = true;
-    options.active.assign(cur.objects.size(), 0);
-    for (int j : groups[g]) options.active[j] = 1;
-    for (int it = 0; it < std::max(1, params.growth.iterations_per_barrier); ++it) {
-      GrowthStats gs;
-      State next = grow_step(problem, cur, options, params, observer, &gs);
-      bool grew = false, all_full = true;
-      for (int j : groups[g]) {
-        grew |= next.objects[j].pose.scale > cur.objects[j].pose.scale;
-        all_full &= next.objects[j].pose.scale >= 1.0;
-      }
-      cur = std::move(next);
-      Progress pg = progress_of(problem, cur, "enlargement", 1.0, it + 1, observer);
-      pg.detail = "group " + std::to_string(g + 1) + " of " + std::to_string(groups.size()) + " (" +
-                  std::to_string(groups[g].size()) + " objects), " + std::to_string(gs.grown) + " grown, " +
-                  std::to_string(gs.reverted) + " reverted";
-      observer.on_progress(pg);
-      if (observer.should_stop()) return cur;
-      if (!grew || all_full) break;
-    }
+  for (const std::vector<int>& group : enlargement_groups(problem, cur)) {
+    cur = enlarge_group(problem, cur, group, params.growth.iterations_per_barrier, "enlargement", params, observer);
+    if (observer.should_stop()) break;
   }
   return cur;
 }

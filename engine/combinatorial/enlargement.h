@@ -19,7 +19,15 @@ namespace ipack::engine {
 /// closer than the CDT reach of either).
 std::vector<std::vector<int>> enlargement_groups(const Problem& problem, const State& state);
 
-/// Each group in turn: growth steps at barrier 1 with only the group solved,
+/// One group's enlargement: growth steps at barrier 1 with only `group`
+/// solved, in CDT cells, until none of it grows, all of it is at full size,
+/// or max_iterations steps. Progress per step under `stage`.
+/// @param group indices into state.objects, no two of them neighbours
+/// @return an intersection-free state; no object is smaller than in `state`
+State enlarge_group(const Problem& problem, const State& state, const std::vector<int>& group, int max_iterations,
+                    const char* stage, const Params& params, Observer& observer);
+
+/// Each group in turn (enlarge_group): growth steps at barrier 1 with only the group solved,
 /// in CDT cells (GrowthStepOptions::cdt_cells), until none of the group
 /// grows or params.growth.iterations_per_barrier steps. Progress per step
 /// (stage "enlargement"); returns at observer.should_stop() after a step.

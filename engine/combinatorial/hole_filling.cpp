@@ -1,6 +1,7 @@
 #include "engine/combinatorial/hole_filling.h"
 
 #include "engine/combinatorial/compaction.h"
+#include "engine/combinatorial/enlargement.h"
 #include "engine/continuous/growth.h"
 #include "engine/continuous/initial_placement.h"
 #include "engine/continuous/overlap_guard.h"
@@ -41,6 +42,8 @@ constexpr int kMaxStartHalvings = 6;
 constexpr int kStartTurns = 8;
 constexpr int kStartBisections = 8;
 constexpr double kStartMargin = 0.9;
+// Growth steps of the newcomers alone before their neighbours make room.
+constexpr int kAloneIterations = 12;
 
 double volume_radius(const Shape& shape) { return std::cbrt(3.0 * shape.volume / (4.0 * M_PI)); }
 
@@ -135,7 +138,8 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
     State trial = cur;
     std::vector<int> newcomers;  // indices into trial.objects
     std::vector<Hole> used;
-    double start_scale = 1.0;
+    double start_scale = 1.0;  // the smallest newcomer's, as inserted
+    double alone_scale = 0.0;  // ... after growing alone
     for (const Hole& hole : holes) {
       int pick = -1;
       for (int c : trial.unplaced) {
@@ -196,7 +200,18 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
 
     bool kept = false;
     int placed_now = 0;
+    // What the round left below full size (for the report): the smallest
+    // newcomer and the smallest object that was there before.
+    double newcomer_low = 1.0, resident_low = 1.0;
+    int residents_below = 0;
     if (!newcomers.empty()) {
+      // The newcomers first grow alone in their CDT cells, the others
+      // holding still: the program turns and moves each to the largest size
+      // its hole allows (random turns and a bisection only guess it), so the
+      // neighbours need to give less.
+      trial = enlarge_group(problem, trial, newcomers, kAloneIterations, "hole filling", params, observer);
+      alone_scale = 1.0;
+      for (int j : newcomers) alone_scale = std::min(alone_scale, trial.objects[j].pose.scale);
       // Room for the newcomers: the objects around each hole shrink a little
       // (the paper's §4.5 shrinks a new object's neighbours to 0.9) and
       // everything regrows, the barriers rising from the smallest newcomer's
@@ -204,34 +219,37 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
       // Only the newcomers and the objects they could reach at full size
       // take part ("let them iteratively grow in local CDT cells"); the rest
       // hold still, and their far samples leave the tetrahedralization.
-      State shrunk = trial;
-      std::vector<char> active(trial.objects.size(), 0);
-      for (std::size_t j = 0; j < trial.objects.size(); ++j) {
-        if (j >= cur.objects.size()) {
-          active[j] = 1;
-          continue;
-        }
-        ObjectState& o = shrunk.objects[j];
-        const geometry::Box3 box = placed_object(problem, o).box;
-        for (std::size_t h = 0; h < used.size(); ++h) {
-          const double d = box.distance(used[h].centre);
-          const double reach = problem.shapes[trial.objects[newcomers[h]].shape].radius + used[h].radius;
-          if (d < reach) active[j] = 1;
-          if (d < kNeighbourhood * used[h].radius && o.pose.scale == trial.objects[j].pose.scale) {
-            o.pose.scale *= params.growth.regrow_shrink;
-            o.contacts.clear();
+      State grown = trial;
+      if (alone_scale < 1.0) {
+        State shrunk = trial;
+        std::vector<char> active(trial.objects.size(), 0);
+        for (std::size_t j = 0; j < trial.objects.size(); ++j) {
+          if (j >= cur.objects.size()) {
+            active[j] = 1;
+            continue;
+          }
+          ObjectState& o = shrunk.objects[j];
+          const geometry::Box3 box = placed_object(problem, o).box;
+          for (std::size_t h = 0; h < used.size(); ++h) {
+            const double d = box.distance(used[h].centre);
+            const double reach = problem.shapes[trial.objects[newcomers[h]].shape].radius + used[h].radius;
+            if (d < reach) active[j] = 1;
+            if (d < kNeighbourhood * used[h].radius && o.pose.scale == trial.objects[j].pose.scale) {
+              o.pose.scale *= params.growth.regrow_shrink;
+              o.contacts.clear();
+            }
           }
         }
-      }
-      shrunk = guard_step(problem, trial, shrunk, params.growth.backoff_halvings);
-      State grown = continuous_growth(problem, shrunk, params, observer, start_scale, active);
-      // Near misses get a few regrow rounds while they help (more at full
-      // size, or as many and more grown).
-      for (int r = 0; r < kRegrowRounds && count_full_size(grown) < int(grown.objects.size()) && !observer.should_stop();
-           ++r) {
-        State next = regrow_round(problem, grown, params, observer, active);
-        if (!better_state(problem, next, grown)) break;
-        grown = std::move(next);
+        shrunk = guard_step(problem, trial, shrunk, params.growth.backoff_halvings);
+        grown = continuous_growth(problem, shrunk, params, observer, alone_scale, active);
+        // Near misses get a few regrow rounds while they help (more at full
+        // size, or as many and more grown).
+        for (int r = 0; r < kRegrowRounds && count_full_size(grown) < int(grown.objects.size()) && !observer.should_stop();
+             ++r) {
+          State next = regrow_round(problem, grown, params, observer, active);
+          if (!better_state(problem, next, grown)) break;
+          grown = std::move(next);
+        }
       }
       // Newcomers below full size are abandoned (the paper drops them);
       // removing objects keeps the state intersection-free.
@@ -239,6 +257,9 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
       settled.unplaced = grown.unplaced;
       for (std::size_t j = 0; j < grown.objects.size(); ++j) {
         const bool newcomer = j >= cur.objects.size();
+        const double scale = grown.objects[j].pose.scale;
+        if (newcomer) newcomer_low = std::min(newcomer_low, scale);
+        else if (scale < 1.0 && cur.objects[j].pose.scale >= 1.0) resident_low = std::min(resident_low, scale), ++residents_below;
         if (newcomer && grown.objects[j].pose.scale < 1.0) {
           settled.unplaced.push_back(grown.objects[j].candidate);
         } else {
@@ -251,10 +272,12 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
       if (kept) cur = std::move(settled);
     }
     Progress pg = progress_of(problem, cur, "hole filling", 1.0, round + 1, observer);
-    char detail[256];
-    std::snprintf(detail, sizeof detail, "%zu holes (radius %.4g to %.4g), %zu inserted from scale %.3g, %d at full size%s",
-                  holes.size(), holes.back().radius, holes.front().radius, newcomers.size(), start_scale, placed_now,
-                  kept ? ": kept" : ": no gain, round undone");
+    char detail[320];
+    std::snprintf(detail, sizeof detail,
+                  "%zu holes (radius %.4g to %.4g), %zu inserted from scale %.3g, alone to %.3g, %d at full size (smallest newcomer "
+                  "%.4g), %d residents fell below full size (smallest %.4g)%s",
+                  holes.size(), holes.back().radius, holes.front().radius, newcomers.size(), start_scale, alone_scale, placed_now,
+                  newcomer_low, residents_below, resident_low, kept ? ": kept" : ": no gain, round undone");
     pg.detail = detail;
     observer.on_progress(pg);
     if (kept) {
