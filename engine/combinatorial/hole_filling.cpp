@@ -44,6 +44,12 @@ constexpr int kStartBisections = 8;
 constexpr double kStartMargin = 0.9;
 // Growth steps of the newcomers alone before their neighbours make room.
 constexpr int kAloneIterations = 12;
+// One hole at a time: holes tried alone per round, and the scale a newcomer
+// must reach alone for its neighbours to make room (fig10a, 21 rounds: the
+// newcomers that ended at full size had reached 0.94-0.99 alone, one 0.797;
+// of the 0.72-0.77 ones none got past 0.97).
+constexpr int kProbeHoles = 3;
+constexpr double kCommitScale = 0.78;
 
 double volume_radius(const Shape& shape) { return std::cbrt(3.0 * shape.volume / (4.0 * M_PI)); }
 
@@ -97,6 +103,94 @@ Hole largest_hole(const Problem& problem, const State& state, int probe_count, s
   return holes.empty() ? Hole{} : holes.front();
 }
 
+namespace {
+
+// Newcomers put into holes and grown alone there.
+struct Insertion {
+  State trial;                 // the state with the newcomers at their start poses
+  State alone;                 // ... after they grew alone
+  std::vector<int> newcomers;  // indices into trial.objects
+  std::vector<Hole> used;      // the hole of each newcomer
+  double start_scale = 1.0;    // the smallest newcomer's scale, as inserted
+  double alone_scale = 0.0;    // ... after growing alone
+};
+
+// Each hole takes the largest unplaced candidate it can plausibly hold, at
+// its centre, turned and sized as found below; then, as a score (the
+// paper's suitability, Algorithm 2, for a hole), the newcomers grow alone in
+// their CDT cells, the others holding still: the program turns and moves
+// each to the largest size its hole allows.
+Insertion insert(const Problem& problem, const State& cur, const std::vector<Hole>& holes, std::mt19937_64& rng,
+                 const Params& params, Observer& observer) {
+  Insertion ins;
+  ins.trial = cur;
+  State& trial = ins.trial;
+  for (const Hole& hole : holes) {
+    int pick = -1;
+    for (int c : trial.unplaced) {
+      const Shape& shape = problem.shapes[problem.candidates[c]];
+      if (volume_radius(shape) > kMaxObjectPerHole * hole.radius) continue;
+      if (pick < 0 || shape.volume > problem.shapes[problem.candidates[pick]].volume) pick = c;
+    }
+    if (pick < 0) continue;
+    ObjectState object;
+    object.candidate = pick;
+    object.shape = problem.candidates[pick];
+    object.pose.position = hole.centre;
+    // The turn, of a few random ones, at which the object fits the hole
+    // largest, and a bit less than that size (bisection on free poses):
+    // the paper's "half the medial sphere" start wastes barriers when the
+    // object is thin.
+    const double half = std::min(1.0, kStartFraction * hole.radius / problem.shapes[object.shape].radius);
+    double best_scale = 0.0;
+    for (int turn = 0; turn < kStartTurns; ++turn) {
+      ObjectState probe = object;
+      probe.pose.rotation = random_rotation(rng, M_PI);
+      probe.pose.scale = half;
+      if (!pose_is_free(problem, probe, trial.objects, trial.objects.size())) continue;
+      double lo = half, hi = 1.0;
+      probe.pose.scale = hi;
+      if (pose_is_free(problem, probe, trial.objects, trial.objects.size())) lo = hi;
+      for (int k = 0; k < kStartBisections && lo < hi; ++k) {
+        probe.pose.scale = 0.5 * (lo + hi);
+        if (pose_is_free(problem, probe, trial.objects, trial.objects.size())) lo = probe.pose.scale;
+        else hi = probe.pose.scale;
+      }
+      if (lo > best_scale) {
+        best_scale = lo;
+        object.pose.rotation = probe.pose.rotation;
+      }
+    }
+    if (best_scale > 0.0) {
+      // Freedom is not monotone in the scale for a non-convex object (a
+      // neighbour can sit in a concavity), so the margin is checked too.
+      object.pose.scale = std::max(half, kStartMargin * best_scale);
+      if (!pose_is_free(problem, object, trial.objects, trial.objects.size())) object.pose.scale = best_scale;
+    } else {  // no turn fits half the hole: halve the last one until it fits
+      object.pose.rotation = random_rotation(rng, M_PI);
+      object.pose.scale = half;
+      int halvings = 0;
+      while (!pose_is_free(problem, object, trial.objects, trial.objects.size()) && halvings < kMaxStartHalvings) {
+        object.pose.scale *= 0.5;
+        ++halvings;
+      }
+      if (halvings >= kMaxStartHalvings) continue;
+    }
+    ins.newcomers.push_back(static_cast<int>(trial.objects.size()));
+    trial.objects.push_back(object);
+    trial.unplaced.erase(std::find(trial.unplaced.begin(), trial.unplaced.end(), pick));
+    ins.used.push_back(hole);
+    ins.start_scale = std::min(ins.start_scale, object.pose.scale);
+  }
+  if (ins.newcomers.empty()) return ins;
+  ins.alone = enlarge_group(problem, trial, ins.newcomers, kAloneIterations, "hole filling", params, observer);
+  ins.alone_scale = 1.0;
+  for (int j : ins.newcomers) ins.alone_scale = std::min(ins.alone_scale, ins.alone.objects[j].pose.scale);
+  return ins;
+}
+
+}  // namespace
+
 State fill_holes(const Problem& problem, const State& state, const Params& params, Observer& observer) {
   State cur = state;
   if (params.fill.max_failures <= 0) return cur;
@@ -121,9 +215,9 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
     double smallest = std::numeric_limits<double>::infinity();
     for (int c : cur.unplaced) smallest = std::min(smallest, volume_radius(problem.shapes[problem.candidates[c]]));
     const int batch = params.fill.batch > 0 ? params.fill.batch : static_cast<int>(cur.unplaced.size());
-    const std::vector<Hole> holes =
-        find_holes(problem, cur, params.fill.probes, params.seed + 7919ull * (round + 1), smallest / kMaxObjectPerHole,
-                   std::min<int>(batch, static_cast<int>(cur.unplaced.size())), failed);
+    const int wanted = batch == 1 ? kProbeHoles : std::min<int>(batch, static_cast<int>(cur.unplaced.size()));
+    const std::vector<Hole> holes = find_holes(problem, cur, params.fill.probes, params.seed + 7919ull * (round + 1),
+                                               smallest / kMaxObjectPerHole, wanted, failed);
     if (holes.empty()) {
       const Hole largest = largest_hole(problem, cur, params.fill.probes, params.seed + 7919ull * (round + 1), failed);
       observer.on_message(largest.radius > 0.0
@@ -134,69 +228,31 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
     }
 
     // Each hole takes the largest unplaced candidate it can plausibly hold,
-    // at its centre, turned and sized as found below.
-    State trial = cur;
-    std::vector<int> newcomers;  // indices into trial.objects
-    std::vector<Hole> used;
-    double start_scale = 1.0;  // the smallest newcomer's, as inserted
-    double alone_scale = 0.0;  // ... after growing alone
-    for (const Hole& hole : holes) {
-      int pick = -1;
-      for (int c : trial.unplaced) {
-        const Shape& shape = problem.shapes[problem.candidates[c]];
-        if (volume_radius(shape) > kMaxObjectPerHole * hole.radius) continue;
-        if (pick < 0 || shape.volume > problem.shapes[problem.candidates[pick]].volume) pick = c;
+    // which first grows there alone. One hole at a time (batch 1): up to
+    // kProbeHoles holes are tried alone and the best goes on; a newcomer
+    // that stays far below full size alone has never made it with its
+    // neighbours' help either, so the round ends there.
+    Insertion ins;
+    std::vector<Hole> tried;
+    bool short_alone = false;
+    if (batch == 1) {
+      for (const Hole& hole : holes) {
+        Insertion probe = insert(problem, cur, {hole}, rng, params, observer);
+        if (probe.newcomers.empty()) continue;
+        tried.push_back(hole);
+        if (ins.newcomers.empty() || probe.alone_scale > ins.alone_scale) ins = std::move(probe);
+        if (ins.alone_scale >= 1.0 || observer.should_stop()) break;
       }
-      if (pick < 0) continue;
-      ObjectState object;
-      object.candidate = pick;
-      object.shape = problem.candidates[pick];
-      object.pose.position = hole.centre;
-      // The turn, of a few random ones, at which the object fits the hole
-      // largest, and a bit less than that size (bisection on free poses):
-      // the paper's "half the medial sphere" start wastes barriers when the
-      // object is thin.
-      const double half = std::min(1.0, kStartFraction * hole.radius / problem.shapes[object.shape].radius);
-      double best_scale = 0.0;
-      for (int turn = 0; turn < kStartTurns; ++turn) {
-        ObjectState probe = object;
-        probe.pose.rotation = random_rotation(rng, M_PI);
-        probe.pose.scale = half;
-        if (!pose_is_free(problem, probe, trial.objects, trial.objects.size())) continue;
-        double lo = half, hi = 1.0;
-        probe.pose.scale = hi;
-        if (pose_is_free(problem, probe, trial.objects, trial.objects.size())) lo = hi;
-        for (int k = 0; k < kStartBisections && lo < hi; ++k) {
-          probe.pose.scale = 0.5 * (lo + hi);
-          if (pose_is_free(problem, probe, trial.objects, trial.objects.size())) lo = probe.pose.scale;
-          else hi = probe.pose.scale;
-        }
-        if (lo > best_scale) {
-          best_scale = lo;
-          object.pose.rotation = probe.pose.rotation;
-        }
-      }
-      if (best_scale > 0.0) {
-        // Freedom is not monotone in the scale for a non-convex object (a
-        // neighbour can sit in a concavity), so the margin is checked too.
-        object.pose.scale = std::max(half, kStartMargin * best_scale);
-        if (!pose_is_free(problem, object, trial.objects, trial.objects.size())) object.pose.scale = best_scale;
-      } else {  // no turn fits half the hole: halve the last one until it fits
-        object.pose.rotation = random_rotation(rng, M_PI);
-        object.pose.scale = half;
-        int halvings = 0;
-        while (!pose_is_free(problem, object, trial.objects, trial.objects.size()) && halvings < kMaxStartHalvings) {
-          object.pose.scale *= 0.5;
-          ++halvings;
-        }
-        if (halvings >= kMaxStartHalvings) continue;
-      }
-      newcomers.push_back(static_cast<int>(trial.objects.size()));
-      trial.objects.push_back(object);
-      trial.unplaced.erase(std::find(trial.unplaced.begin(), trial.unplaced.end(), pick));
-      used.push_back(hole);
-      start_scale = std::min(start_scale, object.pose.scale);
+      short_alone = !ins.newcomers.empty() && ins.alone_scale < kCommitScale;
+      if (short_alone) ins.newcomers.clear();
+    } else {
+      ins = insert(problem, cur, holes, rng, params, observer);
+      tried = ins.used;
     }
+    State& trial = ins.trial;
+    const std::vector<int>& newcomers = ins.newcomers;
+    const std::vector<Hole>& used = ins.used;
+    const double alone_scale = ins.alone_scale;
 
     bool kept = false;
     int placed_now = 0;
@@ -205,13 +261,6 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
     double newcomer_low = 1.0, resident_low = 1.0;
     int residents_below = 0;
     if (!newcomers.empty()) {
-      // The newcomers first grow alone in their CDT cells, the others
-      // holding still: the program turns and moves each to the largest size
-      // its hole allows (random turns and a bisection only guess it), so the
-      // neighbours need to give less.
-      trial = enlarge_group(problem, trial, newcomers, kAloneIterations, "hole filling", params, observer);
-      alone_scale = 1.0;
-      for (int j : newcomers) alone_scale = std::min(alone_scale, trial.objects[j].pose.scale);
       // Room for the newcomers: the objects around each hole shrink a little
       // (the paper's §4.5 shrinks a new object's neighbours to 0.9) and
       // everything regrows, the barriers rising from the smallest newcomer's
@@ -219,7 +268,11 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
       // Only the newcomers and the objects they could reach at full size
       // take part ("let them iteratively grow in local CDT cells"); the rest
       // hold still, and their far samples leave the tetrahedralization.
-      State grown = trial;
+      // The growth starts again from the start poses: from the pose grown
+      // alone (pressed against its neighbours, barriers from 0.8 or more)
+      // the neighbourhood had fewer steps to rearrange (fig10a, seeds 1-2:
+      // 17-18 bunnies against 19).
+      State grown = ins.alone;
       if (alone_scale < 1.0) {
         State shrunk = trial;
         std::vector<char> active(trial.objects.size(), 0);
@@ -241,7 +294,7 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
           }
         }
         shrunk = guard_step(problem, trial, shrunk, params.growth.backoff_halvings);
-        grown = continuous_growth(problem, shrunk, params, observer, alone_scale, active);
+        grown = continuous_growth(problem, shrunk, params, observer, ins.start_scale, active);
         // Near misses get a few regrow rounds while they help (more at full
         // size, or as many and more grown).
         for (int r = 0; r < kRegrowRounds && count_full_size(grown) < int(grown.objects.size()) && !observer.should_stop();
@@ -273,11 +326,19 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
     }
     Progress pg = progress_of(problem, cur, "hole filling", 1.0, round + 1, observer);
     char detail[320];
-    std::snprintf(detail, sizeof detail,
-                  "%zu holes (radius %.4g to %.4g), %zu inserted from scale %.3g, alone to %.3g, %d at full size (smallest newcomer "
-                  "%.4g), %d residents fell below full size (smallest %.4g)%s",
-                  holes.size(), holes.back().radius, holes.front().radius, newcomers.size(), start_scale, alone_scale, placed_now,
-                  newcomer_low, residents_below, resident_low, kept ? ": kept" : ": no gain, round undone");
+    if (short_alone)
+      std::snprintf(detail, sizeof detail,
+                    "%zu holes (radius %.4g to %.4g) tried alone, the best newcomer reached %.3g (from %.3g), below %.2g: "
+                    "none inserted",
+                    holes.size(), holes.back().radius, holes.front().radius, ins.alone_scale, ins.start_scale,
+                    kCommitScale);
+    else
+      std::snprintf(detail, sizeof detail,
+                    "%zu holes (radius %.4g to %.4g), %zu inserted from scale %.3g, alone to %.3g, %d at full size "
+                    "(smallest newcomer %.4g), %d residents fell below full size (smallest %.4g)%s",
+                    holes.size(), holes.back().radius, holes.front().radius, newcomers.size(), ins.start_scale,
+                    alone_scale, placed_now, newcomer_low, residents_below, resident_low,
+                    kept ? ": kept" : ": no gain, round undone");
     pg.detail = detail;
     observer.on_progress(pg);
     if (kept) {
@@ -285,7 +346,7 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
       failed.clear();
     } else {
       ++failures;
-      failed.insert(failed.end(), used.begin(), used.end());
+      failed.insert(failed.end(), tried.begin(), tried.end());
     }
   }
   return cur;

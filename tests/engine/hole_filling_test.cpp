@@ -92,3 +92,27 @@ TEST_CASE("find_holes: balls apart from one another, largest first, none below t
   CHECK(find_holes(*problem, one, 4000, 1, 0.05, 2).size() == 2);
   CHECK(find_holes(*problem, one, 4000, 1, 10.0, 10).empty());
 }
+
+TEST_CASE("hole filling: a newcomer that cannot come near full size alone is not inserted", "[fill]") {
+  // A slab 1 x 1 x 0.45 and a cube of side 0.6: the slab's empty ball
+  // (radius 0.225) is large enough to try the cube, which alone reaches at
+  // most 0.45 / 0.6 = 0.75 of its size, below the commit scale.
+  Params params;
+  params.lod.edge_ratios = {};
+  auto pr = build_problem("slab.off", geometry::make_box(Vec3::Zero(), Vec3(1.0, 1.0, 0.45)),
+                          {{"cube.off", geometry::make_cube(0.6), 1}}, params);
+  REQUIRE(pr.ok());
+  struct Details : Observer {
+    std::vector<std::string> seen;
+    void on_progress(const Progress& p) override {
+      if (p.stage == "hole filling" && p.detail.find(" holes (") != std::string::npos) seen.push_back(p.detail);
+    }
+  } observer;
+  State state;
+  state.unplaced = {0};
+  const State out = fill_holes(*pr.value(), state, params, observer);
+  CHECK(out.objects.empty());
+  CHECK(out.unplaced.size() == 1);
+  REQUIRE_FALSE(observer.seen.empty());
+  for (const std::string& d : observer.seen) CHECK_THAT(d, Catch::Contains("none inserted"));
+}
