@@ -45,9 +45,9 @@ constexpr double kStartMargin = 0.9;
 // Growth steps of the newcomers alone before their neighbours make room.
 constexpr int kAloneIterations = 12;
 // One hole at a time: holes tried alone per round, and the scale a newcomer
-// must reach alone for its neighbours to make room (fig10a, 21 rounds: the
-// newcomers that ended at full size had reached 0.94-0.99 alone, one 0.797;
-// of the 0.72-0.77 ones none got past 0.97).
+// must reach alone for its neighbours to make room (fig10a, 21 rounds with
+// the alone growth logged: the newcomers that ended at full size had reached
+// 0.80-0.99 alone; of the 0.72-0.77 ones none got past 0.97).
 constexpr int kProbeHoles = 3;
 constexpr double kCommitScale = 0.78;
 
@@ -189,6 +189,54 @@ Insertion insert(const Problem& problem, const State& cur, const std::vector<Hol
   return ins;
 }
 
+// Room for the newcomers: the objects around each hole shrink a little
+// (the paper's §4.5 shrinks a new object's neighbours to 0.9) and
+// everything regrows, the barriers rising from the smallest newcomer's
+// size: newcomers grow first while the others hold theirs.
+// Only the newcomers and the objects they could reach at full size
+// take part ("let them iteratively grow in local CDT cells"); the rest
+// hold still, and their far samples leave the tetrahedralization.
+// The growth starts again from the start poses: from the pose grown
+// alone (pressed against its neighbours, barriers from 0.8 or more) the
+// neighbourhood has fewer steps to rearrange (fig10a, seeds 1-3: 17, 18,
+// 17 bunnies going on from the pose grown alone, before holes were scored;
+// 18, 18, 17 now).
+State grow_with_neighbours(const Problem& problem, const State& cur, const Insertion& ins, const Params& params,
+                           Observer& observer) {
+  if (ins.alone_scale >= 1.0) return ins.alone;
+  const State& trial = ins.trial;
+  State shrunk = trial;
+  std::vector<char> active(trial.objects.size(), 0);
+  for (std::size_t j = 0; j < trial.objects.size(); ++j) {
+    if (j >= cur.objects.size()) {
+      active[j] = 1;
+      continue;
+    }
+    ObjectState& o = shrunk.objects[j];
+    const geometry::Box3 box = placed_object(problem, o).box;
+    for (std::size_t h = 0; h < ins.used.size(); ++h) {
+      const double d = box.distance(ins.used[h].centre);
+      const double reach = problem.shapes[trial.objects[ins.newcomers[h]].shape].radius + ins.used[h].radius;
+      if (d < reach) active[j] = 1;
+      if (d < kNeighbourhood * ins.used[h].radius && o.pose.scale == trial.objects[j].pose.scale) {
+        o.pose.scale *= params.growth.regrow_shrink;
+        o.contacts.clear();
+      }
+    }
+  }
+  shrunk = guard_step(problem, trial, shrunk, params.growth.backoff_halvings);
+  State grown = continuous_growth(problem, shrunk, params, observer, ins.start_scale, active);
+  // Near misses get a few regrow rounds while they help (more at full
+  // size, or as many and more grown).
+  for (int r = 0; r < kRegrowRounds && count_full_size(grown) < int(grown.objects.size()) && !observer.should_stop();
+       ++r) {
+    State next = regrow_round(problem, grown, params, observer, active);
+    if (!better_state(problem, next, grown)) break;
+    grown = std::move(next);
+  }
+  return grown;
+}
+
 }  // namespace
 
 State fill_holes(const Problem& problem, const State& state, const Params& params, Observer& observer) {
@@ -249,10 +297,7 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
       ins = insert(problem, cur, holes, rng, params, observer);
       tried = ins.used;
     }
-    State& trial = ins.trial;
     const std::vector<int>& newcomers = ins.newcomers;
-    const std::vector<Hole>& used = ins.used;
-    const double alone_scale = ins.alone_scale;
 
     bool kept = false;
     int placed_now = 0;
@@ -261,49 +306,7 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
     double newcomer_low = 1.0, resident_low = 1.0;
     int residents_below = 0;
     if (!newcomers.empty()) {
-      // Room for the newcomers: the objects around each hole shrink a little
-      // (the paper's §4.5 shrinks a new object's neighbours to 0.9) and
-      // everything regrows, the barriers rising from the smallest newcomer's
-      // size: newcomers grow first while the others hold theirs.
-      // Only the newcomers and the objects they could reach at full size
-      // take part ("let them iteratively grow in local CDT cells"); the rest
-      // hold still, and their far samples leave the tetrahedralization.
-      // The growth starts again from the start poses: from the pose grown
-      // alone (pressed against its neighbours, barriers from 0.8 or more)
-      // the neighbourhood had fewer steps to rearrange (fig10a, seeds 1-2:
-      // 17-18 bunnies against 19).
-      State grown = ins.alone;
-      if (alone_scale < 1.0) {
-        State shrunk = trial;
-        std::vector<char> active(trial.objects.size(), 0);
-        for (std::size_t j = 0; j < trial.objects.size(); ++j) {
-          if (j >= cur.objects.size()) {
-            active[j] = 1;
-            continue;
-          }
-          ObjectState& o = shrunk.objects[j];
-          const geometry::Box3 box = placed_object(problem, o).box;
-          for (std::size_t h = 0; h < used.size(); ++h) {
-            const double d = box.distance(used[h].centre);
-            const double reach = problem.shapes[trial.objects[newcomers[h]].shape].radius + used[h].radius;
-            if (d < reach) active[j] = 1;
-            if (d < kNeighbourhood * used[h].radius && o.pose.scale == trial.objects[j].pose.scale) {
-              o.pose.scale *= params.growth.regrow_shrink;
-              o.contacts.clear();
-            }
-          }
-        }
-        shrunk = guard_step(problem, trial, shrunk, params.growth.backoff_halvings);
-        grown = continuous_growth(problem, shrunk, params, observer, ins.start_scale, active);
-        // Near misses get a few regrow rounds while they help (more at full
-        // size, or as many and more grown).
-        for (int r = 0; r < kRegrowRounds && count_full_size(grown) < int(grown.objects.size()) && !observer.should_stop();
-             ++r) {
-          State next = regrow_round(problem, grown, params, observer, active);
-          if (!better_state(problem, next, grown)) break;
-          grown = std::move(next);
-        }
-      }
+      const State grown = grow_with_neighbours(problem, cur, ins, params, observer);
       // Newcomers below full size are abandoned (the paper drops them);
       // removing objects keeps the state intersection-free.
       State settled;
@@ -313,7 +316,7 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
         const double scale = grown.objects[j].pose.scale;
         if (newcomer) newcomer_low = std::min(newcomer_low, scale);
         else if (scale < 1.0 && cur.objects[j].pose.scale >= 1.0) resident_low = std::min(resident_low, scale), ++residents_below;
-        if (newcomer && grown.objects[j].pose.scale < 1.0) {
+        if (newcomer && scale < 1.0) {
           settled.unplaced.push_back(grown.objects[j].candidate);
         } else {
           settled.objects.push_back(grown.objects[j]);
@@ -337,7 +340,7 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
                     "%zu holes (radius %.4g to %.4g), %zu inserted from scale %.3g, alone to %.3g, %d at full size "
                     "(smallest newcomer %.4g), %d residents fell below full size (smallest %.4g)%s",
                     holes.size(), holes.back().radius, holes.front().radius, newcomers.size(), ins.start_scale,
-                    alone_scale, placed_now, newcomer_low, residents_below, resident_low,
+                    ins.alone_scale, placed_now, newcomer_low, residents_below, resident_low,
                     kept ? ": kept" : ": no gain, round undone");
     pg.detail = detail;
     observer.on_progress(pg);

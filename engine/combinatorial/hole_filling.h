@@ -1,10 +1,11 @@
 #pragma once
 // Hole filling (paper §4.6), after the continuous stages: objects at full
 // size settle downward, then the empty balls left in the container, largest
-// first and apart from one another, each take an unplaced object shrunk to
-// fit; their neighbours shrink a little and the neighbourhood grows again;
-// newcomers below full size are dropped and the round stays if the volume at
-// full size grew. Repeated while unplaced objects and time remain.
+// first and apart from one another, are scored by how large an unplaced
+// object grows in them alone; the best takes it, its neighbours shrink a
+// little and the neighbourhood grows again; newcomers below full size are
+// dropped and the round stays if the volume at full size grew. Repeated while
+// unplaced objects and time remain.
 
 #include "engine/observer.h"
 #include "engine/params.h"
@@ -42,14 +43,18 @@ std::vector<Hole> find_holes(const Problem& problem, const State& state, int pro
 /// Rounds of: let objects at full size settle downward for
 /// params.fill.compaction_steps steps (compact(), engine/combinatorial/
 /// compaction.h); find the holes (find_holes, away from holes that failed
-/// before, at most params.fill.batch); put into each the largest unplaced
-/// candidate whose volume's ball radius is at most kMaxObjectPerHole times
-/// the hole's, at the hole's centre, at the best of a few random turns and
-/// 0.9 of the largest free scale there (at least half the hole); shrink the
-/// objects around the holes by params.growth.regrow_shrink;
-/// grow from the smallest newcomer's scale, with regrow rounds while they
-/// help; drop newcomers below full size; keep the round when the volume at
-/// full size grew, else undo it. Stops at observer.should_stop(), when no
+/// before); put into a hole the largest unplaced candidate whose volume's
+/// ball radius is at most kMaxObjectPerHole times the hole's, at the hole's
+/// centre, at the best of a few random turns and 0.9 of the largest free
+/// scale there (at least half the hole), and let it grow alone in its CDT
+/// cell (enlarge_group) as the hole's score. With params.fill.batch 1 (the
+/// default) up to kProbeHoles holes are scored and the best goes on — unless
+/// it stays below kCommitScale, which ends the round; with a larger batch
+/// that many holes are filled together. Then the objects around the holes
+/// shrink by params.growth.regrow_shrink and the neighbourhood grows from the
+/// newcomers' start poses and scale, with regrow rounds while they help;
+/// newcomers below full size are dropped; the round is kept when the volume
+/// at full size grew, else undone. Stops at observer.should_stop(), when no
 /// candidate fits the largest hole, or — without a time limit — after
 /// params.fill.max_failures rounds in a row without gain.
 /// @param state an intersection-free state
