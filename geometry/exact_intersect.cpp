@@ -282,8 +282,8 @@ namespace {
 
 // Closest point of triangle abc to p (Ericson, Real-Time Collision Detection,
 // §5.1.5: Voronoi regions by dot products). CGAL's Construct_projected_point_3
-// gives the same point through plane projection and orientation tests at
-// about three times the cost; this runs millions of times per growth step.
+// gives the same point through plane projection and orientation tests, and
+// was 11 % of a fig10a profile; this runs millions of times per growth step.
 Vec3 closest_on_triangle(const Vec3& p, const Vec3& a, const Vec3& b, const Vec3& c) {
   const Vec3 ab = b - a, ac = c - a, ap = p - a;
   const double d1 = ab.dot(ap), d2 = ac.dot(ap);

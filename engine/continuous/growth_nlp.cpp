@@ -340,7 +340,6 @@ GrowthNlpResult solve_growth_nlp(const GrowthNlpProblem& pr) {
   // once no constraint is added; whatever is left is cut by the λ check below.
   std::vector<int> working = initial_working_set(pr, f_scale);
   for (int round = 0; round < kWorkingRounds; ++round) {
-
     const SlsqpAnswer answer = run_slsqp(pr, working, f_max, f_scale, compact);
     out.evaluations += answer.evaluations;
     if (!answer.any) break;
