@@ -139,15 +139,21 @@ geometry::ScaledPose pose_after(const GrowthNlpProblem& pr, double f, const Vec3
   return pose;
 }
 
-// Constraint value g_c = (p + t + f·s·R(θ)·u − q)·n at the solver's variables.
+// Constraint values g_c = (p + t + f·s·R(θ)·u − q)·n of one step (f, θ, t),
+// with the turned samples R(θ)·u computed once.
 class ConstraintProbe {
  public:
+  ConstraintProbe(const GrowthNlpProblem& pr, double f, const Vec3& theta, const Vec3& t)
+      : pr_(pr), fs_(f * pr.scale), t_(t), ru_(pr.samples.size()) {
+    const Mat3 r = geometry::paper_rotation(theta);
+    for (std::size_t i = 0; i < ru_.size(); ++i) ru_[i] = r * pr.samples[i];
+  }
+  /// At the solver's variables x = (f, θ, τ), t = length_scale·τ.
   ConstraintProbe(const GrowthNlpProblem& pr, const double* x)
-      : pr_(pr), fs_(x[0] * pr.scale), t_(pr.length_scale * Vec3(x[4], x[5], x[6])),
-        r_(geometry::paper_rotation(Vec3(x[1], x[2], x[3]))) {}
+      : ConstraintProbe(pr, x[0], Vec3(x[1], x[2], x[3]), pr.length_scale * Vec3(x[4], x[5], x[6])) {}
   double operator()(int c) const {
     const SampleConstraint& sc = pr_.constraints[c];
-    const Vec3 world = pr_.position + t_ + fs_ * (r_ * pr_.samples[sc.sample]);
+    const Vec3 world = pr_.position + t_ + fs_ * ru_[sc.sample];
     return (world - sc.q).dot(sc.n);
   }
 
@@ -155,7 +161,7 @@ class ConstraintProbe {
   const GrowthNlpProblem& pr_;
   double fs_;
   Vec3 t_;
-  Mat3 r_;
+  std::vector<Vec3> ru_;
 };
 
 // The working set starts with the constraints within reach of the start:
@@ -287,15 +293,9 @@ SlsqpAnswer run_slsqp(const GrowthNlpProblem& pr, const std::vector<int>& workin
 }  // namespace
 
 double min_growth_constraint(const GrowthNlpProblem& pr, double f, const Vec3& theta, const Vec3& t) {
-  const Mat3 r = geometry::paper_rotation(theta);
-  std::vector<Vec3> ru(pr.samples.size());
-  for (std::size_t i = 0; i < ru.size(); ++i) ru[i] = r * pr.samples[i];
-  const double fs = f * pr.scale;
+  const ConstraintProbe g(pr, f, theta, t);
   double lo = std::numeric_limits<double>::infinity();
-  for (const SampleConstraint& c : pr.constraints) {
-    const Vec3 x = pr.position + t + fs * ru[c.sample];
-    lo = std::min(lo, (x - c.q).dot(c.n));
-  }
+  for (int c = 0; c < static_cast<int>(pr.constraints.size()); ++c) lo = std::min(lo, g(c));
   return lo;
 }
 
