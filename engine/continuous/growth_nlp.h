@@ -64,8 +64,9 @@ double min_growth_constraint(const GrowthNlpProblem& problem, double f, const Ve
 /// as one vector constraint), starting at the identity step (f = 1, θ = 0,
 /// t = 0). With problem.working_set, SLSQP first sees only the constraints
 /// near the start, then those its answer violates or nearly touches, until
-/// the answer keeps every constraint (at most a few solves). The answer is verified in double: if a constraint fails, the step
-/// is shrunk (bisection on λ, the interpolation from the identity step to the
+/// the answer keeps every constraint (at most a few solves). The answer is
+/// verified in double against every constraint: if one fails, the step is
+/// shrunk (bisection on λ, the interpolation from the identity step to the
 /// solver's answer) until all hold. Solver failure gives the identity step.
 /// Deterministic; thread-safe (one call per thread).
 /// @param problem the object's samples, constraints, state and bounds
