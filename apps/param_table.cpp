@@ -41,6 +41,15 @@ std::vector<ParamField> param_fields(engine::Params& p) {
        "round, gathering the free space into holes at the top (0 = none)", &p.fill.compaction_steps, 0, 1000},
       {"fill-batch", "hole filling: holes filled at once per round, one object each, the largest holes apart from "
        "one another (0 = all such holes, up to the unplaced count)", &p.fill.batch, 0, 100000},
+      {"relax-attempts", "insertion by relaxation (our addition): newcomers put at full size into the largest holes, "
+       "all objects then shifting to remove the overlap; attempts in a row that fail before it stops "
+       "(0 = no such stage)", &p.relax.attempts, 0, 100000},
+      {"relax-evaluations", "insertion by relaxation: energy evaluations per attempt", &p.relax.max_evaluations, 1,
+       1000000},
+      {"relax-turns", "insertion by relaxation: random turns per newcomer, the least overlapping starts",
+       &p.relax.turns, 1, 10000},
+      {"relax-margin", "insertion by relaxation: clearance asked between surfaces, times the smallest object's "
+       "bounding radius", &p.relax.margin, 0.0, 0.5},
       {"lod-alpha", "alpha of the level-of-detail curve rho(k) (paper: 0.05)", &p.lod.alpha, 1e-4, 1.0},
       {"lod-beta", "beta of rho(k), in (0,1) (paper: 0.5)", &p.lod.beta, 0.01, 0.99},
   };

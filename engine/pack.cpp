@@ -2,6 +2,7 @@
 
 #include "engine/combinatorial/enlargement.h"
 #include "engine/combinatorial/hole_filling.h"
+#include "engine/combinatorial/relaxed_insertion.h"
 #include "engine/combinatorial/replacement.h"
 #include "engine/continuous/growth.h"
 #include "engine/continuous/regrow.h"
@@ -92,6 +93,11 @@ PackResult pack(const Problem& problem, const Params& params, Observer& observer
 
   // Objects still stalled make way for better-suited unplaced ones or leave (§4.5).
   state = timed(result.stages, "replacement", observer, [&] { return replace_stalled(problem, state, params, observer); });
+
+  // Unplaced objects at full size into the largest holes, everyone shifting
+  // to make room (our addition).
+  state = timed(result.stages, "relaxation", observer,
+                [&] { return insert_by_relaxation(problem, state, params, observer); });
 
   // Unplaced objects into the largest holes left, while time remains.
   state = timed(result.stages, "hole filling", observer, [&] { return fill_holes(problem, state, params, observer); });

@@ -43,6 +43,15 @@ struct FillParams {
   int batch = 1;           ///< holes filled per round, each with one object (0 = every hole found apart from the others)
 };
 
+struct RelaxParams {
+  int attempts = 30;              ///< insertions in a row that fail before insertion by relaxation stops (0 = no such stage)
+  int max_evaluations = 1500;     ///< energy evaluations per relaxation (L-BFGS)
+  int turns = 16;                 ///< random turns tried per newcomer; the least overlapping one starts
+  double margin = 0.01;           ///< clearance the relaxation asks between surfaces, times the smallest bounding radius
+  double sample_spacing = 0.08;   ///< surface sample spacing of the relaxation, times the bounding radius
+  double voxels_per_radius = 24;  ///< distance grid points per bounding radius
+};
+
 struct ReplaceParams {
   int trials = 4;       ///< random orientations per suitability score (paper Algorithm 2: 20; 0 = no replacement)
   int max_shapes = 3;   ///< unplaced shapes scored per stalled object, the closest in volume (0 = all)
@@ -59,6 +68,7 @@ struct Params {
   GrowthParams growth;
   LodParams lod;
   ReplaceParams replace;
+  RelaxParams relax;
   FillParams fill;
   std::uint64_t seed = 1;  ///< every random choice derives from it
   int threads = 0;         ///< 0 = all cores (TBB default)

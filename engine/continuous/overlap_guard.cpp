@@ -133,6 +133,68 @@ bool pose_is_free(const Problem& problem, const ObjectState& object, const std::
   return true;
 }
 
+namespace {
+
+// One exact test of a state: object a against the container (b = -1) or
+// against object b.
+struct Check {
+  int a, b;
+};
+
+// The tests that objects marked dirty need: each against the container and
+// against every object whose box overlaps its own (dirty pairs once).
+std::vector<Check> checks_of(const std::vector<geometry::PlacedMesh>& placed, const std::vector<char>& dirty) {
+  const int n = static_cast<int>(placed.size());
+  std::vector<Check> checks;
+  for (int j = 0; j < n; ++j) {
+    if (!dirty[j]) continue;
+    checks.push_back({j, -1});
+    for (int k = 0; k < n; ++k) {
+      if (k == j || (dirty[k] && k < j)) continue;
+      if (placed[j].box.overlaps(placed[k].box)) checks.push_back({j, k});
+    }
+  }
+  return checks;
+}
+
+// True when the test finds a crossing: the level-set screen first, the
+// exact test only for what it cannot clear.
+bool fails(const Problem& problem, const State& state, const std::vector<geometry::PlacedMesh>& placed, const Check& ck,
+           char* screened) {
+  if (ck.b < 0) {
+    *screened = screen_inside_container(problem, placed[ck.a]);
+    return !*screened && !inside_container(problem, placed[ck.a]);
+  }
+  *screened = screen_apart(problem, state.objects[ck.a], placed[ck.a], state.objects[ck.b], placed[ck.b]);
+  return !*screened && !objects_disjoint(placed[ck.a], placed[ck.b]);
+}
+
+}  // namespace
+
+std::vector<int> conflicting_objects(const Problem& problem, const State& state, const std::vector<char>& changed) {
+  const int n = static_cast<int>(state.objects.size());
+  std::vector<geometry::PlacedMesh> placed(n);
+  tbb::parallel_for(0, n, [&](int j) { placed[j] = placed_object(problem, state.objects[j]); });
+  std::vector<char> dirty(n, 0);
+  for (int j = 0; j < n && j < static_cast<int>(changed.size()); ++j) dirty[j] = changed[j];
+  const std::vector<Check> checks = checks_of(placed, dirty);
+  std::vector<char> bad(checks.size(), 0);
+  tbb::parallel_for(0, static_cast<int>(checks.size()), [&](int c) {
+    char screened = 0;
+    bad[c] = fails(problem, state, placed, checks[c], &screened);
+  });
+  std::vector<char> conflict(n, 0);
+  for (std::size_t c = 0; c < checks.size(); ++c)
+    if (bad[c]) {
+      conflict[checks[c].a] = 1;
+      if (checks[c].b >= 0) conflict[checks[c].b] = 1;
+    }
+  std::vector<int> out;
+  for (int j = 0; j < n; ++j)
+    if (conflict[j]) out.push_back(j);
+  return out;
+}
+
 State guard_step(const Problem& problem, const State& old, const State& proposed, int backoff_halvings,
                  GuardStats* stats) {
   GuardStats local;
@@ -150,31 +212,13 @@ State guard_step(const Problem& problem, const State& old, const State& proposed
 
   for (;;) {
     ++st.rounds;
-    struct Check {
-      int a, b;  // b = -1: container
-    };
-    std::vector<Check> checks;
-    for (int j = 0; j < n; ++j) {
-      if (!dirty[j]) continue;
-      checks.push_back({j, -1});
-      for (int k = 0; k < n; ++k) {
-        if (k == j || (dirty[k] && k < j)) continue;  // dirty pairs once
-        if (placed[j].box.overlaps(placed[k].box)) checks.push_back({j, k});
-      }
-    }
+    const std::vector<Check> checks = checks_of(placed, dirty);
     if (checks.empty()) break;
     std::vector<char> bad(checks.size(), 0), screened(checks.size(), 0);
     std::vector<std::optional<SurfaceContact>> contact(checks.size());
     tbb::parallel_for(0, static_cast<int>(checks.size()), [&](int c) {
       const Check& ck = checks[c];
-      // The level-set screen first; the exact test only for what it cannot clear.
-      if (ck.b < 0) {
-        screened[c] = screen_inside_container(problem, placed[ck.a]);
-        bad[c] = !screened[c] && !inside_container(problem, placed[ck.a]);
-      } else {
-        screened[c] = screen_apart(problem, cur.objects[ck.a], placed[ck.a], cur.objects[ck.b], placed[ck.b]);
-        bad[c] = !screened[c] && !objects_disjoint(placed[ck.a], placed[ck.b]);
-      }
+      bad[c] = fails(problem, cur, placed, ck, &screened[c]);
       if (bad[c]) contact[c] = surface_contact(placed[ck.a], ck.b < 0 ? *problem.container_placed : placed[ck.b]);
     });
     st.checks += static_cast<int>(checks.size());

@@ -36,6 +36,12 @@ bool objects_disjoint(const geometry::PlacedMesh& a, const geometry::PlacedMesh&
 bool pose_is_free(const Problem& problem, const ObjectState& object, const std::vector<ObjectState>& others,
                   std::size_t count);
 
+/// The objects that cross the container or another object, among the tests
+/// that objects with changed[j] != 0 need (against the container and every
+/// object whose box overlaps theirs; level-set screen, then exact). Both
+/// sides of a crossing pair are listed, in index order.
+std::vector<int> conflicting_objects(const Problem& problem, const State& state, const std::vector<char>& changed);
+
 /// Makes a step intersection-free. Objects whose pose differs between `old`
 /// and `proposed` are checked exactly against the container and against
 /// every object whose box overlaps theirs; each object in a conflict halves

@@ -43,7 +43,7 @@ TEST_CASE("pack returns a certified layout of full-size objects", "[pack]") {
   const ValidationReport again = validate_items(problem->container, validate_items_of(*problem, result.state), {});
   CHECK(again.certified);
   CHECK(again.coverage == Approx(coverage(*problem, result.state)));
-  const std::vector<std::string> names = {"initial placement", "continuous growth", "regrow", "enlargement", "replacement", "hole filling", "finish"};
+  const std::vector<std::string> names = {"initial placement", "continuous growth", "regrow", "enlargement", "replacement", "relaxation", "hole filling", "finish"};
   REQUIRE(result.stages.size() == names.size());
   for (size_t i = 0; i < names.size(); ++i) CHECK(result.stages[i].name == names[i]);
 }

@@ -1,0 +1,236 @@
+#include "engine/combinatorial/overlap_relaxation.h"
+
+#include "geometry/samples.h"
+
+#include <nlopt.h>
+#include <tbb/parallel_for.h>
+
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+
+namespace ipack::engine {
+
+struct OverlapRelaxation::Body {
+  int shape = -1;
+  double scale = 1.0;
+  Mat3 rotation = Mat3::Identity();
+  Vec3 position = Vec3::Zero();
+  double reach = 0.0;  // scale · bounding radius
+};
+
+namespace {
+
+Mat3 cross_matrix(const Vec3& w) {
+  Mat3 m;
+  m << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
+  return m;
+}
+
+Mat3 exp_rotation(const Vec3& w) {
+  const double angle = w.norm();
+  if (angle < 1e-12) return Mat3::Identity() + cross_matrix(w);
+  return Eigen::AngleAxisd(angle, w / angle).toRotationMatrix();
+}
+
+// SO(3)'s left Jacobian: exp(w + dw) = exp(J(w) dw) exp(w) to first order,
+// so a world-frame torque τ gives dE/dw = J(w)ᵀ τ.
+Mat3 left_jacobian(const Vec3& w) {
+  const double a = w.norm();
+  const Mat3 k = cross_matrix(w);
+  if (a < 1e-6) return Mat3::Identity() + 0.5 * k;
+  return Mat3::Identity() + (1.0 - std::cos(a)) / (a * a) * k + (a - std::sin(a)) / (a * a * a) * k * k;
+}
+
+}  // namespace
+
+OverlapRelaxation::OverlapRelaxation(const Problem& problem, double voxels_per_radius, double sample_spacing,
+                                     double margin)
+    : problem_(problem) {
+  double smallest = std::numeric_limits<double>::infinity(), largest = 0.0;
+  for (const Shape& shape : problem.shapes) {
+    smallest = std::min(smallest, shape.radius);
+    largest = std::max(largest, shape.radius);
+  }
+  margin_ = margin * smallest;
+  for (const Shape& shape : problem.shapes) {
+    const double h = shape.radius / voxels_per_radius;
+    // Exact to the margin outside, through the whole inside (a sample may
+    // arrive deep inside a newcomer put at full size into a gap).
+    grids_.emplace_back(shape.mesh, h, margin_ + 2.0 * h, shape.radius);
+    std::vector<Vec3> samples = geometry::surface_samples(shape.mesh, sample_spacing * shape.radius);
+    for (Vec3& s : samples) s -= shape.centroid;
+    samples_.push_back(std::move(samples));
+  }
+  // The container at the smallest shape's resolution, capped so that a large
+  // container stays a few hundred MB at most.
+  const Vec3 extent = problem.container_box.size();
+  const double h = std::max(smallest / voxels_per_radius, extent.maxCoeff() / 400.0);
+  container_grid_ = vdb::DistanceGrid(problem.container, h, largest + margin_, 1.1 * largest + margin_ + 2.0 * h);
+}
+
+std::vector<OverlapRelaxation::Body> OverlapRelaxation::bodies_of(const State& state) const {
+  std::vector<Body> bodies(state.objects.size());
+  for (std::size_t j = 0; j < bodies.size(); ++j) {
+    const ObjectState& o = state.objects[j];
+    bodies[j] = {o.shape, o.pose.scale, o.pose.rotation, o.pose.position, o.pose.scale * problem_.shapes[o.shape].radius};
+  }
+  return bodies;
+}
+
+double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, std::vector<Vec3>* force,
+                                   std::vector<Vec3>* torque, double* deepest) const {
+  const int n = static_cast<int>(bodies.size());
+  const double m = margin_;
+  // Per body: its samples' terms, with what they push on the bodies they
+  // press into; summed in index order afterwards so that the result does
+  // not depend on the thread schedule.
+  struct Push {
+    int body;
+    Vec3 force, torque;
+  };
+  struct Terms {
+    double energy = 0.0, worst = 0.0;
+    Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+    std::vector<Push> pushes;
+  };
+  std::vector<Terms> terms(n);
+  tbb::parallel_for(0, n, [&](int i) {
+    const Body& a = bodies[i];
+    Terms& t = terms[i];
+    // Wall: only when the centre is within reach of it (the grid is exact
+    // that deep inside).
+    const bool wall = container_grid_.value(a.position, nullptr) > -(a.reach + m);
+    std::vector<int> near;
+    for (int j = 0; j < n; ++j)
+      if (j != i && (bodies[j].position - a.position).norm() < a.reach + bodies[j].reach + m) {
+        near.push_back(j);
+        t.pushes.push_back({j, Vec3::Zero(), Vec3::Zero()});
+      }
+    if (!wall && near.empty()) return;
+    const Mat3 ra = a.scale * a.rotation;
+    for (const Vec3& u : samples_[a.shape]) {
+      const Vec3 p = a.position + ra * u;
+      Vec3 de = Vec3::Zero();  // dE/dp of this sample
+      if (wall) {
+        Vec3 g;
+        const double inside = -container_grid_.value(p, &g);
+        if (inside < m) {
+          const double short_by = m - inside;
+          t.energy += short_by * short_by;
+          t.worst = std::max(t.worst, short_by);
+          de += 2.0 * short_by * g;
+        }
+      }
+      for (std::size_t k = 0; k < near.size(); ++k) {
+        const Body& b = bodies[near[k]];
+        const Vec3 r = p - b.position;
+        if (r.squaredNorm() >= (b.reach + m) * (b.reach + m)) continue;
+        Vec3 g;
+        const double d =
+            b.scale * grids_[b.shape].value(b.rotation.transpose() * r / b.scale + problem_.shapes[b.shape].centroid, &g);
+        if (d >= m) continue;
+        const double short_by = m - d;
+        t.energy += short_by * short_by;
+        t.worst = std::max(t.worst, short_by);
+        const Vec3 dp = -2.0 * short_by * (b.rotation * g);  // dE/dp through b's field
+        de += dp;
+        t.pushes[k].force -= dp;
+        t.pushes[k].torque -= r.cross(dp);
+      }
+      t.force += de;
+      t.torque += (p - a.position).cross(de);
+    }
+  });
+  if (force) force->assign(n, Vec3::Zero());
+  if (torque) torque->assign(n, Vec3::Zero());
+  double energy = 0.0, worst = 0.0;
+  for (int i = 0; i < n; ++i) {
+    energy += terms[i].energy;
+    worst = std::max(worst, terms[i].worst);
+    if (force) (*force)[i] += terms[i].force;
+    if (torque) (*torque)[i] += terms[i].torque;
+    for (const Push& push : terms[i].pushes) {
+      if (force) (*force)[push.body] += push.force;
+      if (torque) (*torque)[push.body] += push.torque;
+    }
+  }
+  if (deepest) *deepest = worst;
+  return energy;
+}
+
+double OverlapRelaxation::energy(const State& state) const { return evaluate(bodies_of(state), nullptr, nullptr, nullptr); }
+
+// NLopt's view of a relaxation. Variables per moving body: its translation
+// in units of its reach, then a rotation vector applied on the left of its
+// start rotation.
+struct OverlapRelaxation::Run {
+  const OverlapRelaxation* self = nullptr;
+  std::vector<int> moving;  // body indices
+  std::vector<Body> start;
+  std::vector<Body> bodies;  // at the last evaluated point
+  std::vector<Vec3> force, torque;
+  int evaluations = 0;
+
+  void place(const double* x) {
+    for (std::size_t k = 0; k < moving.size(); ++k) {
+      const int j = moving[k];
+      bodies[j].position = start[j].position + start[j].reach * Vec3(x[6 * k], x[6 * k + 1], x[6 * k + 2]);
+      bodies[j].rotation = exp_rotation(Vec3(x[6 * k + 3], x[6 * k + 4], x[6 * k + 5])) * start[j].rotation;
+    }
+  }
+
+  static double objective(unsigned, const double* x, double* grad, void* data) {
+    Run& run = *static_cast<Run*>(data);
+    run.place(x);
+    ++run.evaluations;
+    const double e = run.self->evaluate(run.bodies, grad ? &run.force : nullptr, grad ? &run.torque : nullptr, nullptr);
+    if (grad)
+      for (std::size_t k = 0; k < run.moving.size(); ++k) {
+        const int j = run.moving[k];
+        const Vec3 dt = run.start[j].reach * run.force[j];
+        const Vec3 dw = left_jacobian(Vec3(x[6 * k + 3], x[6 * k + 4], x[6 * k + 5])).transpose() * run.torque[j];
+        for (int d = 0; d < 3; ++d) grad[6 * k + d] = dt[d], grad[6 * k + 3 + d] = dw[d];
+      }
+    return e;
+  }
+};
+
+RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<char>& movable,
+                                          int max_evaluations) const {
+  Run run;
+  run.self = this;
+  run.start = bodies_of(state);
+  run.bodies = run.start;
+  for (std::size_t j = 0; j < run.start.size(); ++j)
+    if (j < movable.size() && movable[j]) run.moving.push_back(static_cast<int>(j));
+  const unsigned dims = static_cast<unsigned>(6 * run.moving.size());
+  std::vector<double> x(dims, 0.0);
+  if (dims > 0 && max_evaluations > 0) {
+    nlopt_opt opt = nlopt_create(NLOPT_LD_LBFGS, dims);
+    nlopt_set_min_objective(opt, &Run::objective, &run);
+    nlopt_set_stopval(opt, 0.0);
+    nlopt_set_maxeval(opt, max_evaluations);
+    nlopt_set_ftol_rel(opt, 1e-12);
+    nlopt_set_xtol_rel(opt, 1e-10);
+    double value = 0.0;
+    // Whatever the return code (a roundoff stop included), x holds the best point found.
+    nlopt_optimize(opt, x.data(), &value);
+    nlopt_destroy(opt);
+  }
+  run.place(x.data());
+  RelaxationResult result;
+  result.state = state;
+  result.energy = evaluate(run.bodies, nullptr, nullptr, &result.deepest);
+  result.evaluations = run.evaluations;
+  for (int j : run.moving) {
+    ObjectState& o = result.state.objects[j];
+    o.pose.position = run.bodies[j].position;
+    o.pose.rotation = geometry::orthonormalize(run.bodies[j].rotation);
+    o.contacts.clear();
+  }
+  return result;
+}
+
+}  // namespace ipack::engine

@@ -1,0 +1,64 @@
+#pragma once
+// Overlap relaxation (our addition, not in the paper): objects move rigidly
+// — scale kept — to minimize how deep they press into one another and into
+// the container's wall. Each object's surface samples read the signed
+// distance grids of the objects near them (vdb::DistanceGrid, in rest
+// coordinates) and of the container; the penalty of a sample closer than
+// `margin` to another surface is the squared shortfall, and L-BFGS (NLopt)
+// minimizes the sum over translations and rotation vectors. Zero energy
+// means every sample keeps the margin; the exact test decides the rest.
+//
+// Why: growth jams at 33-37 % coverage on fig10a's bunnies and hole filling
+// finds only thin gaps; a newcomer put at full size into the largest gap
+// and relaxed with everyone else makes the others shift it room (the
+// overlap-minimization moves of irregular nesting), where growth in fixed
+// cells cannot.
+
+#include "engine/problem.h"
+#include "engine/state.h"
+#include "vdb/distance_grid.h"
+
+#include <vector>
+
+namespace ipack::engine {
+
+struct RelaxationResult {
+  State state;          ///< the objects after relaxation (contacts of moved ones cleared)
+  double energy = 0.0;  ///< Σ shortfall² at the end (0: every sample keeps the margin)
+  double deepest = 0.0; ///< the largest shortfall of one sample, length units (0 when energy is 0)
+  int evaluations = 0;
+};
+
+class OverlapRelaxation {
+ public:
+  /// Builds a distance grid and surface samples per shape and one for the
+  /// container: `voxels_per_radius` grid points per bounding radius,
+  /// samples `sample_spacing` bounding radii apart; the margin is
+  /// `margin` times the smallest shape's bounding radius.
+  OverlapRelaxation(const Problem& problem, double voxels_per_radius, double sample_spacing, double margin);
+
+  /// Σ shortfall² of a state (nothing moves).
+  double energy(const State& state) const;
+
+  /// Minimizes the energy over the rigid motions of the objects with
+  /// movable[j] != 0 (the others hold still), up to `max_evaluations`
+  /// energy evaluations; stops at zero energy.
+  RelaxationResult relax(const State& state, const std::vector<char>& movable, int max_evaluations) const;
+
+  double margin() const { return margin_; }
+
+ private:
+  struct Body;
+  struct Run;
+  double evaluate(const std::vector<Body>& bodies, std::vector<Vec3>* force, std::vector<Vec3>* torque,
+                  double* deepest) const;
+  std::vector<Body> bodies_of(const State& state) const;
+
+  const Problem& problem_;
+  std::vector<vdb::DistanceGrid> grids_;          ///< per shape, rest coordinates
+  std::vector<std::vector<Vec3>> samples_;        ///< per shape, rest coordinates minus the centroid
+  vdb::DistanceGrid container_grid_;             ///< exact to the largest radius inside, so a body's centre tells whether any sample can reach the wall
+  double margin_ = 0.0;
+};
+
+}  // namespace ipack::engine
