@@ -22,6 +22,17 @@ struct OverlapRelaxation::Body {
 
 namespace {
 
+// Interior lattice spacing, times the surface sample spacing, and the weight
+// of a surface sample against an interior point: the energy approximates
+// ∫ shortfall² over the object's volume, a surface sample standing for a
+// layer half a lattice step thick (spacing² · step/2 against step³).
+constexpr double kInteriorSpacing = 2.0;
+constexpr double kSurfaceWeight = 1.0 / (2.0 * kInteriorSpacing * kInteriorSpacing);
+// A relaxation stops when no sample is deeper than this share of the margin.
+constexpr double kSettledShare = 0.1;
+// Rounds of raised weights on the pairs that still overlap.
+constexpr int kGuidedRounds = 4;
+
 Mat3 cross_matrix(const Vec3& w) {
   Mat3 m;
   m << 0, -w.z(), w.y(), w.z(), 0, -w.x(), -w.y(), w.x(), 0;
@@ -59,7 +70,18 @@ OverlapRelaxation::OverlapRelaxation(const Problem& problem, double voxels_per_r
     // Exact to the margin outside, through the whole inside (a sample may
     // arrive deep inside a newcomer put at full size into a gap).
     grids_.emplace_back(shape.mesh, h, margin_ + 2.0 * h, shape.radius);
-    std::vector<Vec3> samples = geometry::surface_samples(shape.mesh, sample_spacing * shape.radius);
+    const double spacing = sample_spacing * shape.radius;
+    std::vector<Vec3> samples = geometry::surface_samples(shape.mesh, spacing);
+    surface_counts_.push_back(samples.size());
+    // Interior lattice points too: surface points alone cost nothing when
+    // two equal objects coincide (each one's surface lies on the other's),
+    // a minimum the relaxation would fall into.
+    const geometry::Box3 box = geometry::bounding_box(shape.mesh);
+    const double step = kInteriorSpacing * spacing;
+    for (double z = box.lo.z() + 0.5 * step; z < box.hi.z(); z += step)
+      for (double y = box.lo.y() + 0.5 * step; y < box.hi.y(); y += step)
+        for (double x = box.lo.x() + 0.5 * step; x < box.hi.x(); x += step)
+          if (grids_.back().value(Vec3(x, y, z), nullptr) < -0.5 * spacing) samples.emplace_back(x, y, z);
     for (Vec3& s : samples) s -= shape.centroid;
     samples_.push_back(std::move(samples));
   }
@@ -79,8 +101,9 @@ std::vector<OverlapRelaxation::Body> OverlapRelaxation::bodies_of(const State& s
   return bodies;
 }
 
-double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, std::vector<Vec3>* force,
-                                   std::vector<Vec3>* torque, double* deepest) const {
+double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_only, const Penalties* weights,
+                                   std::vector<Vec3>* force, std::vector<Vec3>* torque, double* deepest,
+                                   Penalties* overlap) const {
   const int n = static_cast<int>(bodies.size());
   const double m = margin_;
   // Per body: its samples' terms, with what they push on the bodies they
@@ -89,9 +112,10 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, std::vector<
   struct Push {
     int body;
     Vec3 force, torque;
+    double energy = 0.0;  // unweighted, of this pair
   };
   struct Terms {
-    double energy = 0.0, worst = 0.0;
+    double energy = 0.0, worst = 0.0, wall_energy = 0.0;
     Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
     std::vector<Push> pushes;
   };
@@ -110,17 +134,23 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, std::vector<
       }
     if (!wall && near.empty()) return;
     const Mat3 ra = a.scale * a.rotation;
-    for (const Vec3& u : samples_[a.shape]) {
-      const Vec3 p = a.position + ra * u;
+    const std::vector<Vec3>& samples = samples_[a.shape];
+    for (std::size_t q = 0; q < samples.size(); ++q) {
+      const bool surface = q < surface_counts_[a.shape];
+      if (surface && volume_only && surface_counts_[a.shape] < samples.size()) continue;
+      const double w = surface ? kSurfaceWeight : 1.0;
+      const Vec3 p = a.position + ra * samples[q];
       Vec3 de = Vec3::Zero();  // dE/dp of this sample
       if (wall) {
         Vec3 g;
         const double inside = -container_grid_.value(p, &g);
         if (inside < m) {
           const double short_by = m - inside;
-          t.energy += short_by * short_by;
+          const double ww = weights ? w * weights->wall[i] : w;
+          t.energy += ww * short_by * short_by;
+          t.wall_energy += w * short_by * short_by;
           t.worst = std::max(t.worst, short_by);
-          de += 2.0 * short_by * g;
+          de += 2.0 * ww * short_by * g;
         }
       }
       for (std::size_t k = 0; k < near.size(); ++k) {
@@ -132,9 +162,11 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, std::vector<
             b.scale * grids_[b.shape].value(b.rotation.transpose() * r / b.scale + problem_.shapes[b.shape].centroid, &g);
         if (d >= m) continue;
         const double short_by = m - d;
-        t.energy += short_by * short_by;
+        const double ww = weights ? w * weights->pair[static_cast<std::size_t>(i) * n + near[k]] : w;
+        t.energy += ww * short_by * short_by;
+        t.pushes[k].energy += w * short_by * short_by;
         t.worst = std::max(t.worst, short_by);
-        const Vec3 dp = -2.0 * short_by * (b.rotation * g);  // dE/dp through b's field
+        const Vec3 dp = -2.0 * ww * short_by * (b.rotation * g);  // dE/dp through b's field
         de += dp;
         t.pushes[k].force -= dp;
         t.pushes[k].torque -= r.cross(dp);
@@ -145,6 +177,17 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, std::vector<
   });
   if (force) force->assign(n, Vec3::Zero());
   if (torque) torque->assign(n, Vec3::Zero());
+  if (overlap) {
+    overlap->pair.assign(static_cast<std::size_t>(n) * n, 0.0);
+    overlap->wall.assign(n, 0.0);
+    for (int i = 0; i < n; ++i) {
+      overlap->wall[i] = terms[i].wall_energy;
+      for (const Push& push : terms[i].pushes) {
+        overlap->pair[static_cast<std::size_t>(i) * n + push.body] += push.energy;
+        overlap->pair[static_cast<std::size_t>(push.body) * n + i] += push.energy;
+      }
+    }
+  }
   double energy = 0.0, worst = 0.0;
   for (int i = 0; i < n; ++i) {
     energy += terms[i].energy;
@@ -160,7 +203,7 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, std::vector<
   return energy;
 }
 
-double OverlapRelaxation::energy(const State& state) const { return evaluate(bodies_of(state), nullptr, nullptr, nullptr); }
+double OverlapRelaxation::energy(const State& state) const { return evaluate(bodies_of(state), false, nullptr, nullptr, nullptr, nullptr, nullptr); }
 
 // NLopt's view of a relaxation. Variables per moving body: its translation
 // in units of its reach, then a rotation vector applied on the left of its
@@ -171,6 +214,8 @@ struct OverlapRelaxation::Run {
   std::vector<Body> start;
   std::vector<Body> bodies;  // at the last evaluated point
   std::vector<Vec3> force, torque;
+  bool volume_only = false;
+  const Penalties* weights = nullptr;
   int evaluations = 0;
 
   void place(const double* x) {
@@ -185,7 +230,8 @@ struct OverlapRelaxation::Run {
     Run& run = *static_cast<Run*>(data);
     run.place(x);
     ++run.evaluations;
-    const double e = run.self->evaluate(run.bodies, grad ? &run.force : nullptr, grad ? &run.torque : nullptr, nullptr);
+    const double e = run.self->evaluate(run.bodies, run.volume_only, run.weights, grad ? &run.force : nullptr,
+                                          grad ? &run.torque : nullptr, nullptr, nullptr);
     if (grad)
       for (std::size_t k = 0; k < run.moving.size(); ++k) {
         const int j = run.moving[k];
@@ -207,22 +253,55 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
     if (j < movable.size() && movable[j]) run.moving.push_back(static_cast<int>(j));
   const unsigned dims = static_cast<unsigned>(6 * run.moving.size());
   std::vector<double> x(dims, 0.0);
-  if (dims > 0 && max_evaluations > 0) {
+  // L-BFGS closes in on zero energy slowly; it stops once no sample can be
+  // deeper than kSettledShare of the margin (a sample of weight w alone
+  // would contribute w · shortfall²).
+  const double settled = kSettledShare * margin_;
+  auto minimize = [&](int budget) {
+    if (dims == 0 || budget <= 0) return;
     nlopt_opt opt = nlopt_create(NLOPT_LD_LBFGS, dims);
     nlopt_set_min_objective(opt, &Run::objective, &run);
-    nlopt_set_stopval(opt, 0.0);
-    nlopt_set_maxeval(opt, max_evaluations);
+    nlopt_set_stopval(opt, (run.volume_only ? 1.0 : kSurfaceWeight) * settled * settled);
+    nlopt_set_maxeval(opt, budget);
     nlopt_set_ftol_rel(opt, 1e-12);
     nlopt_set_xtol_rel(opt, 1e-10);
     double value = 0.0;
     // Whatever the return code (a roundoff stop included), x holds the best point found.
     nlopt_optimize(opt, x.data(), &value);
     nlopt_destroy(opt);
+  };
+  // Interior points alone first, where more overlap always costs more, so
+  // that deep overlaps come apart (surface samples alone make two equal
+  // objects that coincide a local minimum: each surface lies on the other);
+  // then every sample, for the clearance at the surfaces.
+  run.volume_only = true;
+  minimize(max_evaluations / 3);
+  run.volume_only = false;
+  // Then, while overlap is left, guided rounds (the guided local search of
+  // irregular nesting): the pairs that still overlap weigh more, in
+  // proportion to their share of the overlap, so that the minimum found
+  // moves off them.
+  Penalties weights;
+  for (int round = 0; round <= kGuidedRounds && run.evaluations < max_evaluations; ++round) {
+    minimize((max_evaluations - run.evaluations) / (kGuidedRounds + 1 - round));
+    run.place(x.data());
+    Penalties overlap;
+    double deepest = 0.0;
+    if (evaluate(run.bodies, false, nullptr, nullptr, nullptr, &deepest, &overlap) <= 0.0 || deepest <= settled) break;
+    const double worst = std::max(*std::max_element(overlap.pair.begin(), overlap.pair.end()),
+                                  *std::max_element(overlap.wall.begin(), overlap.wall.end()));
+    if (weights.pair.empty()) {
+      weights.pair.assign(overlap.pair.size(), 1.0);
+      weights.wall.assign(overlap.wall.size(), 1.0);
+    }
+    for (std::size_t k = 0; k < overlap.pair.size(); ++k) weights.pair[k] += overlap.pair[k] / worst;
+    for (std::size_t k = 0; k < overlap.wall.size(); ++k) weights.wall[k] += overlap.wall[k] / worst;
+    run.weights = &weights;
   }
   run.place(x.data());
   RelaxationResult result;
   result.state = state;
-  result.energy = evaluate(run.bodies, nullptr, nullptr, &result.deepest);
+  result.energy = evaluate(run.bodies, false, nullptr, nullptr, nullptr, &result.deepest, nullptr);
   result.evaluations = run.evaluations;
   for (int j : run.moving) {
     ObjectState& o = result.state.objects[j];

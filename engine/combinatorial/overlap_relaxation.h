@@ -24,7 +24,7 @@ namespace ipack::engine {
 
 struct RelaxationResult {
   State state;          ///< the objects after relaxation (contacts of moved ones cleared)
-  double energy = 0.0;  ///< Σ shortfall² at the end (0: every sample keeps the margin)
+  double energy = 0.0;  ///< Σ weight · shortfall² at the end (0: every sample keeps the margin)
   double deepest = 0.0; ///< the largest shortfall of one sample, length units (0 when energy is 0)
   int evaluations = 0;
 };
@@ -37,12 +37,15 @@ class OverlapRelaxation {
   /// `margin` times the smallest shape's bounding radius.
   OverlapRelaxation(const Problem& problem, double voxels_per_radius, double sample_spacing, double margin);
 
-  /// Σ shortfall² of a state (nothing moves).
+  /// Σ weight · shortfall² of a state (nothing moves).
   double energy(const State& state) const;
 
   /// Minimizes the energy over the rigid motions of the objects with
   /// movable[j] != 0 (the others hold still), up to `max_evaluations`
-  /// energy evaluations; stops at zero energy.
+  /// energy evaluations: interior points alone first, then every sample,
+  /// then rounds in which the pairs still overlapping weigh more. Stops
+  /// when no sample is deeper than a tenth of the margin inside another
+  /// surface's margin.
   RelaxationResult relax(const State& state, const std::vector<char>& movable, int max_evaluations) const;
 
   double margin() const { return margin_; }
@@ -50,13 +53,22 @@ class OverlapRelaxation {
  private:
   struct Body;
   struct Run;
-  double evaluate(const std::vector<Body>& bodies, std::vector<Vec3>* force, std::vector<Vec3>* torque,
-                  double* deepest) const;
+  /// Per object pair (row-major, n × n, symmetric) and per object against the wall.
+  struct Penalties {
+    std::vector<double> pair, wall;
+  };
+  /// The energy of `bodies` and optionally its gradient (world force and
+  /// torque per body), the deepest shortfall and each pair's unweighted share.
+  /// volume_only: interior points alone (a shape without any keeps its surface samples).
+  /// weights: optional factors per pair and per wall term (1 when null).
+  double evaluate(const std::vector<Body>& bodies, bool volume_only, const Penalties* weights, std::vector<Vec3>* force,
+                  std::vector<Vec3>* torque, double* deepest, Penalties* overlap) const;
   std::vector<Body> bodies_of(const State& state) const;
 
   const Problem& problem_;
   std::vector<vdb::DistanceGrid> grids_;          ///< per shape, rest coordinates
-  std::vector<std::vector<Vec3>> samples_;        ///< per shape, rest coordinates minus the centroid
+  std::vector<std::size_t> surface_counts_;       ///< per shape: how many of samples_ lie on the surface
+  std::vector<std::vector<Vec3>> samples_;        ///< per shape: surface samples, then interior points; rest coordinates minus the centroid
   vdb::DistanceGrid container_grid_;             ///< exact to the largest radius inside, so a body's centre tells whether any sample can reach the wall
   double margin_ = 0.0;
 };

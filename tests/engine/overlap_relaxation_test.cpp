@@ -1,0 +1,77 @@
+#include "engine/combinatorial/overlap_relaxation.h"
+#include "engine/continuous/overlap_guard.h"
+#include "engine/object_geometry.h"
+#include "geometry/shapes.h"
+
+#include <catch2/catch.hpp>
+
+using namespace ipack;
+using namespace ipack::engine;
+using geometry::Mat3;
+using geometry::Vec3;
+
+namespace {
+
+// Cubes of `side` in the unit box.
+std::unique_ptr<Problem> cubes_in_unit_box(double side, int count) {
+  Params params;
+  params.lod.edge_ratios = {};
+  auto pr = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3::Constant(1.0)),
+                          {{"cube.off", geometry::make_cube(side), count}}, params);
+  REQUIRE(pr.ok());
+  return std::move(pr.value());
+}
+
+ObjectState cube_at(int candidate, const Vec3& centre, double angle = 0.0) {
+  ObjectState o;
+  o.candidate = candidate;
+  o.shape = 0;
+  o.pose.position = centre;
+  o.pose.rotation = Eigen::AngleAxisd(angle, Vec3(0.3, 0.5, 0.8).normalized()).toRotationMatrix();
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("relaxation separates two overlapping cubes inside the box", "[relax]") {
+  auto problem = cubes_in_unit_box(0.4, 2);
+  State state;
+  state.objects = {cube_at(0, Vec3(0.45, 0.5, 0.5), 0.4), cube_at(1, Vec3(0.6, 0.5, 0.5))};
+  const OverlapRelaxation relaxation(*problem, 24, 0.08, 0.01);
+  REQUIRE(relaxation.energy(state) > 0.0);
+  const RelaxationResult r = relaxation.relax(state, {1, 1}, 2000);
+  CHECK(r.energy == Approx(0.0).margin(1e-12));
+  CHECK(r.deepest < 0.5 * relaxation.margin());
+  CHECK(conflicting_objects(*problem, r.state, {1, 1}).empty());
+  CHECK(objects_disjoint(placed_object(*problem, r.state.objects[0]), placed_object(*problem, r.state.objects[1])));
+  for (const ObjectState& o : r.state.objects) CHECK(geometry::is_proper_rotation(o.pose.rotation, 1e-9));
+  // The unrelaxed state is found crossing by the exact test.
+  CHECK(conflicting_objects(*problem, state, {1, 1}) == std::vector<int>{0, 1});
+}
+
+TEST_CASE("relaxation moves only the movable objects and pushes into the wall no object", "[relax]") {
+  auto problem = cubes_in_unit_box(0.4, 2);
+  State state;
+  // The held cube sits in a corner; the other overlaps it and the wall.
+  state.objects = {cube_at(0, Vec3(0.25, 0.25, 0.25)), cube_at(1, Vec3(0.4, 0.2, 0.3), 0.7)};
+  const OverlapRelaxation relaxation(*problem, 24, 0.08, 0.01);
+  const RelaxationResult r = relaxation.relax(state, {0, 1}, 2000);
+  CHECK(r.state.objects[0].pose.position == state.objects[0].pose.position);
+  CHECK(r.state.objects[0].pose.rotation == state.objects[0].pose.rotation);
+  CHECK(r.energy == Approx(0.0).margin(1e-12));
+  CHECK(inside_container(*problem, placed_object(*problem, r.state.objects[1])));
+  CHECK(conflicting_objects(*problem, r.state, {0, 1}).empty());
+}
+
+TEST_CASE("relaxation cannot separate cubes that do not fit: energy stays", "[relax]") {
+  // Two cubes of side 0.6 never fit side by side in the unit box, at any turn.
+  auto problem = cubes_in_unit_box(0.6, 2);
+  State state;
+  state.objects = {cube_at(0, Vec3(0.4, 0.5, 0.5)), cube_at(1, Vec3(0.6, 0.5, 0.5), 0.3)};
+  const OverlapRelaxation relaxation(*problem, 24, 0.08, 0.01);
+  const double before = relaxation.energy(state);
+  const RelaxationResult r = relaxation.relax(state, {1, 1}, 1000);
+  CHECK(r.energy > 0.0);
+  CHECK(r.energy < before);
+  CHECK(r.deepest > relaxation.margin());
+}

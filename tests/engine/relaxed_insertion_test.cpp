@@ -1,0 +1,72 @@
+#include "engine/combinatorial/relaxed_insertion.h"
+#include "engine/object_geometry.h"
+#include "engine/pack.h"
+#include "engine/validate.h"
+#include "geometry/shapes.h"
+
+#include <catch2/catch.hpp>
+
+using namespace ipack;
+using namespace ipack::engine;
+using geometry::Vec3;
+
+namespace {
+
+std::unique_ptr<Problem> cubes_in_unit_box(double side, int count) {
+  Params params;
+  params.lod.edge_ratios = {};
+  auto pr = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3::Constant(1.0)),
+                          {{"cube.off", geometry::make_cube(side), count}}, params);
+  REQUIRE(pr.ok());
+  return std::move(pr.value());
+}
+
+}  // namespace
+
+TEST_CASE("insertion by relaxation: an eighth cube joins seven that leave too little room, certified", "[relax]") {
+  // Cubes of side 0.46 in the unit box: the 2x2x2 lattice holds eight. Seven
+  // sit on it but the one at (0, 1, 1) is pushed 0.07 into the empty corner
+  // (1, 1, 1), which is then 0.45 wide there: the newcomer must push it back.
+  auto problem = cubes_in_unit_box(0.46, 8);
+  State state;
+  for (int k = 0; k < 7; ++k) {
+    const Vec3 corner(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+    ObjectState o;
+    o.candidate = k;
+    o.shape = 0;
+    o.pose.position = Vec3::Constant(0.25) + 0.5 * corner;
+    if (corner == Vec3(0, 1, 1)) o.pose.position.x() += 0.07;
+    state.objects.push_back(o);
+  }
+  state.unplaced = {7};
+  Params params;
+  params.lod.edge_ratios = {};
+  Observer observer;
+  const State out = insert_by_relaxation(*problem, state, params, observer);
+  REQUIRE(out.objects.size() == 8);
+  CHECK(out.unplaced.empty());
+  CHECK(count_full_size(out) == 8);
+  std::vector<ValidateItem> items;
+  for (const ObjectState& o : out.objects)
+    items.push_back({&problem->shapes[0].mesh, o.pose.rigid(problem->shapes[0].centroid), problem->shapes[0].volume});
+  CHECK(validate_items(problem->container, items, {}).certified);
+}
+
+TEST_CASE("insertion by relaxation leaves the state as it was when the newcomer cannot fit", "[relax]") {
+  auto problem = cubes_in_unit_box(0.6, 2);
+  State state;
+  ObjectState o;
+  o.candidate = 0;
+  o.shape = 0;
+  o.pose.position = Vec3::Constant(0.5);
+  state.objects.push_back(o);
+  state.unplaced = {1};
+  Params params;
+  params.lod.edge_ratios = {};
+  params.relax.attempts = 3;
+  Observer observer;
+  const State out = insert_by_relaxation(*problem, state, params, observer);
+  REQUIRE(out.objects.size() == 1);
+  CHECK(out.unplaced == std::vector<int>{1});
+  CHECK(out.objects[0].pose.position == state.objects[0].pose.position);
+}
