@@ -28,8 +28,12 @@ namespace {
 // layer half a lattice step thick (spacing² · step/2 against step³).
 constexpr double kInteriorSpacing = 2.0;
 constexpr double kSurfaceWeight = 1.0 / (2.0 * kInteriorSpacing * kInteriorSpacing);
-// A relaxation stops when no sample is deeper than this share of the margin.
-constexpr double kSettledShare = 0.1;
+// A relaxation has settled when no sample is deeper than this share of the
+// margin inside another surface's margin: the surfaces are then at least
+// half the margin apart as far as the grids can tell, and the exact test
+// decides. (Closer to zero, L-BFGS crawls: many contacts a little inside
+// the margin leave an energy of 1e-8 and a gradient to match.)
+constexpr double kSettledShare = 0.5;
 // Rounds of raised weights on the pairs that still overlap.
 constexpr int kGuidedRounds = 4;
 
@@ -217,6 +221,11 @@ struct OverlapRelaxation::Run {
   bool volume_only = false;
   const Penalties* weights = nullptr;
   int evaluations = 0;
+  // Settled: no sample deeper than this; the optimizer is stopped at the
+  // first such point, kept in settled_at.
+  double settled = 0.0;
+  nlopt_opt opt = nullptr;
+  std::vector<double> settled_at;
 
   void place(const double* x) {
     for (std::size_t k = 0; k < moving.size(); ++k) {
@@ -230,8 +239,13 @@ struct OverlapRelaxation::Run {
     Run& run = *static_cast<Run*>(data);
     run.place(x);
     ++run.evaluations;
+    double deepest = 0.0;
     const double e = run.self->evaluate(run.bodies, run.volume_only, run.weights, grad ? &run.force : nullptr,
-                                          grad ? &run.torque : nullptr, nullptr, nullptr);
+                                          grad ? &run.torque : nullptr, &deepest, nullptr);
+    if (deepest <= run.settled && run.settled_at.empty()) {
+      run.settled_at.assign(x, x + 6 * run.moving.size());
+      nlopt_force_stop(run.opt);
+    }
     if (grad)
       for (std::size_t k = 0; k < run.moving.size(); ++k) {
         const int j = run.moving[k];
@@ -253,22 +267,27 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
     if (j < movable.size() && movable[j]) run.moving.push_back(static_cast<int>(j));
   const unsigned dims = static_cast<unsigned>(6 * run.moving.size());
   std::vector<double> x(dims, 0.0);
-  // L-BFGS closes in on zero energy slowly; it stops once no sample can be
-  // deeper than kSettledShare of the margin (a sample of weight w alone
-  // would contribute w · shortfall²).
-  const double settled = kSettledShare * margin_;
+  // L-BFGS closes in on zero energy slowly, and many samples a little
+  // inside the margin keep the energy up: it stops at the first point where
+  // no sample is deeper than kSettledShare of the margin.
+  run.settled = kSettledShare * margin_;
+  const double settled = run.settled;
   auto minimize = [&](int budget) {
     if (dims == 0 || budget <= 0) return;
     nlopt_opt opt = nlopt_create(NLOPT_LD_LBFGS, dims);
+    run.opt = opt;
+    run.settled_at.clear();
     nlopt_set_min_objective(opt, &Run::objective, &run);
-    nlopt_set_stopval(opt, (run.volume_only ? 1.0 : kSurfaceWeight) * settled * settled);
+    nlopt_set_stopval(opt, 0.0);
     nlopt_set_maxeval(opt, budget);
     nlopt_set_ftol_rel(opt, 1e-12);
     nlopt_set_xtol_rel(opt, 1e-10);
     double value = 0.0;
     // Whatever the return code (a roundoff stop included), x holds the best point found.
     nlopt_optimize(opt, x.data(), &value);
+    if (!run.settled_at.empty()) x = run.settled_at;
     nlopt_destroy(opt);
+    run.opt = nullptr;
   };
   // Interior points alone first, where more overlap always costs more, so
   // that deep overlaps come apart (surface samples alone make two equal
@@ -302,6 +321,7 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
   RelaxationResult result;
   result.state = state;
   result.energy = evaluate(run.bodies, false, nullptr, nullptr, nullptr, &result.deepest, nullptr);
+  result.settled = result.deepest <= run.settled;
   result.evaluations = run.evaluations;
   for (int j : run.moving) {
     ObjectState& o = result.state.objects[j];

@@ -26,6 +26,7 @@ struct RelaxationResult {
   State state;          ///< the objects after relaxation (contacts of moved ones cleared)
   double energy = 0.0;  ///< Σ weight · shortfall² at the end (0: every sample keeps the margin)
   double deepest = 0.0; ///< the largest shortfall of one sample, length units (0 when energy is 0)
+  bool settled = false; ///< no sample deeper than half the margin into another surface's margin
   int evaluations = 0;
 };
 
@@ -44,8 +45,7 @@ class OverlapRelaxation {
   /// movable[j] != 0 (the others hold still), up to `max_evaluations`
   /// energy evaluations: interior points alone first, then every sample,
   /// then rounds in which the pairs still overlapping weigh more. Stops
-  /// when no sample is deeper than a tenth of the margin inside another
-  /// surface's margin.
+  /// once settled (RelaxationResult::settled).
   RelaxationResult relax(const State& state, const std::vector<char>& movable, int max_evaluations) const;
 
   double margin() const { return margin_; }

@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
+#include <string>
 #include <random>
 
 namespace ipack::engine {
@@ -16,9 +18,6 @@ namespace {
 // Holes taken in turn by successive attempts until one succeeds (then the
 // holes are searched again).
 constexpr int kHoles = 6;
-// A relaxation counts as settled when no sample is deeper than this share
-// of the margin inside another surface's margin.
-constexpr double kSettled = 0.5;
 
 // The unplaced candidates' shapes, largest volume first.
 std::vector<int> unplaced_shapes(const Problem& problem, const State& state) {
@@ -31,11 +30,31 @@ std::vector<int> unplaced_shapes(const Problem& problem, const State& state) {
   return shapes;
 }
 
+// One relaxation of `trial`, every object moving: the relaxed state when it
+// settles and the exact test finds no crossing. Reports the attempt.
+std::optional<State> relax_and_check(const Problem& problem, const State& trial, const OverlapRelaxation& relaxation,
+                                     const Params& params, Observer& observer, int attempt, const std::string& what,
+                                     double start_energy) {
+  const std::vector<char> movable(trial.objects.size(), 1);
+  const RelaxationResult relaxed = relaxation.relax(trial, movable, params.relax.max_evaluations);
+  const bool settled = relaxed.settled;
+  const bool kept = settled && conflicting_objects(problem, relaxed.state, movable).empty();
+  Progress pg = progress_of(problem, kept ? relaxed.state : trial, "relaxation", 1.0, attempt, observer);
+  char detail[240];
+  std::snprintf(detail, sizeof detail, "%s, start energy %.3g, after %d evaluations %.3g (deepest %.3g)%s",
+                what.c_str(), start_energy, relaxed.evaluations, relaxed.energy, relaxed.deepest,
+                kept ? ": kept" : settled ? ": but objects cross exactly" : ": overlap left");
+  pg.detail = detail;
+  observer.on_progress(pg);
+  if (!kept) return std::nullopt;
+  return relaxed.state;
+}
+
 }  // namespace
 
 State insert_by_relaxation(const Problem& problem, const State& state, const Params& params, Observer& observer) {
   State cur = state;
-  if (params.relax.attempts <= 0 || cur.unplaced.empty() || observer.should_stop()) return cur;
+  if (params.relax.attempts <= 0 || observer.should_stop()) return cur;
   const OverlapRelaxation relaxation(problem, params.relax.voxels_per_radius, params.relax.sample_spacing,
                                      params.relax.margin);
   std::mt19937_64 rng(params.seed ^ 0x2545f4914f6cdd1dull);
@@ -44,10 +63,42 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
   int failures = 0, kept_count = 0;
   // Successive failures try the next smaller shape, then wrap around.
   std::size_t shape_cursor = 0;
-  for (int attempt = 0; !cur.unplaced.empty() && failures < params.relax.attempts && !observer.should_stop();
-       ++attempt) {
+  int attempt = 0;
+  // Objects stalled below full size first, largest first: each at full size
+  // where it is, everyone relaxing around it; else it stays as it was.
+  std::vector<int> stalled;
+  for (std::size_t j = 0; j < cur.objects.size(); ++j)
+    if (cur.objects[j].pose.scale < 1.0) stalled.push_back(static_cast<int>(j));
+  std::stable_sort(stalled.begin(), stalled.end(),
+                   [&](int a, int b) { return cur.objects[a].pose.scale > cur.objects[b].pose.scale; });
+  int restored = 0;
+  for (int j : stalled) {
+    if (observer.should_stop()) break;
+    State trial = cur;
+    trial.objects[j].pose.scale = 1.0;
+    trial.objects[j].contacts.clear();
+    char what[64];
+    std::snprintf(what, sizeof what, "object %d from scale %.3g to full size", j, cur.objects[j].pose.scale);
+    std::optional<State> relaxed =
+        relax_and_check(problem, trial, relaxation, params, observer, ++attempt, what, relaxation.energy(trial));
+    if (relaxed) cur = std::move(*relaxed), ++restored;
+  }
+  // The others leave: they would be dropped at the finish, and as unplaced
+  // candidates they may go in again, elsewhere or turned, below.
+  State kept;
+  kept.unplaced = cur.unplaced;
+  for (const ObjectState& o : cur.objects) {
+    if (o.pose.scale >= 1.0) kept.objects.push_back(o);
+    else kept.unplaced.push_back(o.candidate);
+  }
+  std::sort(kept.unplaced.begin(), kept.unplaced.end());
+  cur = std::move(kept);
+  if (!stalled.empty())
+    observer.on_message("relaxation: " + std::to_string(restored) + " of " + std::to_string(stalled.size()) +
+                        " objects below full size brought to it, the others unplaced");
+  while (!cur.unplaced.empty() && failures < params.relax.attempts && !observer.should_stop()) {
     if (holes_stale) {
-      holes = find_holes(problem, cur, params.fill.probes, params.seed + 104729ull * (attempt + 1), 0.0, kHoles);
+      holes = find_holes(problem, cur, params.fill.probes, params.seed + 104729ull * (attempt + 1ull), 0.0, kHoles);
       holes_stale = false;
     }
     if (holes.empty()) {
@@ -81,26 +132,12 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
     }
     trial.objects.back().pose.rotation = best_turn;
 
-    const std::vector<char> movable(trial.objects.size(), 1);
-    const RelaxationResult relaxed = relaxation.relax(trial, movable, params.relax.max_evaluations);
-    bool kept = false;
-    // A relaxation that ends pressed a little into the margin is as good:
-    // L-BFGS often closes in on zero energy without reaching it.
-    const bool settled = relaxed.deepest <= kSettled * relaxation.margin();
-    if (settled) {
-      const std::vector<int> conflicts = conflicting_objects(problem, relaxed.state, movable);
-      kept = conflicts.empty();
-    }
-    Progress pg = progress_of(problem, kept ? relaxed.state : cur, "relaxation", 1.0, attempt + 1, observer);
-    char detail[240];
-    std::snprintf(detail, sizeof detail,
-                  "hole radius %.4g, start energy %.3g, after %d evaluations %.3g (deepest %.3g)%s", hole.radius, best,
-                  relaxed.evaluations, relaxed.energy, relaxed.deepest,
-                  kept ? ": kept" : settled ? ": but objects cross exactly" : ": overlap left");
-    pg.detail = detail;
-    observer.on_progress(pg);
+    char what[64];
+    std::snprintf(what, sizeof what, "newcomer in a hole of radius %.4g", hole.radius);
+    std::optional<State> relaxed = relax_and_check(problem, trial, relaxation, params, observer, ++attempt, what, best);
+    const bool kept = relaxed.has_value();
     if (kept) {
-      cur = relaxed.state;
+      cur = std::move(*relaxed);
       ++kept_count;
       failures = 0;
       shape_cursor = 0;

@@ -11,7 +11,10 @@
 
 namespace ipack::engine {
 
-/// Attempts of: the largest unplaced candidate at full size at the centre of
+/// First every object below full size, largest first, is set to full size
+/// where it is and every object relaxes; kept if that succeeds (below),
+/// else the object leaves the container (its candidate becomes unplaced).
+/// Then attempts of: the largest unplaced candidate at full size at the centre of
 /// one of the largest holes (find_holes, engine/combinatorial/
 /// hole_filling.h), at the least overlapping of params.relax.turns random
 /// turns; every object moves to minimize the overlap energy
@@ -21,7 +24,7 @@ namespace ipack::engine {
 /// failures in a row, when no candidate is left, or at observer.should_stop().
 /// Progress per attempt under stage "relaxation".
 /// @param state an intersection-free state
-/// @return an intersection-free state with every full-size object of `state` (moved) and the kept newcomers
+/// @return an intersection-free state of full-size objects only: those of `state` (moved), the restored and the kept newcomers
 State insert_by_relaxation(const Problem& problem, const State& state, const Params& params, Observer& observer);
 
 }  // namespace ipack::engine

@@ -40,8 +40,8 @@ TEST_CASE("relaxation separates two overlapping cubes inside the box", "[relax]"
   const OverlapRelaxation relaxation(*problem, 24, 0.08, 0.01);
   REQUIRE(relaxation.energy(state) > 0.0);
   const RelaxationResult r = relaxation.relax(state, {1, 1}, 2000);
-  CHECK(r.energy == Approx(0.0).margin(1e-12));
-  CHECK(r.deepest < 0.5 * relaxation.margin());
+  CHECK(r.settled);
+  CHECK(r.deepest <= 0.5 * relaxation.margin());
   CHECK(conflicting_objects(*problem, r.state, {1, 1}).empty());
   CHECK(objects_disjoint(placed_object(*problem, r.state.objects[0]), placed_object(*problem, r.state.objects[1])));
   for (const ObjectState& o : r.state.objects) CHECK(geometry::is_proper_rotation(o.pose.rotation, 1e-9));
@@ -58,7 +58,7 @@ TEST_CASE("relaxation moves only the movable objects and pushes into the wall no
   const RelaxationResult r = relaxation.relax(state, {0, 1}, 2000);
   CHECK(r.state.objects[0].pose.position == state.objects[0].pose.position);
   CHECK(r.state.objects[0].pose.rotation == state.objects[0].pose.rotation);
-  CHECK(r.energy == Approx(0.0).margin(1e-12));
+  CHECK(r.settled);
   CHECK(inside_container(*problem, placed_object(*problem, r.state.objects[1])));
   CHECK(conflicting_objects(*problem, r.state, {0, 1}).empty());
 }
@@ -71,6 +71,7 @@ TEST_CASE("relaxation cannot separate cubes that do not fit: energy stays", "[re
   const OverlapRelaxation relaxation(*problem, 24, 0.08, 0.01);
   const double before = relaxation.energy(state);
   const RelaxationResult r = relaxation.relax(state, {1, 1}, 1000);
+  CHECK(!r.settled);
   CHECK(r.energy > 0.0);
   CHECK(r.energy < before);
   CHECK(r.deepest > relaxation.margin());
