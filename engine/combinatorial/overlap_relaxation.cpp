@@ -29,11 +29,11 @@ namespace {
 constexpr double kInteriorSpacing = 2.0;
 constexpr double kSurfaceWeight = 1.0 / (2.0 * kInteriorSpacing * kInteriorSpacing);
 // A relaxation has settled when no sample is deeper than this share of the
-// margin inside another surface's margin: the surfaces are then at least
-// half the margin apart as far as the grids can tell, and the exact test
-// decides. (Closer to zero, L-BFGS crawls: many contacts a little inside
+// margin inside another surface's margin: the surfaces are then a quarter
+// of the margin apart as far as the grids can tell, and the exact test
+// decides (fig12's dense cubes crawl toward half the margin). (Closer to zero, L-BFGS crawls: many contacts a little inside
 // the margin leave an energy of 1e-8 and a gradient to match.)
-constexpr double kSettledShare = 0.5;
+constexpr double kSettledShare = 0.75;
 // Rounds of raised weights on the pairs that still overlap.
 constexpr int kGuidedRounds = 4;
 
@@ -89,10 +89,10 @@ OverlapRelaxation::OverlapRelaxation(const Problem& problem, double voxels_per_r
     for (Vec3& s : samples) s -= shape.centroid;
     samples_.push_back(std::move(samples));
   }
-  // The container at the smallest shape's resolution, capped so that a large
-  // container stays a few hundred MB at most.
+  // The container at the smallest shape's resolution, capped at about 300
+  // points per axis (~100 MB of floats) for containers much larger than it.
   const Vec3 extent = problem.container_box.size();
-  const double h = std::max(smallest / voxels_per_radius, extent.maxCoeff() / 400.0);
+  const double h = std::max(smallest / voxels_per_radius, extent.maxCoeff() / 300.0);
   container_grid_ = vdb::DistanceGrid(problem.container, h, largest + margin_, 1.1 * largest + margin_ + 2.0 * h);
 }
 
@@ -226,6 +226,7 @@ struct OverlapRelaxation::Run {
   double settled = 0.0;
   nlopt_opt opt = nullptr;
   std::vector<double> settled_at;
+  const Observer* observer = nullptr;
 
   void place(const double* x) {
     for (std::size_t k = 0; k < moving.size(); ++k) {
@@ -246,6 +247,7 @@ struct OverlapRelaxation::Run {
       run.settled_at.assign(x, x + 6 * run.moving.size());
       nlopt_force_stop(run.opt);
     }
+    if (run.observer && run.observer->should_stop()) nlopt_force_stop(run.opt);
     if (grad)
       for (std::size_t k = 0; k < run.moving.size(); ++k) {
         const int j = run.moving[k];
@@ -257,10 +259,11 @@ struct OverlapRelaxation::Run {
   }
 };
 
-RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<char>& movable,
-                                          int max_evaluations) const {
+RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<char>& movable, int max_evaluations,
+                                          const Observer* observer) const {
   Run run;
   run.self = this;
+  run.observer = observer;
   run.start = bodies_of(state);
   run.bodies = run.start;
   for (std::size_t j = 0; j < run.start.size(); ++j)
@@ -301,7 +304,9 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
   // proportion to their share of the overlap, so that the minimum found
   // moves off them.
   Penalties weights;
-  for (int round = 0; round <= kGuidedRounds && run.evaluations < max_evaluations; ++round) {
+  for (int round = 0; round <= kGuidedRounds && run.evaluations < max_evaluations &&
+                      !(observer && observer->should_stop());
+       ++round) {
     minimize((max_evaluations - run.evaluations) / (kGuidedRounds + 1 - round));
     run.place(x.data());
     Penalties overlap;

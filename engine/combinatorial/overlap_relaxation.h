@@ -14,6 +14,7 @@
 // overlap-minimization moves of irregular nesting), where growth in fixed
 // cells cannot.
 
+#include "engine/observer.h"
 #include "engine/problem.h"
 #include "engine/state.h"
 #include "vdb/distance_grid.h"
@@ -26,7 +27,7 @@ struct RelaxationResult {
   State state;          ///< the objects after relaxation (contacts of moved ones cleared)
   double energy = 0.0;  ///< Σ weight · shortfall² at the end (0: every sample keeps the margin)
   double deepest = 0.0; ///< the largest shortfall of one sample, length units (0 when energy is 0)
-  bool settled = false; ///< no sample deeper than half the margin into another surface's margin
+  bool settled = false; ///< no sample deeper than 3/4 of the margin into another surface's margin
   int evaluations = 0;
 };
 
@@ -46,7 +47,9 @@ class OverlapRelaxation {
   /// energy evaluations: interior points alone first, then every sample,
   /// then rounds in which the pairs still overlapping weigh more. Stops
   /// once settled (RelaxationResult::settled).
-  RelaxationResult relax(const State& state, const std::vector<char>& movable, int max_evaluations) const;
+  /// @param observer optional: the relaxation stops early at observer->should_stop()
+  RelaxationResult relax(const State& state, const std::vector<char>& movable, int max_evaluations,
+                         const Observer* observer = nullptr) const;
 
   double margin() const { return margin_; }
 

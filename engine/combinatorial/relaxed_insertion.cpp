@@ -7,10 +7,12 @@
 #include "engine/object_geometry.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
-#include <string>
 #include <random>
+#include <string>
 
 namespace ipack::engine {
 namespace {
@@ -31,44 +33,37 @@ std::vector<int> unplaced_shapes(const Problem& problem, const State& state) {
 }
 
 // One relaxation of `trial`, every object moving: the relaxed state when it
-// settles and the exact test finds no crossing. Reports the attempt.
-std::optional<State> relax_and_check(const Problem& problem, const State& trial, const OverlapRelaxation& relaxation,
-                                     const Params& params, Observer& observer, int attempt, const std::string& what,
-                                     double start_energy) {
+// settles and the exact test finds no crossing. Reports the attempt, with
+// the progress of `trial` when kept and of `before` (the state the attempt
+// started from) when not.
+std::optional<State> relax_and_check(const Problem& problem, const State& before, const State& trial,
+                                     const OverlapRelaxation& relaxation, const Params& params, Observer& observer,
+                                     int attempt, const std::string& what, double start_energy) {
   const std::vector<char> movable(trial.objects.size(), 1);
-  const RelaxationResult relaxed = relaxation.relax(trial, movable, params.relax.max_evaluations);
-  const bool settled = relaxed.settled;
-  const bool kept = settled && conflicting_objects(problem, relaxed.state, movable).empty();
-  Progress pg = progress_of(problem, kept ? relaxed.state : trial, "relaxation", 1.0, attempt, observer);
+  const RelaxationResult relaxed = relaxation.relax(trial, movable, params.relax.max_evaluations, &observer);
+  const bool kept = relaxed.settled && conflicting_objects(problem, relaxed.state, movable).empty();
+  Progress pg = progress_of(problem, kept ? relaxed.state : before, "relaxation", 1.0, attempt, observer);
   char detail[240];
   std::snprintf(detail, sizeof detail, "%s, start energy %.3g, after %d evaluations %.3g (deepest %.3g)%s",
                 what.c_str(), start_energy, relaxed.evaluations, relaxed.energy, relaxed.deepest,
-                kept ? ": kept" : settled ? ": but objects cross exactly" : ": overlap left");
+                kept ? ": kept" : relaxed.settled ? ": but objects cross exactly" : ": overlap left");
   pg.detail = detail;
   observer.on_progress(pg);
   if (!kept) return std::nullopt;
   return relaxed.state;
 }
 
-}  // namespace
-
-State insert_by_relaxation(const Problem& problem, const State& state, const Params& params, Observer& observer) {
+// Objects below full size, largest first: each at full size where it is,
+// every object relaxing around it. Those that cannot be restored leave: they
+// would be dropped at the finish, and as unplaced candidates they may go in
+// again, elsewhere or turned, in the insertion attempts.
+State restore_stalled(const Problem& problem, const State& state, const OverlapRelaxation& relaxation,
+                      const Params& params, Observer& observer, int& attempt) {
   State cur = state;
-  if (params.relax.attempts <= 0 || observer.should_stop()) return cur;
-  const OverlapRelaxation relaxation(problem, params.relax.voxels_per_radius, params.relax.sample_spacing,
-                                     params.relax.margin);
-  std::mt19937_64 rng(params.seed ^ 0x2545f4914f6cdd1dull);
-  std::vector<Hole> holes;
-  bool holes_stale = true;
-  int failures = 0, kept_count = 0;
-  // Successive failures try the next smaller shape, then wrap around.
-  std::size_t shape_cursor = 0;
-  int attempt = 0;
-  // Objects stalled below full size first, largest first: each at full size
-  // where it is, everyone relaxing around it; else it stays as it was.
   std::vector<int> stalled;
   for (std::size_t j = 0; j < cur.objects.size(); ++j)
     if (cur.objects[j].pose.scale < 1.0) stalled.push_back(static_cast<int>(j));
+  if (stalled.empty()) return cur;
   std::stable_sort(stalled.begin(), stalled.end(),
                    [&](int a, int b) { return cur.objects[a].pose.scale > cur.objects[b].pose.scale; });
   int restored = 0;
@@ -80,22 +75,63 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
     char what[64];
     std::snprintf(what, sizeof what, "object %d from scale %.3g to full size", j, cur.objects[j].pose.scale);
     std::optional<State> relaxed =
-        relax_and_check(problem, trial, relaxation, params, observer, ++attempt, what, relaxation.energy(trial));
+        relax_and_check(problem, cur, trial, relaxation, params, observer, ++attempt, what, relaxation.energy(trial));
     if (relaxed) cur = std::move(*relaxed), ++restored;
   }
-  // The others leave: they would be dropped at the finish, and as unplaced
-  // candidates they may go in again, elsewhere or turned, below.
-  State kept;
-  kept.unplaced = cur.unplaced;
+  State full_size;
+  full_size.unplaced = cur.unplaced;
   for (const ObjectState& o : cur.objects) {
-    if (o.pose.scale >= 1.0) kept.objects.push_back(o);
-    else kept.unplaced.push_back(o.candidate);
+    if (o.pose.scale >= 1.0) full_size.objects.push_back(o);
+    else full_size.unplaced.push_back(o.candidate);
   }
-  std::sort(kept.unplaced.begin(), kept.unplaced.end());
-  cur = std::move(kept);
-  if (!stalled.empty())
-    observer.on_message("relaxation: " + std::to_string(restored) + " of " + std::to_string(stalled.size()) +
-                        " objects below full size brought to it, the others unplaced");
+  std::sort(full_size.unplaced.begin(), full_size.unplaced.end());
+  observer.on_message("relaxation: " + std::to_string(restored) + " of " + std::to_string(stalled.size()) +
+                      " objects below full size brought to it, the others unplaced");
+  return full_size;
+}
+
+// `state` with a candidate of `shape` at full size at the hole's centre, at
+// the least overlapping of params.relax.turns random turns (its energy in
+// *start_energy).
+State with_newcomer(const Problem& problem, const State& state, int shape, const Hole& hole,
+                    const OverlapRelaxation& relaxation, const Params& params, std::mt19937_64& rng,
+                    double* start_energy) {
+  State trial = state;
+  const auto pick = std::find_if(trial.unplaced.begin(), trial.unplaced.end(),
+                                 [&](int c) { return problem.candidates[c] == shape; });
+  ObjectState newcomer;
+  newcomer.candidate = *pick;
+  newcomer.shape = shape;
+  newcomer.pose.position = hole.centre;
+  trial.unplaced.erase(pick);
+  trial.objects.push_back(newcomer);
+  double best = std::numeric_limits<double>::infinity();
+  Mat3 best_turn = Mat3::Identity();
+  for (int t = 0; t < params.relax.turns; ++t) {
+    trial.objects.back().pose.rotation = random_rotation(rng, M_PI);
+    const double e = relaxation.energy(trial);
+    if (e < best) best = e, best_turn = trial.objects.back().pose.rotation;
+  }
+  trial.objects.back().pose.rotation = best_turn;
+  *start_energy = best;
+  return trial;
+}
+
+}  // namespace
+
+State insert_by_relaxation(const Problem& problem, const State& state, const Params& params, Observer& observer) {
+  if (params.relax.attempts <= 0 || observer.should_stop()) return state;
+  const OverlapRelaxation relaxation(problem, params.relax.voxels_per_radius, params.relax.sample_spacing,
+                                     params.relax.margin);
+  int attempt = 0;
+  State cur = restore_stalled(problem, state, relaxation, params, observer, attempt);
+
+  std::mt19937_64 rng(params.seed ^ 0x2545f4914f6cdd1dull);
+  std::vector<Hole> holes;
+  bool holes_stale = true;
+  int failures = 0, inserted = 0;
+  // Successive failures try the next smaller shape, then wrap around.
+  std::size_t shape_cursor = 0;
   while (!cur.unplaced.empty() && failures < params.relax.attempts && !observer.should_stop()) {
     if (holes_stale) {
       holes = find_holes(problem, cur, params.fill.probes, params.seed + 104729ull * (attempt + 1ull), 0.0, kHoles);
@@ -107,38 +143,16 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
     }
     const Hole& hole = holes[failures % holes.size()];
     const std::vector<int> shapes = unplaced_shapes(problem, cur);
-    const int shape = shapes[shape_cursor % shapes.size()];
-    int pick = -1;
-    for (int c : cur.unplaced)
-      if (problem.candidates[c] == shape) {
-        pick = c;
-        break;
-      }
-
-    State trial = cur;
-    ObjectState newcomer;
-    newcomer.candidate = pick;
-    newcomer.shape = shape;
-    newcomer.pose.position = hole.centre;
-    trial.objects.push_back(newcomer);
-    trial.unplaced.erase(std::find(trial.unplaced.begin(), trial.unplaced.end(), pick));
-    // The least overlapping of a few random turns starts.
-    double best = std::numeric_limits<double>::infinity();
-    Mat3 best_turn = Mat3::Identity();
-    for (int t = 0; t < params.relax.turns; ++t) {
-      trial.objects.back().pose.rotation = random_rotation(rng, M_PI);
-      const double e = relaxation.energy(trial);
-      if (e < best) best = e, best_turn = trial.objects.back().pose.rotation;
-    }
-    trial.objects.back().pose.rotation = best_turn;
-
+    double start_energy = 0.0;
+    const State trial = with_newcomer(problem, cur, shapes[shape_cursor % shapes.size()], hole, relaxation, params,
+                                      rng, &start_energy);
     char what[64];
     std::snprintf(what, sizeof what, "newcomer in a hole of radius %.4g", hole.radius);
-    std::optional<State> relaxed = relax_and_check(problem, trial, relaxation, params, observer, ++attempt, what, best);
-    const bool kept = relaxed.has_value();
-    if (kept) {
+    std::optional<State> relaxed =
+        relax_and_check(problem, cur, trial, relaxation, params, observer, ++attempt, what, start_energy);
+    if (relaxed) {
       cur = std::move(*relaxed);
-      ++kept_count;
+      ++inserted;
       failures = 0;
       shape_cursor = 0;
       holes_stale = true;
@@ -147,7 +161,7 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
       ++shape_cursor;
     }
   }
-  observer.on_message("relaxation: " + std::to_string(kept_count) + " objects inserted");
+  observer.on_message("relaxation: " + std::to_string(inserted) + " objects inserted");
   return cur;
 }
 

@@ -70,3 +70,16 @@ TEST_CASE("insertion by relaxation leaves the state as it was when the newcomer 
   CHECK(out.unplaced == std::vector<int>{1});
   CHECK(out.objects[0].pose.position == state.objects[0].pose.position);
 }
+
+TEST_CASE("insertion by relaxation returns at once when time is up", "[relax]") {
+  auto problem = cubes_in_unit_box(0.46, 8);
+  State state;
+  state.unplaced = {0, 1, 2, 3, 4, 5, 6, 7};
+  Params params;
+  params.lod.edge_ratios = {};
+  Observer observer;
+  observer.set_time_limit(1e-9);
+  const State out = insert_by_relaxation(*problem, state, params, observer);
+  CHECK(out.objects.empty());
+  CHECK(out.unplaced == state.unplaced);
+}
