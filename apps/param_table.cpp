@@ -48,6 +48,8 @@ std::vector<ParamField> param_fields(engine::Params& p) {
        1000000},
       {"relax-turns", "insertion by relaxation: random turns per newcomer, the least overlapping starts",
        &p.relax.turns, 1, 10000},
+      {"relax-time-share", "insertion by relaxation: with --time-limit, the share of the time left at its start it "
+       "may use before hole filling takes over", &p.relax.time_share, 0.0, 1.0},
       {"relax-margin", "insertion by relaxation: clearance asked between surfaces, times the smallest object's "
        "bounding radius", &p.relax.margin, 0.0, 0.5},
       {"lod-alpha", "alpha of the level-of-detail curve rho(k) (paper: 0.05)", &p.lod.alpha, 1e-4, 1.0},

@@ -37,6 +37,8 @@ class Observer {
   void cancel() { cancelled_.store(true); }
   void set_time_limit(double seconds) { time_limit_seconds_ = seconds; }
   bool has_time_limit() const { return time_limit_seconds_ > 0; }
+  /// Seconds since the start at which should_stop() turns true (0: no limit).
+  double time_limit() const { return time_limit_seconds_; }
   double seconds() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 
  private:

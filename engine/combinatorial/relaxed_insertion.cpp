@@ -132,7 +132,14 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
   int failures = 0, inserted = 0;
   // Successive failures try the next smaller shape, then wrap around.
   std::size_t shape_cursor = 0;
-  while (!cur.unplaced.empty() && failures < params.relax.attempts && !observer.should_stop()) {
+  // With a time limit, hole filling gets a share of what is left: on dense
+  // scenes (fig12's cubes) its growth-based rounds place what relaxation
+  // cannot.
+  const double deadline = observer.has_time_limit()
+                              ? observer.seconds() + params.relax.time_share * (observer.time_limit() - observer.seconds())
+                              : std::numeric_limits<double>::infinity();
+  while (!cur.unplaced.empty() && failures < params.relax.attempts && !observer.should_stop() &&
+         observer.seconds() < deadline) {
     if (holes_stale) {
       holes = find_holes(problem, cur, params.fill.probes, params.seed + 104729ull * (attempt + 1ull), 0.0, kHoles);
       holes_stale = false;
