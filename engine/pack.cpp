@@ -101,6 +101,15 @@ PackResult pack(const Problem& problem, const Params& params, Observer& observer
 
   // Unplaced objects into the largest holes left, while time remains.
   state = timed(result.stages, "hole filling", observer, [&] { return fill_holes(problem, state, params, observer); });
+
+  // Hole filling stops when no hole is large enough for an unplaced object;
+  // relaxation, which makes its own room, takes the time still left.
+  if (observer.has_time_limit() && !observer.should_stop()) {
+    Params rest = params;
+    rest.relax.time_share = 1.0;
+    state = timed(result.stages, "relaxation again", observer,
+                  [&] { return insert_by_relaxation(problem, state, rest, observer); });
+  }
   result.stopped_early = observer.should_stop();
   result.grown = state;
 

@@ -120,7 +120,9 @@ State with_newcomer(const Problem& problem, const State& state, int shape, const
 }  // namespace
 
 State insert_by_relaxation(const Problem& problem, const State& state, const Params& params, Observer& observer) {
-  if (params.relax.attempts <= 0 || observer.should_stop()) return state;
+  const bool stalled = std::any_of(state.objects.begin(), state.objects.end(),
+                                   [](const ObjectState& o) { return o.pose.scale < 1.0; });
+  if (params.relax.attempts <= 0 || observer.should_stop() || (!stalled && state.unplaced.empty())) return state;
   const OverlapRelaxation relaxation(problem, params.relax.voxels_per_radius, params.relax.sample_spacing,
                                      params.relax.margin);
   int attempt = 0;
