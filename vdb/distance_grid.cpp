@@ -1,26 +1,19 @@
 #include "vdb/distance_grid.h"
 
+#include "vdb/openvdb_mesh.h"
+
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/MeshToVolume.h>
 
 #include <algorithm>
 #include <cmath>
-#include <mutex>
 
 namespace ipack::vdb {
 
-namespace {
-
-void initialize_once() {
-  static std::once_flag flag;
-  std::call_once(flag, [] { openvdb::initialize(); });
-}
-
-}  // namespace
 
 DistanceGrid::DistanceGrid(const geometry::Mesh& mesh, double voxel_size, double exterior, double interior)
     : voxel_(voxel_size) {
-  initialize_once();
+  detail::initialize_openvdb_once();
   const geometry::Box3 box = geometry::bounding_box(mesh);
   // Grid point (0,0,0) sits one band outside the box's low corner; OpenVDB
   // works in coordinates relative to it, so float rounding is relative to
@@ -31,17 +24,7 @@ DistanceGrid::DistanceGrid(const geometry::Mesh& mesh, double voxel_size, double
   ny_ = static_cast<int>(std::ceil(extent.y() / voxel_size)) + 1;
   nz_ = static_cast<int>(std::ceil(extent.z() / voxel_size)) + 1;
 
-  std::vector<openvdb::Vec3s> points;
-  points.reserve(mesh.vertices.size());
-  for (const Vec3& v : mesh.vertices) {
-    const Vec3 u = v - origin_;
-    points.emplace_back(static_cast<float>(u.x()), static_cast<float>(u.y()), static_cast<float>(u.z()));
-  }
-  std::vector<openvdb::Vec3I> triangles;
-  triangles.reserve(mesh.faces.size());
-  for (const geometry::Face& f : mesh.faces)
-    triangles.emplace_back(static_cast<openvdb::Index32>(f[0]), static_cast<openvdb::Index32>(f[1]),
-                           static_cast<openvdb::Index32>(f[2]));
+  const detail::OpenVdbMesh vdb_mesh = detail::openvdb_mesh(mesh, origin_);
   const std::vector<openvdb::Vec4I> no_quads;
   const auto transform = openvdb::math::Transform::createLinearTransform(voxel_size);
   // Bands in voxels, one more than asked so that trilinear reads at the
@@ -49,7 +32,7 @@ DistanceGrid::DistanceGrid(const geometry::Mesh& mesh, double voxel_size, double
   const float ex_band = static_cast<float>(exterior / voxel_size + 1.0);
   const float in_band = static_cast<float>(interior / voxel_size + 1.0);
   const openvdb::FloatGrid::Ptr grid = openvdb::tools::meshToSignedDistanceField<openvdb::FloatGrid>(
-      *transform, points, triangles, no_quads, ex_band, in_band);
+      *transform, vdb_mesh.points, vdb_mesh.triangles, no_quads, ex_band, in_band);
   const openvdb::FloatGrid::ConstAccessor access = grid->getConstAccessor();
   const float outside = static_cast<float>(exterior + voxel_size), inside = static_cast<float>(-interior);
   values_.resize(static_cast<std::size_t>(nx_) * ny_ * nz_);

@@ -1,22 +1,15 @@
 #include "vdb/level_set.h"
 
+#include "vdb/openvdb_mesh.h"
+
 #include <openvdb/openvdb.h>
 #include <openvdb/tools/Interpolation.h>
 #include <openvdb/tools/MeshToVolume.h>
 
 #include <cmath>
-#include <mutex>
 
 namespace ipack::vdb {
 
-namespace {
-
-void initialize_once() {
-  static std::once_flag flag;
-  std::call_once(flag, [] { openvdb::initialize(); });
-}
-
-}  // namespace
 
 struct LevelSet::Impl {
   openvdb::FloatGrid::Ptr grid;
@@ -32,23 +25,13 @@ struct LevelSet::Impl {
 };
 
 LevelSet::LevelSet(const geometry::Mesh& mesh, double voxel_size, int half_width) : impl_(std::make_unique<Impl>()) {
-  initialize_once();
+  detail::initialize_openvdb_once();
   impl_->voxel = voxel_size;
   impl_->slack = (std::sqrt(3.0) + 0.01) * voxel_size;
   impl_->origin = geometry::bounding_box(mesh).center();
-  std::vector<openvdb::Vec3s> points;
-  points.reserve(mesh.vertices.size());
-  for (const Vec3& v : mesh.vertices) {
-    const Vec3 u = v - impl_->origin;
-    points.emplace_back(static_cast<float>(u.x()), static_cast<float>(u.y()), static_cast<float>(u.z()));
-  }
-  std::vector<openvdb::Vec3I> triangles;
-  triangles.reserve(mesh.faces.size());
-  for (const geometry::Face& f : mesh.faces)
-    triangles.emplace_back(static_cast<openvdb::Index32>(f[0]), static_cast<openvdb::Index32>(f[1]),
-                           static_cast<openvdb::Index32>(f[2]));
+  const detail::OpenVdbMesh vdb_mesh = detail::openvdb_mesh(mesh, impl_->origin);
   const auto transform = openvdb::math::Transform::createLinearTransform(voxel_size);
-  impl_->grid = openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(*transform, points, triangles,
+  impl_->grid = openvdb::tools::meshToLevelSet<openvdb::FloatGrid>(*transform, vdb_mesh.points, vdb_mesh.triangles,
                                                                     static_cast<float>(half_width));
 }
 

@@ -3,6 +3,8 @@
 #include "engine/object_geometry.h"
 #include "geometry/shapes.h"
 
+#include "support/fixtures.h"
+
 #include <catch2/catch.hpp>
 
 using namespace ipack;
@@ -12,15 +14,7 @@ using geometry::Vec3;
 
 namespace {
 
-// Cubes of `side` in the unit box.
-std::unique_ptr<Problem> cubes_in_unit_box(double side, int count) {
-  Params params;
-  params.lod.edge_ratios = {};
-  auto pr = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3::Constant(1.0)),
-                          {{"cube.off", geometry::make_cube(side), count}}, params);
-  REQUIRE(pr.ok());
-  return std::move(pr.value());
-}
+using test::cubes_in_unit_box;
 
 ObjectState cube_at(int candidate, const Vec3& centre, double angle = 0.0) {
   ObjectState o;
@@ -34,7 +28,8 @@ ObjectState cube_at(int candidate, const Vec3& centre, double angle = 0.0) {
 }  // namespace
 
 TEST_CASE("relaxation separates two overlapping cubes inside the box", "[relax]") {
-  auto problem = cubes_in_unit_box(0.4, 2);
+  const auto problem = cubes_in_unit_box(0.4, 2);
+  REQUIRE(problem);
   State state;
   state.objects = {cube_at(0, Vec3(0.45, 0.5, 0.5), 0.4), cube_at(1, Vec3(0.6, 0.5, 0.5))};
   const OverlapRelaxation relaxation(*problem, 24, 0.08, 0.01);
@@ -50,7 +45,8 @@ TEST_CASE("relaxation separates two overlapping cubes inside the box", "[relax]"
 }
 
 TEST_CASE("relaxation moves only the movable objects and pushes into the wall no object", "[relax]") {
-  auto problem = cubes_in_unit_box(0.4, 2);
+  const auto problem = cubes_in_unit_box(0.4, 2);
+  REQUIRE(problem);
   State state;
   // The held cube sits in a corner; the other overlaps it and the wall.
   state.objects = {cube_at(0, Vec3(0.25, 0.25, 0.25)), cube_at(1, Vec3(0.4, 0.2, 0.3), 0.7)};
@@ -65,7 +61,8 @@ TEST_CASE("relaxation moves only the movable objects and pushes into the wall no
 
 TEST_CASE("relaxation cannot separate cubes that do not fit: energy stays", "[relax]") {
   // Two cubes of side 0.6 never fit side by side in the unit box, at any turn.
-  auto problem = cubes_in_unit_box(0.6, 2);
+  const auto problem = cubes_in_unit_box(0.6, 2);
+  REQUIRE(problem);
   State state;
   state.objects = {cube_at(0, Vec3(0.4, 0.5, 0.5)), cube_at(1, Vec3(0.6, 0.5, 0.5), 0.3)};
   const OverlapRelaxation relaxation(*problem, 24, 0.08, 0.01);

@@ -4,30 +4,22 @@
 #include "engine/validate.h"
 #include "geometry/shapes.h"
 
+#include "support/fixtures.h"
+
 #include <catch2/catch.hpp>
 
 using namespace ipack;
 using namespace ipack::engine;
 using geometry::Vec3;
 
-namespace {
-
-std::unique_ptr<Problem> cubes_in_unit_box(double side, int count) {
-  Params params;
-  params.lod.edge_ratios = {};
-  auto pr = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3::Constant(1.0)),
-                          {{"cube.off", geometry::make_cube(side), count}}, params);
-  REQUIRE(pr.ok());
-  return std::move(pr.value());
-}
-
-}  // namespace
+using test::cubes_in_unit_box;
 
 TEST_CASE("insertion by relaxation: an eighth cube joins seven that leave too little room, certified", "[relax]") {
   // Cubes of side 0.46 in the unit box: the 2x2x2 lattice holds eight. Seven
   // sit on it but the one at (0, 1, 1) is pushed 0.07 into the empty corner
   // (1, 1, 1), which is then 0.45 wide there: the newcomer must push it back.
-  auto problem = cubes_in_unit_box(0.46, 8);
+  const auto problem = cubes_in_unit_box(0.46, 8);
+  REQUIRE(problem);
   State state;
   for (int k = 0; k < 7; ++k) {
     const Vec3 corner(k & 1, (k >> 1) & 1, (k >> 2) & 1);
@@ -53,7 +45,8 @@ TEST_CASE("insertion by relaxation: an eighth cube joins seven that leave too li
 }
 
 TEST_CASE("insertion by relaxation leaves the state as it was when the newcomer cannot fit", "[relax]") {
-  auto problem = cubes_in_unit_box(0.6, 2);
+  const auto problem = cubes_in_unit_box(0.6, 2);
+  REQUIRE(problem);
   State state;
   ObjectState o;
   o.candidate = 0;
@@ -72,7 +65,8 @@ TEST_CASE("insertion by relaxation leaves the state as it was when the newcomer 
 }
 
 TEST_CASE("insertion by relaxation returns at once when time is up", "[relax]") {
-  auto problem = cubes_in_unit_box(0.46, 8);
+  const auto problem = cubes_in_unit_box(0.46, 8);
+  REQUIRE(problem);
   State state;
   state.unplaced = {0, 1, 2, 3, 4, 5, 6, 7};
   Params params;

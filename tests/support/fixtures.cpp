@@ -59,4 +59,13 @@ engine::Params box_scene_params() {
   return p;
 }
 
+std::unique_ptr<engine::Problem> cubes_in_unit_box(double side, int count) {
+  engine::Params params;
+  params.lod.edge_ratios = {};
+  auto pr = engine::build_problem("box.off", geometry::make_box(geometry::Vec3::Zero(), geometry::Vec3::Constant(1.0)),
+                                  {{"cube.off", geometry::make_cube(side), count}}, params);
+  if (!pr.ok()) return nullptr;
+  return std::move(pr.value());
+}
+
 }  // namespace ipack::test

@@ -3,9 +3,11 @@
 // ipack binary, and the unit cube several geometry tests start from.
 
 #include "engine/params.h"
+#include "engine/problem.h"
 #include "geometry/mesh.h"
 
 #include <filesystem>
+#include <memory>
 #include <string>
 
 namespace ipack::test {
@@ -36,6 +38,10 @@ struct TempDir {
 /// Engine parameters for the small box-and-cube scenes of the engine tests:
 /// no LOD chain (boxes have nothing to simplify) and samples every 0.15 radii.
 engine::Params box_scene_params();
+
+/// @return `count` axis-aligned cubes of `side` as candidates of the unit box
+///         [0,1]^3, no LOD chain (null if the problem cannot be built)
+std::unique_ptr<engine::Problem> cubes_in_unit_box(double side, int count);
 
 /// @param path file to read
 /// @return its whole content, "" when it cannot be opened
