@@ -94,8 +94,8 @@ PackResult pack(const Problem& problem, const Params& params, Observer& observer
   // Objects still stalled make way for better-suited unplaced ones or leave (§4.5).
   state = timed(result.stages, "replacement", observer, [&] { return replace_stalled(problem, state, params, observer); });
 
-  // Unplaced objects at full size into the largest holes, everyone shifting
-  // to make room (our addition).
+  // Objects still below full size set to it, then unplaced objects at full
+  // size into the largest holes, everyone shifting to make room (our addition).
   state = timed(result.stages, "relaxation", observer,
                 [&] { return insert_by_relaxation(problem, state, params, observer); });
 
