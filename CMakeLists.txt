@@ -39,6 +39,10 @@ add_library(TetGen::tet UNKNOWN IMPORTED)
 set_target_properties(TetGen::tet PROPERTIES IMPORTED_LOCATION "${TETGEN_LIBRARY}"
   INTERFACE_INCLUDE_DIRECTORIES "${TETGEN_INCLUDE_DIR}" INTERFACE_COMPILE_DEFINITIONS TETLIBRARY)
 
+# The layout format fixes R·v + t to be evaluated without fused multiply-add
+# (geometry/transform.h rigid_apply): no contraction anywhere in the project.
+add_compile_options(-ffp-contract=off)
+
 # FindOpenVDB flips BUILD_SHARED_LIBS on: every library below says STATIC.
 set(IPACK_WARNINGS -Wall -Wextra -Wno-maybe-uninitialized -Wno-unused-parameter)
 

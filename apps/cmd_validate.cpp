@@ -21,6 +21,12 @@ constexpr std::size_t kMaxListed = 50;  // a broken layout can have thousands of
 
 nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
 
+std::string format_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
 std::string item_label(int index, const engine::Layout& layout) {
   if (index < 0) return "container";
   const int id = index < int(layout.items.size()) ? layout.items[index].id : index;
@@ -35,9 +41,11 @@ void print_summary(const std::string& path, const engine::Layout& layout, const 
               r.container_volume);
   if (clearance > 0.0) std::printf("clearance:       %.6g required\n", clearance);
   if (std::isfinite(r.min_clearance))
-    std::printf("min clearance:   %.6g (between close surfaces)\n", r.min_clearance);
+    std::printf("min clearance:   %.6g (smallest gap over all pairs and the wall; double precision, +-%.2g)\n",
+                r.min_clearance, r.distance_tolerance);
   else
-    std::printf("min clearance:   none measured (no surfaces within the screen distance)\n");
+    std::printf("min clearance:   more than %.6g (every gap; gaps are measured up to that distance)\n",
+                r.measured_up_to);
   std::map<std::string, int> counts;
   for (const engine::Violation& v : r.violations) ++counts[engine::violation_kind_name(v.kind)];
   std::printf("violations:      %zu", r.violations.size());
@@ -53,8 +61,10 @@ void print_summary(const std::string& path, const engine::Layout& layout, const 
     const char* what = v.kind == engine::ViolationKind::kBadRotation ? "defect"
                        : v.kind == engine::ViolationKind::kClearance ? "shortfall"
                                                                      : "penetration";
-    std::printf("  %-20s %s%s  %s %.3g\n", engine::violation_kind_name(v.kind), item_label(v.item_a, layout).c_str(),
-                other.c_str(), what, v.penetration);
+    const std::string amount = std::isnan(v.penetration) ? "not measured (no vertex inside the other)"
+                                                          : format_number(v.penetration);
+    std::printf("  %-21s %s%s  %s %s\n", engine::violation_kind_name(v.kind), item_label(v.item_a, layout).c_str(),
+                other.c_str(), what, amount.c_str());
   }
   if (r.violations.size() > kMaxListed) std::printf("  ... and %zu more\n", r.violations.size() - kMaxListed);
   std::printf("time:            %.3f s\n", r.seconds);
@@ -69,7 +79,9 @@ std::string json_report(const std::string& path, const engine::Layout& layout, c
   j["certified"] = r.certified;
   j["items"] = layout.items.size();
   j["clearance"] = clearance;
-  j["min_clearance"] = number_or_null(r.min_clearance);
+  j["min_clearance"] = number_or_null(r.min_clearance);  // null: every gap exceeds measured_up_to
+  j["measured_up_to"] = r.measured_up_to;
+  j["distance_tolerance"] = r.distance_tolerance;
   j["container_volume"] = r.container_volume;
   j["packed_volume"] = r.packed_volume;
   j["coverage"] = r.coverage;
@@ -93,14 +105,19 @@ std::string json_report(const std::string& path, const engine::Layout& layout, c
 
 int run_validate(int argc, char** argv) {
   CLI::App app{"Certify a layout with exact predicates (CGAL) on the coordinates it defines (R·v + t in double):\n"
-               "no two items' surfaces meet (touching counts), no item nested in another, every item strictly\n"
-               "inside the container, optional clearance, proper rotations.",
+               "no two items' surfaces meet (touching counts), no part of an item inside another, every part of\n"
+               "every item strictly inside the container and no shell of the container (an obstacle: a reversed\n"
+               "inner shell) inside an item, optional clearance, proper rotations.\n\n"
+               "What is exact and what is not: intersection and containment are decided exactly. Distances\n"
+               "(--clearance, min clearance, penetration depths) are computed in double precision, triangle to\n"
+               "triangle (vertex-face and edge-edge); the report gives their rounding bound, and a gap passes\n"
+               "--clearance only when it exceeds it by that bound (the check errs toward refusing).",
                "ipack validate"};
   std::string layout_path, json_path;
   double clearance = 0.0;
   int threads = 0;
   app.add_option("layout", layout_path, "layout file (ipack.layout/1)")->required();
-  app.add_option("--clearance", clearance, "required gap between items and to the container wall")
+  app.add_option("--clearance", clearance, "required gap between items and to the container wall (mesh units)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--json", json_path, "also write a machine-readable report here");
   app.add_option("--threads", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);

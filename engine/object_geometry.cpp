@@ -8,13 +8,14 @@ geometry::PlacedMesh placed_object(const Problem& problem, const ObjectState& ob
   std::vector<Vec3> points;
   points.reserve(shape.mesh.vertices.size());
   for (const Vec3& v : shape.mesh.vertices) points.push_back(object.pose.apply(v, shape.centroid));
-  return geometry::make_placed_mesh(shape.mesh, std::move(points));
+  return geometry::make_placed_mesh(shape.mesh, std::move(points), shape.components);
 }
 
 geometry::PlacedMesh placed_object_rigid(const Problem& problem, const ObjectState& object) {
   const Shape& shape = problem.shapes[object.shape];
   return geometry::make_placed_mesh(shape.mesh,
-                                    geometry::transformed_vertices(shape.mesh, object.pose.rigid(shape.centroid)));
+                                    geometry::transformed_vertices(shape.mesh, object.pose.rigid(shape.centroid)),
+                                    shape.components);
 }
 
 Vec3 rest_point(const Problem& problem, const ObjectState& object, const Vec3& world) {

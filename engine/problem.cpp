@@ -48,6 +48,7 @@ Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh 
     shape.volume = geometry::signed_volume(shape.mesh);
     shape.centroid = geometry::volume_centroid(shape.mesh);
     shape.radius = max_distance_from(shape.mesh, shape.centroid);
+    shape.components = std::make_shared<const std::vector<int>>(geometry::component_representatives(shape.mesh));
     if (!(shape.volume > 0.0))
       return make_error(ErrorKind::kZeroVolume, shape.source + ": object encloses no volume");
     if (shape.volume >= problem->container_volume) {

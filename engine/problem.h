@@ -27,6 +27,8 @@ struct Shape {
   std::vector<geometry::LodLevel> lods;  ///< coarsest first, original last
   /// Surface samples (rest coordinates) of each LOD level, vertices first.
   std::vector<std::vector<Vec3>> lod_samples;
+  /// One vertex per connected component of `mesh` (every placement shares it).
+  std::shared_ptr<const std::vector<int>> components;
   /// Signed distance field of the original mesh in rest coordinates (voxel
   /// radius / vdb::kVoxelsPerRadius), for the guard's overlap screen.
   std::shared_ptr<const vdb::LevelSet> level_set;

@@ -33,6 +33,7 @@ const char* violation_kind_name(ViolationKind kind) {
     case ViolationKind::kNested: return "nested";
     case ViolationKind::kContainerCrossing: return "container-crossing";
     case ViolationKind::kOutsideContainer: return "outside-container";
+    case ViolationKind::kContainerInside: return "container-inside-item";
     case ViolationKind::kClearance: return "clearance";
     case ViolationKind::kBadRotation: return "bad-rotation";
   }
@@ -42,77 +43,70 @@ const char* violation_kind_name(ViolationKind kind) {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Without a requested clearance, gaps are still measured between surfaces
 // closer than this fraction of the median item size, to report min clearance.
 constexpr double kScreenFraction = 0.02;
 constexpr double kRotationTolerance = 1e-9;
-
-// One vertex per connected component: a component that does not cross
-// another surface is inside it or not as a whole, so one point decides.
-std::vector<int> component_representatives(const Mesh& mesh) {
-  const int n = int(mesh.vertices.size());
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
-  std::vector<char> used(n, 0);
-  for (const geometry::Face& f : mesh.faces) {
-    for (int k = 0; k < 3; ++k) used[f[k]] = 1;
-    const int a = find(f[0]);
-    for (int k = 1; k < 3; ++k) {
-      const int b = find(f[k]);
-      if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    }
-  }
-  std::vector<int> reps;
-  for (int v = 0; v < n; ++v)
-    if (used[v] && find(v) == v) reps.push_back(v);
-  return reps;
-}
+// A triangle-triangle distance computed in double is off by a few units in
+// the last place of the coordinates; this many of them bound it generously.
+constexpr double kDistanceUlps = 64.0;
 
 struct MeshInfo {
-  std::vector<int> reps;
+  std::shared_ptr<const std::vector<int>> components;
   double volume = 0.0;
 };
 
 struct PairResult {
   int a = -1, b = -1;
-  bool boxes_touch = false;
   bool intersect = false;
   bool nested = false;
   bool check_a_in_b = false;  ///< a representative of a lies in b's box
   bool check_b_in_a = false;
   double distance = kInf;
-  double penetration = 0.0;
+  double penetration = kNaN;
 };
 
 struct ContainerResult {
   bool crossing = false;
-  bool outside = false;
+  bool outside = false;          ///< a component of the item is outside the container
+  bool check_encloses = false;   ///< a shell representative of the container lies in the item's box
+  bool encloses = false;         ///< a shell of the container lies inside the item
   double distance = kInf;
-  double penetration = 0.0;
+  double penetration = kNaN;
 };
 
 bool box_contains(const Box3& b, const Vec3& p) {
   return (p.array() >= b.lo.array()).all() && (p.array() <= b.hi.array()).all();
 }
 
+bool any_component_in_box(const PlacedMesh& x, const Box3& box) {
+  for (int v : *x.components)
+    if (box_contains(box, x.points[v])) return true;
+  return false;
+}
+
+// A component of x inside y (surfaces apart), with y's query built already.
+bool component_in(const PlacedMesh& x, const PlacedMesh& y, const MeshQuery& qy) {
+  for (int v : *x.components)
+    if (box_contains(y.box, x.points[v]) && qy.side(x.points[v]) != Side::kOutside) return true;
+  return false;
+}
+
 // Deepest vertex of `x` inside `y`: the distance to y's surface is how far the
-// overlap reaches at least.
+// overlap reaches at least. NaN when no vertex of x is inside y.
 double depth_inside(const PlacedMesh& x, const PlacedMesh& y, const MeshQuery& qy) {
-  double depth = 0.0;
+  double depth = kNaN;
   for (const Vec3& p : x.points)
-    if (box_contains(y.box, p) && qy.side(p) == Side::kInside) depth = std::max(depth, qy.distance(p));
+    if (box_contains(y.box, p) && qy.side(p) == Side::kInside) depth = std::fmax(depth, qy.distance(p));
   return depth;
 }
 
-// Deepest vertex of `x` outside the container.
+// Deepest vertex of `x` outside the container (NaN when none is).
 double depth_outside(const PlacedMesh& x, const MeshQuery& container) {
-  double depth = 0.0;
+  double depth = kNaN;
   for (const Vec3& p : x.points)
-    if (container.side(p) == Side::kOutside) depth = std::max(depth, container.distance(p));
+    if (container.side(p) == Side::kOutside) depth = std::fmax(depth, container.distance(p));
   return depth;
 }
 
@@ -144,6 +138,142 @@ std::vector<std::pair<int, int>> close_pairs(const std::vector<PlacedMesh>& plac
   return pairs;
 }
 
+// Gaps up to this distance are measured: the requested clearance, and at
+// least a small fraction of the median item size (so that min clearance is
+// reported without one, and the same whichever clearance is asked).
+double measuring_distance(const std::vector<PlacedMesh>& placed, double clearance) {
+  std::vector<double> diagonals;
+  for (const PlacedMesh& p : placed)
+    if (!p.box.empty()) diagonals.push_back(p.box.size().norm());
+  double screen = 0.0;
+  if (!diagonals.empty()) {
+    std::nth_element(diagonals.begin(), diagonals.begin() + diagonals.size() / 2, diagonals.end());
+    screen = kScreenFraction * diagonals[diagonals.size() / 2];
+  }
+  return std::max(clearance, screen);
+}
+
+// Rounding bound of a double-precision distance between points of magnitude
+// up to the largest coordinate in the scene.
+double distance_tolerance(const PlacedMesh& container, const std::vector<PlacedMesh>& placed) {
+  double magnitude = 0.0;
+  auto widen = [&](const Box3& b) {
+    if (!b.empty()) magnitude = std::max({magnitude, b.lo.cwiseAbs().maxCoeff(), b.hi.cwiseAbs().maxCoeff()});
+  };
+  widen(container.box);
+  for (const PlacedMesh& p : placed) widen(p.box);
+  return kDistanceUlps * std::numeric_limits<double>::epsilon() * magnitude;
+}
+
+// Exact surface test where boxes touch; gaps where they are within `margin`.
+void test_pair(const PlacedMesh& pa, const PlacedMesh& pb, double margin, PairResult& pr) {
+  const bool boxes_touch = pa.box.overlaps(pb.box);
+  if (boxes_touch) pr.intersect = geometry::surfaces_intersect(pa, pb);
+  if (pr.intersect) return;
+  if (boxes_touch) {
+    pr.check_a_in_b = any_component_in_box(pa, pb.box);
+    pr.check_b_in_a = any_component_in_box(pb, pa.box);
+  }
+  pr.distance = geometry::surface_distance(pa, pb, margin);
+}
+
+// Exact tests of an item against the container wall: crossing, components
+// outside, container shells that may lie inside it; the gap to the wall.
+void test_wall(const PlacedMesh& p, const PlacedMesh& container, const MeshQuery& container_query, double margin,
+               ContainerResult& w) {
+  if (p.box.empty()) return;
+  if (!p.box.overlaps(container.box)) {
+    w.outside = true;
+    return;
+  }
+  w.crossing = container_query.intersects(p);
+  if (w.crossing) return;
+  for (int v : *p.components)
+    if (container_query.side(p.points[v]) != Side::kInside) w.outside = true;
+  w.check_encloses = any_component_in_box(container, p.box);
+  if (!w.outside) w.distance = container_query.surface_distance(p, margin);
+}
+
+template <class F>
+void parallel_each(std::size_t n, F&& f) {
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1), [&](const tbb::blocked_range<std::size_t>& r) {
+    for (std::size_t k = r.begin(); k < r.end(); ++k) f(k);
+  });
+}
+
+// Nesting decisions (surfaces apart) and depth estimates, with the item
+// queries that need them built once.
+void decide_with_queries(const std::vector<PlacedMesh>& placed, const PlacedMesh& container,
+                         const MeshQuery& container_query, std::vector<PairResult>& pairs,
+                         std::vector<ContainerResult>& walls) {
+  const std::size_t n = placed.size();
+  std::vector<char> need_query(n, 0);
+  for (const PairResult& pr : pairs) {
+    if (pr.intersect || pr.check_a_in_b) need_query[pr.b] = 1;
+    if (pr.intersect || pr.check_b_in_a) need_query[pr.a] = 1;
+  }
+  for (std::size_t i = 0; i < n; ++i) need_query[i] |= walls[i].check_encloses;
+  std::vector<std::size_t> queried;
+  for (std::size_t i = 0; i < n; ++i)
+    if (need_query[i]) queried.push_back(i);
+  std::vector<std::unique_ptr<MeshQuery>> queries(n);
+  parallel_each(queried.size(), [&](std::size_t k) { queries[queried[k]] = std::make_unique<MeshQuery>(placed[queried[k]]); });
+
+  parallel_each(pairs.size(), [&](std::size_t k) {
+    PairResult& pr = pairs[k];
+    const PlacedMesh &pa = placed[pr.a], &pb = placed[pr.b];
+    if (!pr.intersect)
+      pr.nested = (pr.check_a_in_b && component_in(pa, pb, *queries[pr.b])) ||
+                  (pr.check_b_in_a && component_in(pb, pa, *queries[pr.a]));
+    if (pr.intersect || pr.nested) {
+      if (queries[pr.b]) pr.penetration = std::fmax(pr.penetration, depth_inside(pa, pb, *queries[pr.b]));
+      if (queries[pr.a]) pr.penetration = std::fmax(pr.penetration, depth_inside(pb, pa, *queries[pr.a]));
+    }
+  });
+  parallel_each(n, [&](std::size_t i) {
+    ContainerResult& w = walls[i];
+    if (w.check_encloses && !w.crossing) {
+      w.encloses = component_in(container, placed[i], *queries[i]);
+      if (w.encloses) w.penetration = depth_inside(container, placed[i], *queries[i]);
+    }
+    if (w.crossing || w.outside) w.penetration = depth_outside(placed[i], container_query);
+  });
+}
+
+struct Gaps {
+  double clearance, tolerance, measured_up_to;
+  double min_gap = kInf;
+  // Records a measured gap; true when it falls short of the clearance (the
+  // rounding bound counts against it).
+  bool short_of_clearance(double distance) {
+    if (distance <= measured_up_to) min_gap = std::min(min_gap, distance);
+    return clearance > 0.0 && distance < clearance + tolerance;
+  }
+};
+
+void collect_violations(const std::vector<PairResult>& pairs, const std::vector<ContainerResult>& walls, Gaps& gaps,
+                        std::vector<Violation>& out) {
+  for (const PairResult& pr : pairs) {
+    if (pr.intersect)
+      out.push_back({ViolationKind::kSurfaceIntersection, pr.a, pr.b, pr.penetration});
+    else if (pr.nested)
+      out.push_back({ViolationKind::kNested, pr.a, pr.b, pr.penetration});
+    else if (gaps.short_of_clearance(pr.distance))
+      out.push_back({ViolationKind::kClearance, pr.a, pr.b, gaps.clearance - pr.distance});
+  }
+  for (int i = 0; i < int(walls.size()); ++i) {
+    const ContainerResult& w = walls[i];
+    if (w.crossing) out.push_back({ViolationKind::kContainerCrossing, i, -1, w.penetration});
+    if (!w.crossing && w.outside) out.push_back({ViolationKind::kOutsideContainer, i, -1, w.penetration});
+    if (w.encloses) out.push_back({ViolationKind::kContainerInside, i, -1, w.penetration});
+    if (!w.crossing && !w.outside && !w.encloses && gaps.short_of_clearance(w.distance))
+      out.push_back({ViolationKind::kClearance, i, -1, gaps.clearance - w.distance});
+  }
+  std::sort(out.begin(), out.end(), [](const Violation& x, const Violation& y) {
+    return std::make_tuple(int(x.kind), x.item_a, x.item_b) < std::make_tuple(int(y.kind), y.item_a, y.item_b);
+  });
+}
+
 ValidationReport run_validation(const Mesh& container, const std::vector<ValidateItem>& items,
                                 const ValidateOptions& options) {
   const auto start = std::chrono::steady_clock::now();
@@ -155,7 +285,7 @@ ValidationReport run_validation(const Mesh& container, const std::vector<Validat
   for (const ValidateItem& it : items) {
     auto [pos, inserted] = infos.try_emplace(it.mesh);
     if (inserted) {
-      pos->second.reps = component_representatives(*it.mesh);
+      pos->second.components = std::make_shared<const std::vector<int>>(geometry::component_representatives(*it.mesh));
       pos->second.volume = geometry::signed_volume(*it.mesh);
     }
   }
@@ -170,134 +300,32 @@ ValidationReport run_validation(const Mesh& container, const std::vector<Validat
 
   // World points once per item, exactly R·v + t in double as the layout defines.
   std::vector<PlacedMesh> placed(n);
-  tbb::parallel_for(tbb::blocked_range<int>(0, n), [&](const tbb::blocked_range<int>& r) {
-    for (int i = r.begin(); i < r.end(); ++i)
-      placed[i] = geometry::make_placed_mesh(*items[i].mesh, geometry::transformed_vertices(*items[i].mesh, items[i].pose));
+  parallel_each(n, [&](std::size_t i) {
+    const Mesh& mesh = *items[i].mesh;
+    placed[i] = geometry::make_placed_mesh(mesh, geometry::transformed_vertices(mesh, items[i].pose),
+                                           infos.at(&mesh).components);
   });
   const PlacedMesh container_placed = geometry::make_placed_mesh(container, container.vertices);
   const MeshQuery container_query(container_placed);
+  Gaps gaps{clearance, distance_tolerance(container_placed, placed), measuring_distance(placed, clearance)};
+  report.measured_up_to = gaps.measured_up_to;
+  report.distance_tolerance = gaps.tolerance;
+  // Gaps just above the clearance must be measured to be refused.
+  const double margin = gaps.measured_up_to + gaps.tolerance;
 
-  std::vector<double> diagonals;
-  for (const PlacedMesh& p : placed)
-    if (!p.box.empty()) diagonals.push_back(p.box.size().norm());
-  double screen = 0.0;
-  if (!diagonals.empty()) {
-    std::nth_element(diagonals.begin(), diagonals.begin() + diagonals.size() / 2, diagonals.end());
-    screen = kScreenFraction * diagonals[diagonals.size() / 2];
-  }
-  const double margin = clearance > 0.0 ? clearance : screen;
-
-  // Item pairs: exact surface test where boxes touch, gaps where they are close.
   const std::vector<std::pair<int, int>> candidates = close_pairs(placed, margin);
   std::vector<PairResult> pairs(candidates.size());
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, candidates.size(), 1),
-                    [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t k = r.begin(); k < r.end(); ++k) {
-      PairResult& pr = pairs[k];
-      pr.a = candidates[k].first;
-      pr.b = candidates[k].second;
-      const PlacedMesh &pa = placed[pr.a], &pb = placed[pr.b];
-      pr.boxes_touch = pa.box.overlaps(pb.box);
-      if (pr.boxes_touch) pr.intersect = geometry::surfaces_intersect(pa, pb);
-      if (pr.intersect) continue;
-      if (pr.boxes_touch) {
-        for (int v : infos.at(items[pr.a].mesh).reps) pr.check_a_in_b |= box_contains(pb.box, pa.points[v]);
-        for (int v : infos.at(items[pr.b].mesh).reps) pr.check_b_in_a |= box_contains(pa.box, pb.points[v]);
-      }
-      pr.distance = geometry::surface_distance(pa, pb, margin);
-    }
+  parallel_each(candidates.size(), [&](std::size_t k) {
+    pairs[k].a = candidates[k].first;
+    pairs[k].b = candidates[k].second;
+    test_pair(placed[pairs[k].a], placed[pairs[k].b], margin, pairs[k]);
   });
-
-  // Each item against the container wall.
   std::vector<ContainerResult> walls(n);
-  tbb::parallel_for(tbb::blocked_range<int>(0, n, 1), [&](const tbb::blocked_range<int>& r) {
-    for (int i = r.begin(); i < r.end(); ++i) {
-      ContainerResult& w = walls[i];
-      const PlacedMesh& p = placed[i];
-      if (p.box.empty()) continue;
-      if (!p.box.overlaps(container_placed.box)) {
-        w.outside = true;
-        continue;
-      }
-      w.crossing = container_query.intersects(p);
-      if (w.crossing) continue;
-      for (int v : infos.at(items[i].mesh).reps)
-        if (container_query.side(p.points[v]) != Side::kInside) w.outside = true;
-      if (!w.outside) w.distance = container_query.surface_distance(p, margin);
-    }
-  });
+  parallel_each(n, [&](std::size_t i) { test_wall(placed[i], container_placed, container_query, margin, walls[i]); });
+  decide_with_queries(placed, container_placed, container_query, pairs, walls);
 
-  // Exact side queries only where a decision or a depth estimate needs them.
-  std::vector<char> need_query(n, 0);
-  for (const PairResult& pr : pairs) {
-    if (pr.intersect || pr.check_a_in_b) need_query[pr.b] = 1;
-    if (pr.intersect || pr.check_b_in_a) need_query[pr.a] = 1;
-  }
-  std::vector<int> queried;
-  for (int i = 0; i < n; ++i)
-    if (need_query[i]) queried.push_back(i);
-  std::vector<std::unique_ptr<MeshQuery>> queries(n);
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, queried.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t k = r.begin(); k < r.end(); ++k) queries[queried[k]] = std::make_unique<MeshQuery>(placed[queried[k]]);
-  });
-
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, pairs.size(), 1), [&](const tbb::blocked_range<std::size_t>& r) {
-    for (std::size_t k = r.begin(); k < r.end(); ++k) {
-      PairResult& pr = pairs[k];
-      const PlacedMesh &pa = placed[pr.a], &pb = placed[pr.b];
-      if (!pr.intersect) {
-        // No surface contact: a component is inside the other solid as a whole or not at all.
-        if (pr.check_a_in_b)
-          for (int v : infos.at(items[pr.a].mesh).reps)
-            if (box_contains(pb.box, pa.points[v]) && queries[pr.b]->side(pa.points[v]) != Side::kOutside)
-              pr.nested = true;
-        if (pr.check_b_in_a)
-          for (int v : infos.at(items[pr.b].mesh).reps)
-            if (box_contains(pa.box, pb.points[v]) && queries[pr.a]->side(pb.points[v]) != Side::kOutside)
-              pr.nested = true;
-      }
-      if (pr.intersect || pr.nested) {
-        double depth = 0.0;
-        if (queries[pr.b]) depth = std::max(depth, depth_inside(pa, pb, *queries[pr.b]));
-        if (queries[pr.a]) depth = std::max(depth, depth_inside(pb, pa, *queries[pr.a]));
-        pr.penetration = depth;
-      }
-    }
-  });
-
-  tbb::parallel_for(tbb::blocked_range<int>(0, n, 1), [&](const tbb::blocked_range<int>& r) {
-    for (int i = r.begin(); i < r.end(); ++i)
-      if (walls[i].crossing || walls[i].outside) walls[i].penetration = depth_outside(placed[i], container_query);
-  });
-
-  double min_gap = kInf;
-  for (const PairResult& pr : pairs) {
-    if (pr.intersect)
-      report.violations.push_back({ViolationKind::kSurfaceIntersection, pr.a, pr.b, pr.penetration});
-    else if (pr.nested)
-      report.violations.push_back({ViolationKind::kNested, pr.a, pr.b, pr.penetration});
-    else {
-      min_gap = std::min(min_gap, pr.distance);
-      if (clearance > 0.0 && pr.distance < clearance)
-        report.violations.push_back({ViolationKind::kClearance, pr.a, pr.b, clearance - pr.distance});
-    }
-  }
-  for (int i = 0; i < n; ++i) {
-    const ContainerResult& w = walls[i];
-    if (w.crossing)
-      report.violations.push_back({ViolationKind::kContainerCrossing, i, -1, w.penetration});
-    else if (w.outside)
-      report.violations.push_back({ViolationKind::kOutsideContainer, i, -1, w.penetration});
-    else {
-      min_gap = std::min(min_gap, w.distance);
-      if (clearance > 0.0 && w.distance < clearance)
-        report.violations.push_back({ViolationKind::kClearance, i, -1, clearance - w.distance});
-    }
-  }
-  std::sort(report.violations.begin(), report.violations.end(), [](const Violation& x, const Violation& y) {
-    return std::make_tuple(int(x.kind), x.item_a, x.item_b) < std::make_tuple(int(y.kind), y.item_a, y.item_b);
-  });
-  report.min_clearance = min_gap;
+  collect_violations(pairs, walls, gaps, report.violations);
+  report.min_clearance = gaps.min_gap;
   report.certified = report.violations.empty();
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;

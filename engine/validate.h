@@ -19,7 +19,8 @@ enum class ViolationKind {
   kSurfaceIntersection,  ///< two items' surfaces meet (touching counts)
   kNested,               ///< one item inside another without touching
   kContainerCrossing,    ///< an item's surface meets the container's
-  kOutsideContainer,     ///< an item lies outside the container (no crossing)
+  kOutsideContainer,     ///< a component of an item lies outside the container (no crossing)
+  kContainerInside,      ///< a shell of the container (an obstacle) lies inside an item (no crossing)
   kClearance,            ///< closer than the requested clearance
   kBadRotation,          ///< rotation not orthonormal with det +1
 };
@@ -29,7 +30,10 @@ struct Violation {
   ViolationKind kind;
   int item_a = -1;  ///< index into the items
   int item_b = -1;  ///< -1 = the container (or none)
-  double penetration = 0.0;  ///< estimated depth (overlaps) or gap shortfall (clearance)
+  /// How far the overlap reaches at least: the deepest vertex of one side
+  /// inside the other (NaN when no vertex is, e.g. two edges crossing);
+  /// the gap shortfall for clearance; the rotation defect for bad rotations.
+  double penetration = 0.0;
 };
 
 /// One item to certify: its mesh (outlives the call) and pose.
@@ -42,15 +46,27 @@ struct ValidateItem {
 struct ValidationReport {
   bool certified = false;
   std::vector<Violation> violations;  ///< sorted by (kind, a, b)
-  double min_clearance = 0.0;         ///< smallest gap seen between close surfaces (+inf if none within the screen)
+  /// Smallest gap over every pair of items that do not overlap and every
+  /// item to the wall (triangle to triangle: vertex-face and edge-edge), when
+  /// it is at most measured_up_to; +inf when every gap is larger than that.
+  /// Does not depend on the options below that distance. Double precision:
+  /// within distance_tolerance of the true value.
+  double min_clearance = 0.0;
+  double measured_up_to = 0.0;        ///< gaps are measured exactly up to here (max of clearance and a screen)
+  double distance_tolerance = 0.0;    ///< bound on the rounding error of a measured gap
   double container_volume = 0.0;
   double packed_volume = 0.0;
   double coverage = 0.0;
   double seconds = 0.0;
 };
 
-/// Certifies items in a container. Broad phase over item boxes, then
-/// triangle boxes per close pair, exact tests, parallel (TBB).
+/// Certifies items in a container. Intersections and containment are exact
+/// (CGAL predicates on the doubles R·v + t): surfaces that meet (touching
+/// counts), a component of an item inside another item, a component outside
+/// the container, a shell of the container inside an item. Clearance is a
+/// double-precision distance and errs toward refusing: a gap counts only when
+/// it exceeds the clearance by distance_tolerance. Broad phase over item
+/// boxes, then triangle boxes per close pair; parallel (TBB).
 ValidationReport validate_items(const geometry::Mesh& container, const std::vector<ValidateItem>& items,
                                 const ValidateOptions& options);
 

@@ -96,20 +96,16 @@ Simplex simplex_of(const Triangle& t) {
     s.pt = a;
     return s;
   }
-  const double ab = CGAL::to_double(CGAL::squared_distance(a, b));
-  const double bc = CGAL::to_double(CGAL::squared_distance(b, c));
-  const double ca = CGAL::to_double(CGAL::squared_distance(c, a));
+  // Collinear: the segment between the two extreme points, the one the third
+  // lies on, decided exactly (comparing rounded squared lengths can tie and
+  // cut off a piece of the triangle).
   s.dim = 1;
-  if (ab >= bc && ab >= ca)
+  if (CGAL::collinear_are_ordered_along_line(a, c, b))
     s.seg = Segment(a, b);
-  else if (bc >= ca)
+  else if (CGAL::collinear_are_ordered_along_line(b, a, c))
     s.seg = Segment(b, c);
   else
     s.seg = Segment(c, a);
-  if (s.seg.is_degenerate()) {  // the longest pair collapsed: all points coincide up to order
-    s.dim = 0;
-    s.pt = a;
-  }
   return s;
 }
 
@@ -190,11 +186,14 @@ using RayCast = CGAL::internal::Point_inside_vertical_ray_cast<K, SoupTree>;
 
 }  // namespace
 
-PlacedMesh make_placed_mesh(const Mesh& mesh, std::vector<Vec3> world_points) {
+PlacedMesh make_placed_mesh(const Mesh& mesh, std::vector<Vec3> world_points,
+                            std::shared_ptr<const std::vector<int>> components) {
   PlacedMesh placed;
   placed.points = std::move(world_points);
   placed.faces = &mesh.faces;
   for (const Vec3& p : placed.points) placed.box.extend(p);
+  placed.components =
+      components ? std::move(components) : std::make_shared<const std::vector<int>>(component_representatives(mesh));
   return placed;
 }
 
@@ -223,6 +222,13 @@ struct MeshQuery::Impl {
   std::vector<Triangle> triangles;
   SoupTree tree;
   CGAL::Bbox_3 bbox;
+  // The ray cast requires non-degenerate triangles (its retry loop need not
+  // end otherwise). A degenerate triangle of a closed mesh covers only points
+  // of its neighbours' edges, so leaving it out changes no ray's parity: the
+  // ray cast reads its own tree without them, when there are any.
+  std::vector<Triangle> proper_triangles;
+  std::vector<Simplex> degenerate;  ///< the left-out triangles, as segments or points
+  std::unique_ptr<SoupTree> parity_tree;
 
   explicit Impl(const PlacedMesh& m) : mesh(&m) {
     const int n = int(m.faces->size());
@@ -232,7 +238,19 @@ struct MeshQuery::Impl {
     tree.build();
     if (!triangles.empty()) tree.accelerate_distance_queries();
     if (!triangles.empty()) bbox = tree.bbox();
+    for (const Triangle& t : triangles) {
+      if (!t.is_degenerate())
+        proper_triangles.push_back(t);
+      else
+        degenerate.push_back(simplex_of(t));
+    }
+    if (proper_triangles.size() < triangles.size() && !proper_triangles.empty()) {
+      parity_tree = std::make_unique<SoupTree>(proper_triangles.cbegin(), proper_triangles.cend());
+      parity_tree->build();
+    }
   }
+
+  const SoupTree& ray_cast_tree() const { return parity_tree ? *parity_tree : tree; }
 
   // Faces of this mesh whose triangle meets `region` (exact box-triangle test).
   std::vector<int> faces_meeting(const Box3& region, double margin) const {
@@ -257,7 +275,14 @@ Side MeshQuery::side(const Vec3& p) const {
   if (p.x() < b.xmin() || p.x() > b.xmax() || p.y() < b.ymin() || p.y() > b.ymax() || p.z() < b.zmin() ||
       p.z() > b.zmax())
     return Side::kOutside;
-  switch (RayCast()(to_point(p), impl_->tree)) {
+  // On a degenerate triangle is on the surface; the parity tree no longer has it.
+  Simplex point;
+  point.dim = 0;
+  point.pt = to_point(p);
+  for (const Simplex& d : impl_->degenerate)
+    if (simplices_meet(d, point)) return Side::kOnBoundary;
+  if (impl_->proper_triangles.empty()) return Side::kOutside;  // a flat surface bounds no volume
+  switch (RayCast()(to_point(p), impl_->ray_cast_tree())) {
     case CGAL::ON_BOUNDED_SIDE:
       return Side::kInside;
     case CGAL::ON_BOUNDARY:
@@ -265,6 +290,19 @@ Side MeshQuery::side(const Vec3& p) const {
     default:
       return Side::kOutside;
   }
+}
+
+bool component_inside(const PlacedMesh& x, const PlacedMesh& y) {
+  if (!x.components || y.box.empty()) return false;
+  std::vector<Vec3> candidates;
+  for (int v : *x.components)
+    if ((x.points[v].array() >= y.box.lo.array()).all() && (x.points[v].array() <= y.box.hi.array()).all())
+      candidates.push_back(x.points[v]);
+  if (candidates.empty()) return false;
+  const MeshQuery query(y);
+  for (const Vec3& p : candidates)
+    if (query.side(p) != Side::kOutside) return true;
+  return false;
 }
 
 double MeshQuery::distance(const Vec3& p) const {

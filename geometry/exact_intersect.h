@@ -11,15 +11,27 @@
 namespace ipack::geometry {
 
 /// A mesh in world coordinates: its own copy of the points, the faces of the
-/// source mesh (which must outlive it) and the bounding box of the points.
+/// source mesh (which must outlive it), the bounding box of the points and one
+/// vertex per connected component (component_representatives).
 struct PlacedMesh {
   std::vector<Vec3> points;
   const std::vector<Face>* faces = nullptr;
   Box3 box;
+  std::shared_ptr<const std::vector<int>> components;  ///< shared by every placement of one mesh
 };
 
-/// Places `mesh` with points already in world coordinates (same order as mesh.vertices).
-PlacedMesh make_placed_mesh(const Mesh& mesh, std::vector<Vec3> world_points);
+/// Places `mesh` with points already in world coordinates (same order as
+/// mesh.vertices). `components` are mesh's component representatives when the
+/// caller has them (computed here otherwise).
+PlacedMesh make_placed_mesh(const Mesh& mesh, std::vector<Vec3> world_points,
+                            std::shared_ptr<const std::vector<int>> components = nullptr);
+
+/// True when a component of `x` lies in the solid bounded by `y` or on its
+/// surface, assuming the two surfaces do not meet (then each component of x
+/// is inside y or outside it as a whole, and its representative decides).
+/// Exact; builds a MeshQuery of y only when some representative of x lies in
+/// y's box.
+bool component_inside(const PlacedMesh& x, const PlacedMesh& y);
 
 /// A pair of intersecting triangles, by face index in each mesh.
 struct TrianglePair {

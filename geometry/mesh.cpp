@@ -2,6 +2,9 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <algorithm>
+#include <numeric>
+
 namespace ipack::geometry {
 
 Box3 bounding_box(const Mesh& mesh) {
@@ -71,6 +74,28 @@ double surface_area(const Mesh& mesh) {
 
 void flip_orientation(Mesh& mesh) {
   for (Face& f : mesh.faces) std::swap(f[1], f[2]);
+}
+
+std::vector<int> component_representatives(const Mesh& mesh) {
+  const int n = int(mesh.vertices.size());
+  std::vector<int> parent(n);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  std::vector<char> used(n, 0);
+  for (const Face& f : mesh.faces) {
+    for (int k = 0; k < 3; ++k) used[f[k]] = 1;
+    for (int k = 1; k < 3; ++k) {
+      const int a = find(f[0]), b = find(f[k]);
+      if (a != b) parent[std::max(a, b)] = std::min(a, b);
+    }
+  }
+  std::vector<int> reps;
+  for (int v = 0; v < n; ++v)
+    if (used[v] && find(v) == v) reps.push_back(v);
+  return reps;
 }
 
 }  // namespace ipack::geometry

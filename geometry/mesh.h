@@ -55,4 +55,12 @@ double surface_area(const Mesh& mesh);
 /// Reverses every face (turns an inverted mesh outward).
 void flip_orientation(Mesh& mesh);
 
+/// One vertex per connected component of the faces (edge- or vertex-connected),
+/// the smallest index of each, ascending. A closed component that no other
+/// surface meets lies inside that surface or outside it as a whole, so one
+/// vertex decides for the component: every containment test needs one per
+/// component, not one per mesh (an item of two parts, a container with inner
+/// obstacle shells).
+std::vector<int> component_representatives(const Mesh& mesh);
+
 }  // namespace ipack::geometry

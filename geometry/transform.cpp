@@ -4,6 +4,13 @@
 
 namespace ipack::geometry {
 
+Vec3 rigid_apply(const Mat3& r, const Vec3& t, const Vec3& v) {
+  const double x = v.x(), y = v.y(), z = v.z();
+  return Vec3(((r(0, 0) * x + r(0, 1) * y) + r(0, 2) * z) + t.x(),
+              ((r(1, 0) * x + r(1, 1) * y) + r(1, 2) * z) + t.y(),
+              ((r(2, 0) * x + r(2, 1) * y) + r(2, 2) * z) + t.z());
+}
+
 Mat3 orthonormalize(const Mat3& m) {
   Eigen::JacobiSVD<Mat3> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Mat3 u = svd.matrixU();
@@ -20,7 +27,7 @@ bool is_proper_rotation(const Mat3& m, double tol) {
 std::vector<Vec3> transformed_vertices(const Mesh& mesh, const RigidTransform& pose) {
   std::vector<Vec3> out;
   out.reserve(mesh.vertices.size());
-  for (const Vec3& v : mesh.vertices) out.push_back(pose.apply(v));
+  for (const Vec3& v : mesh.vertices) out.push_back(rigid_apply(pose.rotation, pose.translation, v));
   return out;
 }
 

@@ -7,11 +7,19 @@
 
 namespace ipack::geometry {
 
-/// World point = rotation * v + translation (the layout file's convention).
+/// The layout format's one evaluation of R·v + t (DESIGN.md "Layout file"):
+/// x' = ((R00·x + R01·y) + R02·z) + t0, and likewise for y' and z', in IEEE
+/// double without fused multiply-add. Out of line and built with
+/// -ffp-contract=off, so that the caller's compiler flags cannot change the
+/// bits: every reader, writer and checker of a layout goes through it.
+Vec3 rigid_apply(const Mat3& r, const Vec3& t, const Vec3& v);
+
+/// World point = rotation * v + translation (the layout file's convention),
+/// evaluated by rigid_apply.
 struct RigidTransform {
   Mat3 rotation = Mat3::Identity();
   Vec3 translation = Vec3::Zero();
-  Vec3 apply(const Vec3& v) const { return rotation * v + translation; }
+  Vec3 apply(const Vec3& v) const { return rigid_apply(rotation, translation, v); }
 };
 
 /// Pose of a solver object: x = position + scale * rotation * (v - pivot),
@@ -43,7 +51,7 @@ Mat3 orthonormalize(const Mat3& m);
 /// True when m is orthonormal with determinant +1 within tol.
 bool is_proper_rotation(const Mat3& m, double tol = 1e-9);
 
-/// Points of mesh transformed into world coordinates, evaluated in double.
+/// Points of mesh transformed into world coordinates by rigid_apply.
 std::vector<Vec3> transformed_vertices(const Mesh& mesh, const RigidTransform& pose);
 
 }  // namespace ipack::geometry

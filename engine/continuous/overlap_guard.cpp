@@ -20,13 +20,6 @@ bool box_inside(const geometry::Box3& inner, const geometry::Box3& outer) {
   return (inner.lo.array() >= outer.lo.array()).all() && (inner.hi.array() <= outer.hi.array()).all();
 }
 
-// a lies in b's interior (no surface contact assumed): one vertex decides.
-bool nested_in(const geometry::PlacedMesh& a, const geometry::PlacedMesh& b) {
-  if (a.points.empty() || !box_inside(a.box, b.box)) return false;
-  const geometry::MeshQuery query(b);
-  return query.side(a.points.front()) != geometry::Side::kOutside;
-}
-
 // A point where two intersecting triangles meet: the mean of the points where
 // an edge of one pierces the other (the ends of the intersection segment),
 // or of the two centroids when they only touch in a degenerate way.
@@ -115,13 +108,18 @@ bool inside_container(const Problem& problem, const geometry::PlacedMesh& object
   if (object.points.empty()) return false;
   if (!box_inside(object.box, problem.container_box)) return false;
   if (problem.container_query->intersects(object)) return false;
-  return problem.container_query->side(object.points.front()) == geometry::Side::kInside;
+  // Surfaces apart: every component of the object is inside the container or
+  // outside as a whole, and so is every shell of the container (an obstacle)
+  // with respect to the object.
+  for (int v : *object.components)
+    if (problem.container_query->side(object.points[v]) != geometry::Side::kInside) return false;
+  return !geometry::component_inside(*problem.container_placed, object);
 }
 
 bool objects_disjoint(const geometry::PlacedMesh& a, const geometry::PlacedMesh& b) {
   if (!a.box.overlaps(b.box)) return true;
   if (geometry::surfaces_intersect(a, b)) return false;
-  return !nested_in(a, b) && !nested_in(b, a);
+  return !geometry::component_inside(a, b) && !geometry::component_inside(b, a);
 }
 
 bool pose_is_free(const Problem& problem, const ObjectState& object, const std::vector<ObjectState>& others,

@@ -51,13 +51,21 @@ bool screen_apart(const Problem& problem, const ObjectState& object_a, const geo
   // Surfaces apart and b's surface in a's box all outside a; b is not in a
   // when some point of b is outside a: a triangle outside a's box is, and
   // otherwise the triangles just checked are.
-  // a is not in b when one vertex of a is outside b.
-  return object_distance_bound(problem, object_b, a.points.front()) > 0.0;
+  // a is not in b when one vertex of each of a's components is outside b.
+  for (int v : *a.components)
+    if (!(object_distance_bound(problem, object_b, a.points[v]) > 0.0)) return false;
+  return true;
 }
 
 bool screen_inside_container(const Problem& problem, const geometry::PlacedMesh& object) {
   const vdb::LevelSet* ls = problem.container_level_set.get();
   if (!ls || object.points.empty()) return false;
+  // The field says the object's surface is in free space; it cannot say that
+  // no shell of the container (an obstacle) lies inside the object. A shell
+  // inside has its representative vertex in the object's box.
+  const geometry::PlacedMesh& container = *problem.container_placed;
+  for (int v : *container.components)
+    if (box_meets(container.points[v], container.points[v], object.box)) return false;
   for (const geometry::Face& f : *object.faces) {
     const Ball ball = triangle_ball(object, f);
     if (!(ls->distance_bound(ball.centre) < -ball.radius)) return false;

@@ -140,3 +140,38 @@ TEST_CASE("MeshQuery::nearby_points: points on the mesh within the radius, the c
   }
   CHECK(nonempty > 50);
 }
+
+TEST_CASE("a collinear sliver is its whole extreme segment, decided exactly", "[exact_intersect]") {
+  // a, b, c collinear with b between a and c, one ulp before c: the rounded
+  // squared lengths |ab|² and |ac|² tie (a is far off), and the sliver must
+  // still reach c.
+  const Vec3 a(-0x1p40, 0, 0), b(1.0, 0, 0), c(1.0 + 0x1p-52, 0, 0);
+  REQUIRE((b - a).squaredNorm() == (c - a).squaredNorm());
+  const Mesh sliver{{a, b, c}, {{0, 1, 2}}};
+  // Touches the sliver only at c.
+  const Mesh touching{{c, Vec3(2, 1, 0), Vec3(2, 0, 1)}, {{0, 1, 2}}};
+  const Mesh apart{{Vec3(1.0 + 0x1p-51, 0, 0), Vec3(2, 1, 0), Vec3(2, 0, 1)}, {{0, 1, 2}}};
+  const PlacedMesh ps = make_placed_mesh(sliver, sliver.vertices);
+  CHECK(surfaces_intersect(ps, make_placed_mesh(touching, touching.vertices)));
+  CHECK_FALSE(surfaces_intersect(ps, make_placed_mesh(apart, apart.vertices)));
+  // Every order of the three points gives the same segment.
+  const Mesh reordered{{c, a, b}, {{0, 1, 2}}};
+  CHECK(surfaces_intersect(make_placed_mesh(reordered, reordered.vertices), make_placed_mesh(touching, touching.vertices)));
+}
+
+TEST_CASE("side of a closed mesh with a zero-area triangle: terminates and is right", "[exact_intersect]") {
+  // Tetrahedron A B C D whose bottom face ACB is split at M, the midpoint of
+  // AB; the zero-area triangle A M B closes the seam.
+  const Vec3 A(0, 0, 0), B(2, 0, 0), C(0, 2, 0), D(0, 0, 2), M(1, 0, 0);
+  const Mesh tet{{A, B, C, D, M}, {{0, 2, 4}, {4, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}, {0, 4, 1}}};
+  const PlacedMesh placed = make_placed_mesh(tet, tet.vertices);
+  const MeshQuery q(placed);
+  // Vertical rays through the sliver's segment, from below and above.
+  CHECK(q.side(Vec3(0.5, 0, -1)) == Side::kOutside);
+  CHECK(q.side(Vec3(0.5, 0, 3)) == Side::kOutside);
+  CHECK(q.side(Vec3(1.5, 0, -0.25)) == Side::kOutside);
+  CHECK(q.side(Vec3(0.5, 0.1, 0.1)) == Side::kInside);
+  CHECK(q.side(Vec3(0.5, 0, 0)) == Side::kOnBoundary);
+  CHECK(q.side(Vec3(1, 0, 0)) == Side::kOnBoundary);
+  CHECK(q.side(Vec3(0.2, 0.2, 0)) == Side::kOnBoundary);
+}

@@ -29,3 +29,18 @@ TEST_CASE("paper rotation is proper and orthonormalize repairs drift", "[transfo
   CHECK(is_proper_rotation(orthonormalize(drifted)));
   CHECK_FALSE(is_proper_rotation(-Mat3::Identity()));
 }
+
+TEST_CASE("component representatives: one smallest vertex per connected part", "[mesh]") {
+  Mesh two = unit_cube();
+  const Mesh second = unit_cube();
+  const int base = int(two.vertices.size());
+  for (const Vec3& v : second.vertices) two.vertices.push_back(v + Vec3(3, 0, 0));
+  for (const Face& f : second.faces) two.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+  two.vertices.push_back(Vec3(9, 9, 9));  // an unused vertex is no component
+  CHECK(component_representatives(unit_cube()) == std::vector<int>{0});
+  CHECK(component_representatives(two) == std::vector<int>{0, base});
+  // Faces listed so that a union by the first vertex alone would split a part.
+  Mesh chain{{Vec3(0, 0, 0), Vec3(1, 0, 0), Vec3(0, 1, 0), Vec3(1, 1, 0), Vec3(2, 0, 0)},
+             {{3, 4, 1}, {1, 2, 0}, {2, 3, 0}}};
+  CHECK(component_representatives(chain) == std::vector<int>{0});
+}

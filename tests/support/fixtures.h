@@ -62,4 +62,15 @@ CliRun run_ipack(const std::string& args);
 ///         bits 0, 1, 2 of k; outward faces, two triangles per side
 geometry::Mesh unit_cube();
 
+/// @return the meshes' vertices and faces in one mesh (several shells or parts)
+geometry::Mesh merged_meshes(const std::vector<geometry::Mesh>& parts);
+
+/// @return `mesh` with every face reversed: as an inner shell of another
+///         mesh it bounds a cavity or an obstacle
+geometry::Mesh reversed(geometry::Mesh mesh);
+
+/// The box [-1,1]^3 with a reversed inner cube of side `obstacle_side` at the
+/// origin: a build volume with a keep-out region in its middle.
+geometry::Mesh box_with_obstacle(double obstacle_side);
+
 }  // namespace ipack::test
