@@ -213,7 +213,7 @@ int run_pack(int argc, char** argv) {
   auto problem = load_problem(scene, params, quiet);
   if (!problem) {
     std::fprintf(stderr, "ipack pack: %s\n", problem.error().message.c_str());
-    return kExitBadInput;
+    return exit_code_of(problem.error());
   }
   std::error_code ec;
   fs::create_directories(out_dir, ec);
@@ -230,7 +230,7 @@ int run_pack(int argc, char** argv) {
 
   if (!result.certificate.certified) {  // pack() only returns certified states; this guards the guarantee
     std::fprintf(stderr, "ipack pack: internal error: final layout not certified; nothing written\n");
-    return kExitBadInput;
+    return kExitInternal;
   }
   const int used_threads = threads > 0 ? threads : int(tbb::global_control::active_value(
                                                        tbb::global_control::max_allowed_parallelism));
@@ -247,7 +247,7 @@ int run_pack(int argc, char** argv) {
         (dir / "report.json").string(), make_report(*problem.value(), result, params, layout, used_threads).dump(2) + "\n");
   if (!written) {
     std::fprintf(stderr, "ipack pack: %s\n", written.error().message.c_str());
-    return kExitBadInput;
+    return exit_code_of(written.error());
   }
   std::printf("%s: %zu of %zu candidates placed at full size, coverage %.2f %%, certified (exact), %.1f s%s\n",
               (dir / "layout.json").string().c_str(), result.state.objects.size(), problem.value()->candidates.size(),

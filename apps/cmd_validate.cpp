@@ -124,7 +124,8 @@ int run_validate(int argc, char** argv) {
   app.footer(
       "example:\n"
       "  ipack validate result/layout.json --clearance 0.001 --json result/validate.json\n\n"
-      "exit codes: 0 certified, 1 violations found, 2 bad input (unreadable layout, missing or defective mesh)");
+      "exit codes: 0 certified, 1 violations found, 2 bad input (unreadable layout, missing or defective mesh),\n"
+      "3 internal error");
   if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
 
   // Read once here for the ids in the summary; validate_layout_file re-reads

@@ -1,7 +1,9 @@
 #pragma once
 // The subcommands of `ipack`. Each parses its own arguments (CLI11) and
 // returns the process exit code: 0 success, 1 violations found (validate),
-// 2 bad input or usage.
+// 2 bad input or usage, 3 internal error.
+
+#include "geometry/result.h"
 
 namespace ipack::apps {
 
@@ -16,5 +18,12 @@ int run_render(int argc, char** argv);
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitViolations = 1;
 inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitInternal = 3;
+
+/// Exit code for an error: an internal failure (a library failing, a broken
+/// guarantee) is not the user's bad input.
+inline int exit_code_of(const Error& error) {
+  return error.kind == ErrorKind::kInternal ? kExitInternal : kExitBadInput;
+}
 
 }  // namespace ipack::apps

@@ -35,7 +35,7 @@ void print_usage() {
       "  ipack shapes cube --size 0.2 --out cube.off\n"
       "  ipack pack --container data/scenes/box.off --object cube.off:20 --out result\n"
       "  ipack validate result/layout.json\n\n"
-      "exit codes: 0 success, 1 layout has violations, 2 bad input\n");
+      "exit codes: 0 success, 1 layout has violations, 2 bad input, 3 internal error\n");
 }
 
 }  // namespace
@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
       return c.run(argc - 1, argv + 1);
     } catch (const std::exception& e) {
       std::fprintf(stderr, "ipack %s: internal error: %s\n", c.name, e.what());
-      return ipack::apps::kExitBadInput;
+      return ipack::apps::kExitInternal;
     }
   }
   std::fprintf(stderr, "ipack: unknown command '%s' (try ipack --help)\n", argv[1]);
