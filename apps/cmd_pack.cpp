@@ -103,6 +103,7 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
         {"unplaced", result.state.unplaced.size()},
         {"dropped_below_full_size", result.below_full_size},
         {"dropped_by_certificate", result.dropped_by_certificate}}},
+      {"clearance", problem.clearance},  // certified gap between items and to the wall
       {"min_clearance", std::isfinite(result.certificate.min_clearance) ? nlohmann::json(result.certificate.min_clearance)
                                                                        : nlohmann::json(nullptr)},
       {"stages", stages},

@@ -43,13 +43,17 @@ State keep_full_size(const State& state, int* dropped) {
   return out;
 }
 
-// The growth guard certifies every step in the solver's own arithmetic; the
+// The growth guard checks every step in the solver's own arithmetic; the
 // layout file uses R·v + (p − R·c0), which can differ in the last bit. Drop
 // whatever the exact certifier rejects, worst offender first, until it passes.
+// The certificate asks for the problem's clearance, so that the float files
+// written from the layout (STL, 3MF) certify too.
 State certify(const Problem& problem, State state, ValidationReport* report, int* dropped) {
   *dropped = 0;
   for (;;) {
-    *report = validate_items(problem.container, validate_items_of(problem, state), {});
+    ValidateOptions options;
+    options.clearance = problem.clearance;
+    *report = validate_items(problem.container, validate_items_of(problem, state), options);
     if (report->certified) return state;
     std::vector<int> blame(state.objects.size(), 0);
     for (const Violation& v : report->violations) {

@@ -1,5 +1,6 @@
 #include "engine/problem.h"
 
+#include "geometry/mesh_io.h"
 #include "geometry/samples.h"
 
 #include <algorithm>
@@ -13,6 +14,9 @@ namespace {
 
 constexpr double kContainerVoxelsPerRadius = 12.0;
 constexpr double kContainerVoxelBudget = 2e6;  // bounds build time and memory on large containers
+// Two parts written to a float file may each move by one shift toward the
+// other; a quarter more keeps them apart after that.
+constexpr double kWrittenShiftsApart = 2.5;
 
 double max_distance_from(const Mesh& mesh, const Vec3& c) {
   double r = 0.0;
@@ -36,6 +40,9 @@ Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh 
   problem->container_placed = std::make_unique<geometry::PlacedMesh>(
       geometry::make_placed_mesh(problem->container, problem->container.vertices));
   problem->container_query = std::make_unique<geometry::MeshQuery>(*problem->container_placed);
+  const geometry::Box3& box = problem->container_box;
+  problem->clearance =
+      kWrittenShiftsApart * geometry::written_vertex_shift(std::max(box.lo.cwiseAbs().maxCoeff(), box.hi.cwiseAbs().maxCoeff()));
 
   const geometry::Vec3 container_size = problem->container_box.size();
   for (ShapeInput& input : shapes) {

@@ -44,6 +44,15 @@ struct Problem {
   std::unique_ptr<vdb::LevelSet> container_level_set;       ///< for the guard's inside screen
   std::vector<Shape> shapes;
   std::vector<int> candidates;  ///< shape index of every candidate object
+  /// The gap every result keeps between items and to the wall, certified:
+  /// large enough that the float files (STL, 3MF) written from the layout
+  /// certify too (2.5 times geometry::written_vertex_shift of the container's
+  /// coordinates: two parts may each move by one shift).
+  double clearance = 0.0;
+  /// The gap the solver's own checks keep: above `clearance`, so that what
+  /// they passed the certifier passes (their distances are summed in other
+  /// orders).
+  double solver_clearance() const { return 1.5 * clearance; }
 };
 
 /// A shape and how many candidates of it to consider.

@@ -824,4 +824,10 @@ Result<std::vector<Mesh>> read_3mf(const std::string& path) {
   return out;
 }
 
+double written_vertex_shift(double magnitude) {
+  constexpr double kFloatRounding = 0x1p-24;  // half an ulp of a float, relative
+  constexpr double kSixDecimals = 5e-7;       // lib3mf 1.8 writes "%f"
+  return std::sqrt(3.0) * (kFloatRounding * std::abs(magnitude) + kSixDecimals);
+}
+
 }  // namespace ipack::geometry

@@ -30,4 +30,11 @@ Status write_3mf(const std::string& path, const std::vector<Mesh>& meshes);
 ///         kIo if missing, kParse if lib3mf cannot read it.
 Result<std::vector<Mesh>> read_3mf(const std::string& path);
 
+/// How far a vertex whose coordinates are at most `magnitude` in absolute
+/// value can move when written to STL or 3MF: single-precision floats round
+/// each coordinate by up to 2^-24 relative, and lib3mf 1.8 prints 3MF
+/// coordinates with six decimals (5e-7 absolute); over three coordinates.
+/// Two parts written at least twice this apart cannot touch in the file.
+double written_vertex_shift(double magnitude);
+
 }  // namespace ipack::geometry

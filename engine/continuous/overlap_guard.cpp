@@ -113,13 +113,16 @@ bool inside_container(const Problem& problem, const geometry::PlacedMesh& object
   // with respect to the object.
   for (int v : *object.components)
     if (problem.container_query->side(object.points[v]) != geometry::Side::kInside) return false;
-  return !geometry::component_inside(*problem.container_placed, object);
+  if (geometry::component_inside(*problem.container_placed, object)) return false;
+  const double gap = problem.solver_clearance();
+  return gap <= 0.0 || problem.container_query->surface_distance(object, gap) >= gap;
 }
 
-bool objects_disjoint(const geometry::PlacedMesh& a, const geometry::PlacedMesh& b) {
-  if (!a.box.overlaps(b.box)) return true;
+bool objects_disjoint(const geometry::PlacedMesh& a, const geometry::PlacedMesh& b, double clearance) {
+  if (!a.box.overlaps(b.box, clearance)) return true;
   if (geometry::surfaces_intersect(a, b)) return false;
-  return !geometry::component_inside(a, b) && !geometry::component_inside(b, a);
+  if (geometry::component_inside(a, b) || geometry::component_inside(b, a)) return false;
+  return clearance <= 0.0 || geometry::surface_distance(a, b, clearance) >= clearance;
 }
 
 bool pose_is_free(const Problem& problem, const ObjectState& object, const std::vector<ObjectState>& others,
@@ -127,7 +130,7 @@ bool pose_is_free(const Problem& problem, const ObjectState& object, const std::
   const geometry::PlacedMesh placed = placed_object(problem, object);
   if (!inside_container(problem, placed)) return false;
   for (std::size_t k = 0; k < count && k < others.size(); ++k)
-    if (!objects_disjoint(placed, placed_object(problem, others[k]))) return false;
+    if (!objects_disjoint(placed, placed_object(problem, others[k]), problem.solver_clearance())) return false;
   return true;
 }
 
@@ -140,8 +143,10 @@ struct Check {
 };
 
 // The tests that objects marked dirty need: each against the container and
-// against every object whose box overlaps its own (dirty pairs once).
-std::vector<Check> checks_of(const std::vector<geometry::PlacedMesh>& placed, const std::vector<char>& dirty) {
+// against every object whose box comes within `clearance` of its own (dirty
+// pairs once).
+std::vector<Check> checks_of(const std::vector<geometry::PlacedMesh>& placed, const std::vector<char>& dirty,
+                             double clearance) {
   const int n = static_cast<int>(placed.size());
   std::vector<Check> checks;
   for (int j = 0; j < n; ++j) {
@@ -149,7 +154,7 @@ std::vector<Check> checks_of(const std::vector<geometry::PlacedMesh>& placed, co
     checks.push_back({j, -1});
     for (int k = 0; k < n; ++k) {
       if (k == j || (dirty[k] && k < j)) continue;
-      if (placed[j].box.overlaps(placed[k].box)) checks.push_back({j, k});
+      if (placed[j].box.overlaps(placed[k].box, clearance)) checks.push_back({j, k});
     }
   }
   return checks;
@@ -164,7 +169,7 @@ bool fails(const Problem& problem, const State& state, const std::vector<geometr
     return !*screened && !inside_container(problem, placed[ck.a]);
   }
   *screened = screen_apart(problem, state.objects[ck.a], placed[ck.a], state.objects[ck.b], placed[ck.b]);
-  return !*screened && !objects_disjoint(placed[ck.a], placed[ck.b]);
+  return !*screened && !objects_disjoint(placed[ck.a], placed[ck.b], problem.solver_clearance());
 }
 
 }  // namespace
@@ -175,7 +180,7 @@ std::vector<int> conflicting_objects(const Problem& problem, const State& state,
   tbb::parallel_for(0, n, [&](int j) { placed[j] = placed_object(problem, state.objects[j]); });
   std::vector<char> dirty(n, 0);
   for (int j = 0; j < n && j < static_cast<int>(changed.size()); ++j) dirty[j] = changed[j];
-  const std::vector<Check> checks = checks_of(placed, dirty);
+  const std::vector<Check> checks = checks_of(placed, dirty, problem.solver_clearance());
   std::vector<char> bad(checks.size(), 0);
   tbb::parallel_for(0, static_cast<int>(checks.size()), [&](int c) {
     char screened = 0;
@@ -210,7 +215,7 @@ State guard_step(const Problem& problem, const State& old, const State& proposed
 
   for (;;) {
     ++st.rounds;
-    const std::vector<Check> checks = checks_of(placed, dirty);
+    const std::vector<Check> checks = checks_of(placed, dirty, problem.solver_clearance());
     if (checks.empty()) break;
     std::vector<char> bad(checks.size(), 0), screened(checks.size(), 0);
     std::vector<std::optional<SurfaceContact>> contact(checks.size());

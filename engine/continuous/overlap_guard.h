@@ -24,15 +24,19 @@ struct GuardStats {
 /// position linear, rotation by quaternion slerp.
 geometry::ScaledPose interpolate_pose(const geometry::ScaledPose& from, const geometry::ScaledPose& to, double lambda);
 
-/// True when the placed object's surface does not meet the container's and
-/// the object lies inside it (exact).
+/// True when the placed object's surface does not meet the container's, every
+/// component of the object lies inside the container, no shell of the
+/// container (an obstacle) lies inside the object (exact), and the object
+/// keeps problem.solver_clearance() from the wall (double precision).
 bool inside_container(const Problem& problem, const geometry::PlacedMesh& object);
 
-/// True when two placed objects neither touch nor nest (exact).
-bool objects_disjoint(const geometry::PlacedMesh& a, const geometry::PlacedMesh& b);
+/// True when two placed objects neither touch nor nest, component by
+/// component (exact), and are at least `clearance` apart (double precision).
+bool objects_disjoint(const geometry::PlacedMesh& a, const geometry::PlacedMesh& b, double clearance = 0.0);
 
 /// True when `object` lies inside the container and is disjoint from the
-/// first `count` objects of `others` (exact): a start pose that needs no guard.
+/// first `count` objects of `others`, keeping problem.solver_clearance(): a
+/// start pose that needs no guard.
 bool pose_is_free(const Problem& problem, const ObjectState& object, const std::vector<ObjectState>& others,
                   std::size_t count);
 

@@ -40,13 +40,17 @@ bool screen_apart(const Problem& problem, const ObjectState& object_a, const geo
                   const ObjectState& object_b, const geometry::PlacedMesh& b) {
   if (!problem.shapes[object_a.shape].level_set || !problem.shapes[object_b.shape].level_set) return false;
   if (a.points.empty() || b.points.empty()) return false;
+  const double gap = problem.solver_clearance();
+  geometry::Box3 near_a = a.box;
+  near_a.lo.array() -= gap;
+  near_a.hi.array() += gap;
   for (const geometry::Face& f : *b.faces) {
     const Vec3& p = b.points[f[0]];
     const Vec3& q = b.points[f[1]];
     const Vec3& r = b.points[f[2]];
-    if (!box_meets(p.cwiseMin(q).cwiseMin(r), p.cwiseMax(q).cwiseMax(r), a.box)) continue;
+    if (!box_meets(p.cwiseMin(q).cwiseMin(r), p.cwiseMax(q).cwiseMax(r), near_a)) continue;
     const Ball ball = triangle_ball(b, f);
-    if (!(object_distance_bound(problem, object_a, ball.centre) > ball.radius)) return false;
+    if (!(object_distance_bound(problem, object_a, ball.centre) > ball.radius + gap)) return false;
   }
   // Surfaces apart and b's surface in a's box all outside a; b is not in a
   // when some point of b is outside a: a triangle outside a's box is, and
@@ -68,7 +72,7 @@ bool screen_inside_container(const Problem& problem, const geometry::PlacedMesh&
     if (box_meets(container.points[v], container.points[v], object.box)) return false;
   for (const geometry::Face& f : *object.faces) {
     const Ball ball = triangle_ball(object, f);
-    if (!(ls->distance_bound(ball.centre) < -ball.radius)) return false;
+    if (!(ls->distance_bound(ball.centre) < -(ball.radius + problem.solver_clearance()))) return false;
   }
   return true;
 }

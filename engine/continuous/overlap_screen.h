@@ -9,10 +9,12 @@
 
 namespace ipack::engine {
 
-/// True when a's and b's surfaces provably do not meet and neither lies
-/// inside the other. Every triangle of b within a's box lies in a ball
-/// (centroid, farthest corner) that a's level set shows to be clear of a's
-/// surface, on a's outside; and one vertex of a is provably outside b.
+/// True when a's and b's surfaces are provably more than
+/// problem.solver_clearance() apart and no part of either lies inside the
+/// other. Every triangle of b within that distance of a's box lies in a ball
+/// (centroid, farthest corner) that a's level set shows to be that far clear
+/// of a's surface, on a's outside; and one vertex of every component of a is
+/// provably outside b.
 /// @param object_a a's state (its pose maps world points to a's rest frame)
 /// @param a a placed at object_a's pose
 /// @param object_b b's state
@@ -21,7 +23,9 @@ bool screen_apart(const Problem& problem, const ObjectState& object_a, const geo
                   const ObjectState& object_b, const geometry::PlacedMesh& b);
 
 /// True when every triangle of the placed object lies in a ball that the
-/// container's level set shows to be strictly inside the container.
+/// container's level set shows to be inside the container by more than
+/// problem.solver_clearance(), and no shell of the container has its
+/// representative vertex in the object's box (it could lie inside the object).
 bool screen_inside_container(const Problem& problem, const geometry::PlacedMesh& object);
 
 }  // namespace ipack::engine
