@@ -78,7 +78,10 @@ if(IPACK_BUILD_TESTS)
   file(GLOB_RECURSE IPACK_TEST_SUPPORT CONFIGURE_DEPENDS tests/support/*.cpp)
   add_library(ipack_test_support STATIC ${IPACK_TEST_SUPPORT})
   target_include_directories(ipack_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  target_link_libraries(ipack_test_support PUBLIC ipack::engine Catch2::Catch2)
+  # The brute-force exact check (tests/support/exact_check.cpp) computes in GMP rationals.
+  find_library(GMPXX_LIBRARY gmpxx REQUIRED)
+  find_library(GMP_LIBRARY gmp REQUIRED)
+  target_link_libraries(ipack_test_support PUBLIC ipack::engine Catch2::Catch2 PRIVATE ${GMPXX_LIBRARY} ${GMP_LIBRARY})
   target_compile_definitions(ipack_test_support PUBLIC
     IPACK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" IPACK_BINARY="$<TARGET_FILE:ipack>")
   # One test binary per module, so a change in one module relinks one binary.

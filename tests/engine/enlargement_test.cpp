@@ -50,6 +50,7 @@ TEST_CASE("enlargement: a stalled cube grows to full size beside a neighbour tha
   Observer observer;
   const State out = enlarge_stalled(problem, state, params, observer);
   CHECK(out.objects[0].pose.position == state.objects[0].pose.position);
+  CHECK(out.objects[0].pose.rotation == state.objects[0].pose.rotation);
   CHECK(out.objects[0].pose.scale == 1.0);
   CHECK(out.objects[1].pose.scale == 1.0);
   const auto a = placed_object(problem, out.objects[0]);

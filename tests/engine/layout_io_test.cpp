@@ -1,6 +1,7 @@
 #include "engine/layout_io.h"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstring>
@@ -81,6 +82,11 @@ TEST_CASE("layout round trip is bit-identical", "[layout_io]") {
   std::ifstream in(path);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CHECK(text.find("\"format\": \"ipack.layout/1\"") != std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(text);
+  const geometry::Mat3& r = layout.items[0].pose.rotation;
+  REQUIRE(r(0, 1) != r(1, 0));
+  CHECK(same_bits(j["items"][0]["rotation"][0][1].get<double>(), r(0, 1)));
+  CHECK(same_bits(j["items"][0]["rotation"][1][0].get<double>(), r(1, 0)));
 }
 
 TEST_CASE("layout reader: rows of the rotation and optional sections", "[layout_io]") {

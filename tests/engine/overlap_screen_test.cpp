@@ -48,7 +48,7 @@ TEST_CASE("overlap screen: it never clears a pair the exact test finds touching"
   CHECK(cleared > 50);   // and the screen settles a good share
 }
 
-TEST_CASE("overlap screen: inside-container answers agree with the exact test", "[screen]") {
+TEST_CASE("overlap screen: it never clears as inside an object the exact test finds crossing or outside", "[screen]") {
   auto problem = sphere_problem();
   std::mt19937_64 rng(6);
   std::uniform_real_distribution<double> coord(-2.2, 2.2);

@@ -1,8 +1,15 @@
 #include "engine/pack.h"
+#include "engine/layout_io.h"
 #include "engine/object_geometry.h"
+#include "geometry/mesh_io.h"
 #include "geometry/shapes.h"
+#include "support/exact_check.h"
+#include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <map>
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -10,10 +17,15 @@ using geometry::Vec3;
 
 namespace {
 
+constexpr int kCubes = 12, kEllipsoids = 12;
+
+geometry::Mesh ellipsoid() { return geometry::make_ellipsoid(0.2, 0.12, 0.1, 16, 8); }
+
+// Shape 0: cubes of side 0.3; shape 1: ellipsoids; in the unit box (volume 1).
 std::unique_ptr<Problem> small_problem(const Params& params) {
   std::vector<ShapeInput> shapes;
-  shapes.push_back({"cube.off", geometry::make_cube(0.3), 12});
-  shapes.push_back({"ellipsoid.off", geometry::make_ellipsoid(0.2, 0.12, 0.1, 16, 8), 12});
+  shapes.push_back({"cube.off", geometry::make_cube(0.3), kCubes});
+  shapes.push_back({"ellipsoid.off", ellipsoid(), kEllipsoids});
   auto problem = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3::Constant(1.0)), std::move(shapes),
                                params);
   REQUIRE(problem.ok());
@@ -28,6 +40,48 @@ Params fast_params() {
   return params;
 }
 
+// The layout of `state` written as `ipack pack` writes it: the meshes as OFF
+// (17 digits, read back bit for bit) and every item at R·v + (p − R·c0).
+std::string write_layout_of(const Problem& problem, const State& state, const test::TempDir& dir) {
+  REQUIRE(geometry::write_mesh(dir.file(problem.container_source), problem.container).ok());
+  for (const Shape& shape : problem.shapes) REQUIRE(geometry::write_mesh(dir.file(shape.source), shape.mesh).ok());
+  Layout layout;
+  layout.container_mesh = problem.container_source;
+  int id = 0;
+  for (const ObjectState& o : state.objects) {
+    const Shape& shape = problem.shapes[o.shape];
+    layout.items.push_back({id++, shape.source, o.pose.rigid(shape.centroid)});
+  }
+  const std::string path = dir.file("layout.json");
+  REQUIRE(write_layout(path, layout).ok());
+  return path;
+}
+
+// The layout file read back and checked by the brute-force certifier of
+// tests/support, which shares no code with engine/validate.
+test::ExactVerdict exact_check_of_file(const std::string& path) {
+  auto layout = read_layout(path);
+  REQUIRE(layout.ok());
+  auto container = geometry::read_mesh(resolve_relative(path, layout->container_mesh));
+  REQUIRE(container.ok());
+  std::map<std::string, geometry::Mesh> meshes;
+  for (const LayoutItem& it : layout->items) {
+    if (meshes.count(it.mesh)) continue;
+    auto mesh = geometry::read_mesh(resolve_relative(path, it.mesh));
+    REQUIRE(mesh.ok());
+    meshes.emplace(it.mesh, std::move(mesh.value()));
+  }
+  std::vector<test::ExactItem> items;
+  for (const LayoutItem& it : layout->items) items.push_back({&meshes.at(it.mesh), it.pose});
+  return test::exact_check(*container, items);
+}
+
+std::string lines(const std::vector<std::string>& defects) {
+  std::string out;
+  for (const std::string& d : defects) out += d + "\n";
+  return out;
+}
+
 }  // namespace
 
 TEST_CASE("pack returns a certified layout of full-size objects", "[pack]") {
@@ -35,14 +89,54 @@ TEST_CASE("pack returns a certified layout of full-size objects", "[pack]") {
   auto problem = small_problem(params);
   Observer observer;
   const PackResult result = pack(*problem, params, observer);
-  REQUIRE(result.certificate.certified);
-  CHECK(!result.state.objects.empty());
-  CHECK(result.state.objects.size() + result.state.unplaced.size() == problem->candidates.size());
-  for (const ObjectState& o : result.state.objects) CHECK(o.pose.scale == 1.0);
-  // Independent re-check of the written arithmetic.
-  const ValidationReport again = validate_items(problem->container, validate_items_of(*problem, result.state), {});
-  CHECK(again.certified);
-  CHECK(again.coverage == Approx(coverage(*problem, result.state)));
+  REQUIRE(result.state.objects.size() >= 20);  // all 24 at this seed
+
+  // Every candidate is either placed or unplaced, once.
+  std::vector<int> times(problem->candidates.size(), 0);
+  for (const ObjectState& o : result.state.objects) ++times.at(o.candidate);
+  for (int c : result.state.unplaced) ++times.at(c);
+  CHECK(std::count(times.begin(), times.end(), 1) == int(times.size()));
+
+  // Full size: each object kept is one that growth brought to scale 1, where growth left it;
+  // each one growth left smaller is unplaced.
+  int below = 0;
+  for (const ObjectState& g : result.grown.objects) {
+    const auto kept = std::find_if(result.state.objects.begin(), result.state.objects.end(),
+                                   [&](const ObjectState& o) { return o.candidate == g.candidate; });
+    if (g.pose.scale < 1.0) {
+      ++below;
+      CHECK(kept == result.state.objects.end());
+    } else if (kept != result.state.objects.end()) {
+      CHECK(kept->pose.position == g.pose.position);
+      CHECK(kept->pose.rotation == g.pose.rotation);
+    }
+  }
+  CHECK(below == result.below_full_size);
+  CHECK(result.state.objects.size() + result.dropped_by_certificate + below == result.grown.objects.size());
+
+  // Coverage: the placed objects' volumes over the unit box's, counted here from the shapes.
+  int cubes = 0;
+  for (const ObjectState& o : result.state.objects) cubes += problem->candidates[o.candidate] == 0;
+  const int ellipsoids = int(result.state.objects.size()) - cubes;
+  CHECK(result.certificate.coverage == Approx(cubes * 0.027 + ellipsoids * geometry::signed_volume(ellipsoid())));
+
+  // The certificate, checked independently on the layout file as written: by a
+  // brute-force exact check and by the `ipack validate` command.
+  const test::TempDir dir("pack_test");
+  const std::string path = write_layout_of(*problem, result.state, dir);
+  const test::ExactVerdict exact = exact_check_of_file(path);
+  INFO(lines(exact.defects));
+  CHECK(exact.clean());
+  const test::CliRun validate = test::run_ipack("validate " + path);
+  INFO(validate.output);
+  CHECK(validate.exit_code == 0);
+  // Both can fail: the same layout with item 1 moved onto item 0 is refused by both.
+  State planted = result.state;
+  planted.objects[1].pose.position = planted.objects[0].pose.position;
+  const std::string bad = write_layout_of(*problem, planted, dir);
+  CHECK_FALSE(exact_check_of_file(bad).clean());
+  CHECK(test::run_ipack("validate " + bad).exit_code == 1);
+
   const std::vector<std::string> names = {"initial placement", "continuous growth", "regrow", "enlargement", "replacement", "relaxation", "hole filling", "finish"};
   REQUIRE(result.stages.size() == names.size());
   for (size_t i = 0; i < names.size(); ++i) CHECK(result.stages[i].name == names[i]);
@@ -54,7 +148,9 @@ TEST_CASE("pack is deterministic for a seed", "[pack]") {
   Observer first_observer, second_observer;
   const PackResult a = pack(*problem, params, first_observer);
   const PackResult b = pack(*problem, params, second_observer);
+  REQUIRE(!a.state.objects.empty());
   REQUIRE(a.state.objects.size() == b.state.objects.size());
+  CHECK(a.state.unplaced == b.state.unplaced);
   for (size_t i = 0; i < a.state.objects.size(); ++i) {
     CHECK(a.state.objects[i].candidate == b.state.objects[i].candidate);
     CHECK(a.state.objects[i].pose.position == b.state.objects[i].pose.position);
@@ -62,12 +158,31 @@ TEST_CASE("pack is deterministic for a seed", "[pack]") {
   }
 }
 
-TEST_CASE("a time limit stops early with a certified layout", "[pack]") {
+TEST_CASE("a time limit already past stops the run early", "[pack]") {
   const Params params = fast_params();
   auto problem = small_problem(params);
   Observer observer;
   observer.set_time_limit(1e-9);
   const PackResult result = pack(*problem, params, observer);
   CHECK(result.stopped_early);
-  CHECK(result.certificate.certified);
+}
+
+TEST_CASE("a run cancelled midway returns the objects at full size by then, certified", "[pack]") {
+  // Cancels once growth reports `n` objects at full size.
+  struct CancelAtFullSize : Observer {
+    int n = 6;
+    void on_progress(const Progress& p) override {
+      if (p.full_size >= n) cancel();
+    }
+  } observer;
+  const Params params = fast_params();
+  auto problem = small_problem(params);
+  const PackResult result = pack(*problem, params, observer);
+  CHECK(result.stopped_early);
+  REQUIRE(int(result.state.objects.size()) >= observer.n - result.dropped_by_certificate);
+  CHECK(result.state.objects.size() < problem->candidates.size());
+  const test::TempDir dir("pack_cancel_test");
+  const test::ExactVerdict exact = exact_check_of_file(write_layout_of(*problem, result.state, dir));
+  INFO(lines(exact.defects));
+  CHECK(exact.clean());
 }

@@ -61,6 +61,9 @@ TEST_CASE("insertion by relaxation leaves the state as it was when the newcomer 
   const State out = insert_by_relaxation(*problem, state, params, observer);
   REQUIRE(out.objects.size() == 1);
   CHECK(out.unplaced == std::vector<int>{1});
+  CHECK(out.objects[0].candidate == 0);
+  CHECK(out.objects[0].pose.scale == state.objects[0].pose.scale);
+  CHECK(out.objects[0].pose.rotation == state.objects[0].pose.rotation);
   CHECK(out.objects[0].pose.position == state.objects[0].pose.position);
 }
 

@@ -54,11 +54,18 @@ TEST_CASE("replacement: a stalled object makes way for an unplaced one that fits
   Observer observer;
   const State out = replace_stalled(*problem, state, params, observer);
   REQUIRE(out.objects.size() == 1);
-  CHECK(out.objects[0].candidate != 0);
-  CHECK(out.objects[0].pose.scale == 1.0);
+  const ObjectState& newcomer = out.objects[0];
+  CHECK(newcomer.candidate != 0);
+  CHECK(newcomer.shape == 1);
+  CHECK(newcomer.pose.scale == 1.0);
   CHECK(std::find(out.unplaced.begin(), out.unplaced.end(), 0) != out.unplaced.end());
   CHECK(out.objects.size() + out.unplaced.size() == 3);
-  CHECK(inside_container(*problem, placed_object(*problem, out.objects[0])));
+  // Its pose: a proper rotation, centred where the stalled cube was (within
+  // the half-width 0.285 of the stalled cube at 0.6), inside the box.
+  CHECK(geometry::is_proper_rotation(newcomer.pose.rotation));
+  const Vec3 offset = newcomer.pose.position - state.objects[0].pose.position;
+  CHECK(offset.cwiseAbs().maxCoeff() < 0.5 * 0.95 * 0.6);
+  CHECK(inside_container(*problem, placed_object(*problem, newcomer)));
 }
 
 TEST_CASE("replacement: a stalled object nothing can replace is deleted; full-size ones stay", "[replace]") {
@@ -71,9 +78,14 @@ TEST_CASE("replacement: a stalled object nothing can replace is deleted; full-si
   Observer observer;
   const State out = replace_stalled(*problem, state, params, observer);
   REQUIRE(out.objects.size() == 2);
-  CHECK(out.objects[0].candidate == 1);
-  CHECK(out.objects[1].candidate == 2);
   CHECK(out.unplaced == std::vector<int>{0});
+  // The full-size cubes stay: same candidates, bit for bit the same poses.
+  for (int k = 0; k < 2; ++k) {
+    CHECK(out.objects[k].candidate == state.objects[k + 1].candidate);
+    CHECK(out.objects[k].pose.scale == state.objects[k + 1].pose.scale);
+    CHECK(out.objects[k].pose.rotation == state.objects[k + 1].pose.rotation);
+    CHECK(out.objects[k].pose.position == state.objects[k + 1].pose.position);
+  }
 }
 
 TEST_CASE("replacement is off with zero trials", "[replace]") {
@@ -85,4 +97,8 @@ TEST_CASE("replacement is off with zero trials", "[replace]") {
   const State out = replace_stalled(*problem, state, params, observer);
   REQUIRE(out.objects.size() == 1);
   CHECK(out.objects[0].candidate == 0);
+  CHECK(out.objects[0].pose.scale == state.objects[0].pose.scale);
+  CHECK(out.objects[0].pose.rotation == state.objects[0].pose.rotation);
+  CHECK(out.objects[0].pose.position == state.objects[0].pose.position);
+  CHECK(out.unplaced == state.unplaced);
 }

@@ -1,6 +1,7 @@
 #include "engine/validate.h"
 #include "geometry/mesh_io.h"
 #include "geometry/shapes.h"
+#include "support/exact_check.h"
 
 #include <catch2/catch.hpp>
 
@@ -188,7 +189,9 @@ TEST_CASE("validate: improper rotations are flagged", "[validate]") {
   CHECK(validate_items(big_box(), {item(cube, Vec3::Zero(), rot_z(0.3))}, {}).certified);
 }
 
-TEST_CASE("validate_layout_file: meshes loaded once, bad input is an error", "[validate]") {
+// Eight items share one mesh file. (Whether it is read once is not observable
+// here; the test checks what the certificate and the errors say.)
+TEST_CASE("validate_layout_file: items sharing a mesh file, an overlap, a missing and an open mesh", "[validate]") {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("ipack_validate_test_" + std::to_string(::getpid()));
   fs::create_directories(dir / "meshes");
@@ -230,4 +233,123 @@ TEST_CASE("validate_layout_file: meshes loaded once, bad input is an error", "[v
   CHECK(defective.error().kind == ErrorKind::kOpenBoundary);
   CHECK(defective.error().message.find("open.off") != std::string::npos);
   fs::remove_all(dir);
+}
+
+namespace {
+
+// `a` and `b` merged into one mesh with two components (faces of `b` reversed when `flip_b`).
+Mesh two_shells(const Mesh& a, const Mesh& b, bool flip_b) {
+  Mesh out = a;
+  const int base = int(out.vertices.size());
+  out.vertices.insert(out.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (geometry::Face f : b.faces) {
+    if (flip_b) std::swap(f[1], f[2]);
+    out.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+  }
+  return out;
+}
+
+test::ExactVerdict exact_check_of(const Mesh& container, const std::vector<ValidateItem>& items) {
+  std::vector<test::ExactItem> exact;
+  for (const ValidateItem& it : items) exact.push_back({it.mesh, it.pose});
+  return test::exact_check(container, exact);
+}
+
+}  // namespace
+
+TEST_CASE("validate agrees with a brute-force exact check on ground-truth scenes", "[validate]") {
+  const Mesh unit = geometry::make_box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const Mesh cube = geometry::make_cube(1.0);
+  const Mesh small = geometry::make_cube(0.5);
+  const Mesh slab = geometry::make_box(Vec3(0, -1, -1), Vec3(1, 1, 1));
+  const Mesh ball = geometry::make_sphere(0.5);
+  const Mesh speck = geometry::make_cube(0.2);
+  const Mesh big = geometry::make_cube(4.0);
+  const Mesh huge = geometry::make_cube(40.0);
+  const Mesh box10 = geometry::make_box(Vec3(0, 0, 0), Vec3(10, 10, 10));
+  const Mesh torus = geometry::make_torus(2.0, 1.0);
+  const Mat3 turn = rot_z(M_PI / 4);
+  const double edge_x = (turn * Vec3(0.5, -0.5, 0.5)).x();
+  struct Scene {
+    const char* name;
+    const Mesh* container;
+    std::vector<ValidateItem> items;
+    bool clean;
+  };
+  const std::vector<Scene> scenes = {
+      {"cubes 1e-9 apart", &big_box(), {item(unit, Vec3::Zero()), item(unit, Vec3(1 + 1e-9, 0, 0))}, true},
+      {"cubes 1e-9 into each other", &big_box(), {item(unit, Vec3::Zero()), item(unit, Vec3(1 - 1e-9, 0, 0))}, false},
+      {"cubes sharing a face", &big_box(), {item(unit, Vec3::Zero()), item(unit, Vec3(1, 0, 0))}, false},
+      {"cubes sharing a corner", &big_box(), {item(unit, Vec3::Zero()), item(unit, Vec3(1, 1, 1))}, false},
+      {"ball nested in a cube", &big_box(), {item(big, Vec3::Zero()), item(ball, Vec3(0.4, -0.3, 0.2))}, false},
+      {"cube nested in a ball", &big_box(), {item(ball, Vec3::Zero()), item(speck, Vec3(0.1, 0, 0))}, false},
+      {"cube 1e-6 through the wall", &box10, {item(cube, Vec3(10 - 0.5 + 1e-6, 5, 5))}, false},
+      {"cube 1e-6 inside the wall", &box10, {item(cube, Vec3(10 - 0.5 - 1e-6, 5, 5))}, true},
+      {"cube touching the wall", &box10, {item(cube, Vec3(10 - 0.5, 5, 5))}, false},
+      {"cube outside the container", &box10, {item(cube, Vec3(20, 5, 5))}, false},
+      {"container inside an item", &box10, {item(huge, Vec3(5, 5, 5))}, false},
+      {"45-degree edge 1e-4 into a slab", &big_box(), {item(cube, Vec3::Zero(), turn), item(slab, Vec3(edge_x - 1e-4, 0, 0))}, false},
+      {"45-degree edge 1e-4 from a slab", &big_box(), {item(cube, Vec3::Zero(), turn), item(slab, Vec3(edge_x + 1e-4, 0, 0))}, true},
+      {"cube in the tube of a torus", &torus, {item(small, Vec3(2, 0, 0)), item(small, Vec3(-2, 0, 0))}, true},
+      {"cube in the hole of a torus", &torus, {item(small, Vec3(2, 0, 0)), item(small, Vec3::Zero())}, false},
+  };
+  for (const Scene& s : scenes) {
+    INFO(s.name);
+    const test::ExactVerdict exact = exact_check_of(*s.container, s.items);
+    INFO((exact.defects.empty() ? std::string("no defect") : exact.defects.front()));
+    CHECK(exact.clean() == s.clean);
+    CHECK(validate_items(*s.container, s.items, {}).certified == s.clean);
+  }
+
+  // Random close pairs of a turned cube and a ball, on both sides of contact.
+  std::mt19937 pair_rng(11);
+  // Centres 0.85 to 1.3 apart: the cube's surface is 0.5 to 0.87 from its centre.
+  std::uniform_real_distribution<double> distance(0.85, 1.3);
+  const Mesh pair_ball = geometry::make_sphere(0.4, 16, 8);
+  int clean = 0, defective = 0;
+  for (int k = 0; k < 100; ++k) {
+    const Mat3 r = random_rotation(pair_rng);
+    const Vec3 dir = random_rotation(pair_rng).col(0);
+    const std::vector<ValidateItem> pair = {item(cube, Vec3::Zero(), r), item(pair_ball, distance(pair_rng) * dir)};
+    const bool exact_clean = exact_check_of(big_box(), pair).clean();
+    CHECK(exact_clean == validate_items(big_box(), pair, {}).certified);
+    (exact_clean ? clean : defective)++;
+  }
+  CHECK(clean > 10);
+  CHECK(defective > 10);
+
+  // 64 randomly turned cubes and spheres on a grid, then one planted overlap.
+  const Mesh grid_cube = geometry::make_cube(0.5);
+  const Mesh grid_ball = geometry::make_sphere(0.45, 16, 8);
+  const Mesh grid_box = geometry::make_box(Vec3(-1, -1, -1), Vec3(4, 4, 4));
+  std::mt19937 rng(7);
+  std::vector<ValidateItem> items;
+  for (int i = 0; i < 64; ++i)
+    items.push_back(item(i % 2 ? grid_cube : grid_ball, Vec3(i % 4, (i / 4) % 4, i / 16), random_rotation(rng)));
+  CHECK(exact_check_of(grid_box, items).clean());
+  CHECK(validate_items(grid_box, items, {}).certified);
+  items[21].pose.translation = items[20].pose.translation + Vec3(0.6, 0, 0);
+  const test::ExactVerdict planted = exact_check_of(grid_box, items);
+  REQUIRE(planted.defects.size() == 1);
+  CHECK(planted.defects[0].find("items 20 and 21") == 0);
+  CHECK_FALSE(validate_items(grid_box, items, {}).certified);
+}
+
+// The brute-force check on the multi-shell and multi-part cases of issue 10 §1
+// (compared with validate_items where that handles them; see the issue).
+TEST_CASE("brute-force exact check: obstacle shells and multi-part items", "[validate]") {
+  const Mesh room = two_shells(geometry::make_box(Vec3(0, 0, 0), Vec3(4, 4, 4)),
+                               geometry::make_box(Vec3(1.5, 1.5, 1.5), Vec3(2.5, 2.5, 2.5)), true);
+  const Mesh wrap = geometry::make_cube(2.0), tiny = geometry::make_cube(0.2), side = geometry::make_cube(0.8);
+  CHECK_FALSE(exact_check_of(room, {item(wrap, Vec3(2, 2, 2))}).clean());  // wraps the obstacle
+  CHECK_FALSE(exact_check_of(room, {item(tiny, Vec3(2, 2, 2))}).clean());  // inside the obstacle
+  CHECK(exact_check_of(room, {item(side, Vec3(0.7, 2, 2)), item(side, Vec3(3.3, 2, 2))}).clean());
+  // A two-part item whose second part lies wholly outside the container.
+  const Mesh pair = two_shells(geometry::make_cube(0.5), geometry::make_box(Vec3(9, 0, 0), Vec3(9.5, 0.5, 0.5)), false);
+  CHECK_FALSE(exact_check_of(room, {item(pair, Vec3(0.7, 2, 2))}).clean());
+  // A ball in the cavity of a hollow item is clean.
+  const Mesh hollow = two_shells(geometry::make_cube(1.2), geometry::make_cube(0.8), true);
+  const Mesh ball = geometry::make_sphere(0.3, 12, 6);
+  CHECK(exact_check_of(room, {item(hollow, Vec3(0.7, 0.7, 0.7)), item(ball, Vec3(0.7, 0.7, 0.7))}).clean());
+  CHECK_FALSE(exact_check_of(room, {item(hollow, Vec3(0.7, 0.7, 0.7)), item(ball, Vec3(0.7, 0.7, 1.2))}).clean());
 }

@@ -28,10 +28,18 @@ TEST_CASE("unit cubes: touching and 1e-9 overlap intersect, 1e-9 gap does not", 
   // Corner to corner contact is a single shared point.
   CHECK(surfaces_intersect(a, place(cube, Vec3(1, 1, 1))));
   CHECK_FALSE(surfaces_intersect(a, place(cube, Vec3(1, 1, 1 + 1e-12))));
-  const auto pair = first_surface_intersection(a, place(cube, Vec3(0.5, 0.5, 0.5)));
+  // The pair reported names two faces that exist and whose boxes meet.
+  const PlacedMesh b = place(cube, Vec3(0.5, 0.5, 0.5));
+  const auto pair = first_surface_intersection(a, b);
   REQUIRE(pair.has_value());
-  CHECK(pair->face_a >= 0);
-  CHECK(pair->face_b >= 0);
+  REQUIRE(pair->face_a >= 0);
+  REQUIRE(pair->face_b >= 0);
+  REQUIRE(pair->face_a < int(cube.faces.size()));
+  REQUIRE(pair->face_b < int(cube.faces.size()));
+  Box3 box_a, box_b;
+  for (int v : cube.faces[pair->face_a]) box_a.extend(a.points[v]);
+  for (int v : cube.faces[pair->face_b]) box_b.extend(b.points[v]);
+  CHECK(box_a.overlaps(box_b));
 }
 
 TEST_CASE("45-degree cube edge entering a neighbour by 1e-4", "[exact_intersect]") {
