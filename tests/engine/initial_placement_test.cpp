@@ -101,7 +101,9 @@ TEST_CASE("initial placement is deterministic for a seed", "[placement]") {
   Observer observer;
   const State a = initial_placement(*problem, params, observer);
   const State b = initial_placement(*problem, params, observer);
+  REQUIRE(!a.objects.empty());  // two empty placements would agree vacuously
   REQUIRE(a.objects.size() == b.objects.size());
+  CHECK(a.unplaced == b.unplaced);
   for (size_t i = 0; i < a.objects.size(); ++i) {
     CHECK(a.objects[i].candidate == b.objects[i].candidate);
     CHECK(a.objects[i].pose.position == b.objects[i].pose.position);
