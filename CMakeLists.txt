@@ -24,22 +24,18 @@ list(APPEND CMAKE_MODULE_PATH "/usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/Open
 find_package(OpenVDB REQUIRED)
 find_package(CGAL 5.5 REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-include(CGAL_Eigen3_support)
-include(CGAL_TBB_support)
-find_package(OpenMesh CONFIG REQUIRED)
+include(CGAL_TBB_support)  # CGAL::TBB_support: the parallel Delaunay_triangulation_3
 find_package(NLopt CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIB3MF REQUIRED IMPORTED_TARGET lib3MF)
-find_path(TETGEN_INCLUDE_DIR tetgen.h REQUIRED)
-find_library(TETGEN_LIBRARY tet REQUIRED)
-add_library(TetGen::tet UNKNOWN IMPORTED)
-set_target_properties(TetGen::tet PROPERTIES IMPORTED_LOCATION "${TETGEN_LIBRARY}"
-  INTERFACE_INCLUDE_DIRECTORIES "${TETGEN_INCLUDE_DIR}" INTERFACE_COMPILE_DEFINITIONS TETLIBRARY)
+# TetGen is not used (README "Dependencies"); OpenMesh only by the tests, below.
 
 # FindOpenVDB flips BUILD_SHARED_LIBS on: every library below says STATIC.
+# Dependencies are PRIVATE unless a public header includes them: only Eigen
+# (geometry/mesh.h) and the ipack modules themselves are PUBLIC.
 set(IPACK_WARNINGS -Wall -Wextra -Wno-maybe-uninitialized -Wno-unused-parameter)
 
 # Sources are globbed per module so that adding a file needs no CMake edit.
@@ -48,8 +44,8 @@ add_library(ipack_geometry STATIC ${IPACK_GEOMETRY_SOURCES})
 add_library(ipack::geometry ALIAS ipack_geometry)
 target_include_directories(ipack_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ipack_geometry
-  PUBLIC Eigen3::Eigen TBB::tbb
-  PRIVATE CGAL::CGAL CGAL::Eigen3_support CGAL::TBB_support OpenMeshCore TetGen::tet PkgConfig::LIB3MF)
+  PUBLIC Eigen3::Eigen
+  PRIVATE CGAL::CGAL CGAL::TBB_support TBB::tbb PkgConfig::LIB3MF)
 target_compile_options(ipack_geometry PRIVATE ${IPACK_WARNINGS})
 
 file(GLOB_RECURSE IPACK_VDB_SOURCES CONFIGURE_DEPENDS vdb/*.cpp)
@@ -63,16 +59,18 @@ add_library(ipack_engine STATIC ${IPACK_ENGINE_SOURCES})
 add_library(ipack::engine ALIAS ipack_engine)
 target_link_libraries(ipack_engine
   PUBLIC ipack::geometry ipack::vdb
-  PRIVATE NLopt::nlopt nlohmann_json::nlohmann_json CGAL::CGAL)
+  PRIVATE NLopt::nlopt nlohmann_json::nlohmann_json TBB::tbb)
 target_compile_options(ipack_engine PRIVATE ${IPACK_WARNINGS})
 
 file(GLOB IPACK_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
 add_executable(ipack ${IPACK_APP_SOURCES})
-target_link_libraries(ipack PRIVATE ipack::engine CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG)
+target_link_libraries(ipack PRIVATE ipack::engine CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG TBB::tbb)
 target_compile_options(ipack PRIVATE ${IPACK_WARNINGS})
 
 if(IPACK_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
+  # An independent reader of the files ipack writes (tests/geometry/mesh_io_interop_test.cpp).
+  find_package(OpenMesh CONFIG REQUIRED)  # CONFIG, or CGAL's FindOpenMesh wins
   enable_testing()
   include(Catch)
   file(GLOB_RECURSE IPACK_TEST_SUPPORT CONFIGURE_DEPENDS tests/support/*.cpp)
@@ -81,7 +79,7 @@ if(IPACK_BUILD_TESTS)
   # The brute-force exact check (tests/support/exact_check.cpp) computes in GMP rationals.
   find_library(GMPXX_LIBRARY gmpxx REQUIRED)
   find_library(GMP_LIBRARY gmp REQUIRED)
-  target_link_libraries(ipack_test_support PUBLIC ipack::engine Catch2::Catch2 PRIVATE ${GMPXX_LIBRARY} ${GMP_LIBRARY})
+  target_link_libraries(ipack_test_support PUBLIC ipack::engine PRIVATE Catch2::Catch2 ${GMPXX_LIBRARY} ${GMP_LIBRARY})
   target_compile_definitions(ipack_test_support PUBLIC
     IPACK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" IPACK_BINARY="$<TARGET_FILE:ipack>")
   # One test binary per module, so a change in one module relinks one binary.
@@ -89,8 +87,11 @@ if(IPACK_BUILD_TESTS)
     file(GLOB_RECURSE tests CONFIGURE_DEPENDS tests/${module}/*_test.cpp)
     if(tests)
       add_executable(ipack_${module}_tests ${tests})
-      target_link_libraries(ipack_${module}_tests PRIVATE ipack_test_support nlohmann_json::nlohmann_json)
+      target_link_libraries(ipack_${module}_tests PRIVATE ipack_test_support Catch2::Catch2 nlohmann_json::nlohmann_json)
       add_dependencies(ipack_${module}_tests ipack)
+      if(module STREQUAL "geometry")
+        target_link_libraries(ipack_geometry_tests PRIVATE OpenMeshCore)
+      endif()
       catch_discover_tests(ipack_${module}_tests TEST_PREFIX "${module}: ")
     endif()
   endforeach()

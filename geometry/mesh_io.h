@@ -1,6 +1,6 @@
 #pragma once
 // Mesh files: OFF (also COFF/NOFF), OBJ, STL (ASCII and binary), PLY in;
-// OFF, OBJ, STL, PLY and 3MF out. OpenMesh and lib3mf stay in the .cpp.
+// OFF, OBJ, STL, PLY and 3MF out. lib3mf stays in the .cpp; the other formats are parsed by hand.
 
 #include "geometry/mesh.h"
 #include "geometry/result.h"

@@ -2,12 +2,16 @@
 # Installs ipack's build and test dependencies from Debian 12 packages.
 # Idempotent: skips apt-get when every package is already installed.
 set -euo pipefail
+# What the build links and the tests use, nothing more (README "Dependencies").
 packages=(
+  # toolchain
   build-essential cmake ninja-build pkg-config ccache
+  # the library and the program
   libopenvdb-dev libboost-iostreams-dev libtbb-dev libblosc-dev
   libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev
-  libtet1.5-dev tetgen libnlopt-dev libnlopt-cxx-dev libopenmesh-dev catch2
-  libcli11-dev nlohmann-json3-dev lib3mf-dev libzip-dev libpng-dev
+  libnlopt-dev libcli11-dev nlohmann-json3-dev lib3mf-dev libzip-dev libpng-dev
+  # the tests (GMP above serves their brute-force exact check too)
+  catch2 libopenmesh-dev
 )
 missing=()
 for p in "${packages[@]}"; do
