@@ -335,21 +335,31 @@ TEST_CASE("validate agrees with a brute-force exact check on ground-truth scenes
   CHECK_FALSE(validate_items(grid_box, items, {}).certified);
 }
 
-// The brute-force check on the multi-shell and multi-part cases of issue 10 §1
-// (compared with validate_items where that handles them; see the issue).
-TEST_CASE("brute-force exact check: obstacle shells and multi-part items", "[validate]") {
+// The multi-shell and multi-part cases of issue 10 §1: validate_items and the
+// brute-force check agree with the ground truth.
+TEST_CASE("validate agrees with the brute-force check on obstacle shells and multi-part items", "[validate]") {
   const Mesh room = two_shells(geometry::make_box(Vec3(0, 0, 0), Vec3(4, 4, 4)),
                                geometry::make_box(Vec3(1.5, 1.5, 1.5), Vec3(2.5, 2.5, 2.5)), true);
   const Mesh wrap = geometry::make_cube(2.0), tiny = geometry::make_cube(0.2), side = geometry::make_cube(0.8);
-  CHECK_FALSE(exact_check_of(room, {item(wrap, Vec3(2, 2, 2))}).clean());  // wraps the obstacle
-  CHECK_FALSE(exact_check_of(room, {item(tiny, Vec3(2, 2, 2))}).clean());  // inside the obstacle
-  CHECK(exact_check_of(room, {item(side, Vec3(0.7, 2, 2)), item(side, Vec3(3.3, 2, 2))}).clean());
-  // A two-part item whose second part lies wholly outside the container.
   const Mesh pair = two_shells(geometry::make_cube(0.5), geometry::make_box(Vec3(9, 0, 0), Vec3(9.5, 0.5, 0.5)), false);
-  CHECK_FALSE(exact_check_of(room, {item(pair, Vec3(0.7, 2, 2))}).clean());
-  // A ball in the cavity of a hollow item is clean.
   const Mesh hollow = two_shells(geometry::make_cube(1.2), geometry::make_cube(0.8), true);
   const Mesh ball = geometry::make_sphere(0.3, 12, 6);
-  CHECK(exact_check_of(room, {item(hollow, Vec3(0.7, 0.7, 0.7)), item(ball, Vec3(0.7, 0.7, 0.7))}).clean());
-  CHECK_FALSE(exact_check_of(room, {item(hollow, Vec3(0.7, 0.7, 0.7)), item(ball, Vec3(0.7, 0.7, 1.2))}).clean());
+  struct Case {
+    const char* name;
+    std::vector<ValidateItem> items;
+    bool clean;
+  };
+  const std::vector<Case> cases = {
+      {"wraps the obstacle", {item(wrap, Vec3(2, 2, 2))}, false},
+      {"inside the obstacle", {item(tiny, Vec3(2, 2, 2))}, false},
+      {"beside the obstacle", {item(side, Vec3(0.7, 2, 2)), item(side, Vec3(3.3, 2, 2))}, true},
+      {"second part wholly outside", {item(pair, Vec3(0.7, 2, 2))}, false},
+      {"ball in the cavity of a hollow item", {item(hollow, Vec3(0.7, 0.7, 0.7)), item(ball, Vec3(0.7, 0.7, 0.7))}, true},
+      {"ball in the hollow item's wall", {item(hollow, Vec3(0.7, 0.7, 0.7)), item(ball, Vec3(0.7, 0.7, 1.2))}, false},
+  };
+  for (const Case& c : cases) {
+    INFO(c.name);
+    CHECK(exact_check_of(room, c.items).clean() == c.clean);
+    CHECK(validate_items(room, c.items, {}).certified == c.clean);
+  }
 }
