@@ -7,30 +7,27 @@
 // breaks the exact round trip of 17-digit files. Here every face is kept as
 // written, coordinates are parsed with std::from_chars (correctly rounded),
 // and every failure names the file, the line and the defect. The parsers read
-// the whole file into memory and never trust a declared count for allocation,
-// so garbage input cannot make them crash or hang.
+// the whole file into memory (regular files up to a size cap, file_io.h) and
+// check every declared count against the bytes present before trusting it, so
+// garbage input cannot make them crash, hang or allocate without bound. 3MF
+// lives in mesh_io_3mf.cpp.
 
 #include "geometry/mesh_io.h"
 
+#include "geometry/file_io.h"
+
 #include <Eigen/Geometry>
-#include <Model/COM/NMR_DLLInterfaces.h>
 
 #include <algorithm>
-#include <atomic>
 #include <bit>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <string_view>
-#include <system_error>
-#include <unistd.h>
-#include <unordered_map>
 
 namespace ipack::geometry {
 namespace {
@@ -50,20 +47,8 @@ Error err(ErrorKind kind, const std::string& path, const std::string& what) {
 }
 
 Result<std::string> slurp(const std::string& path) {
-  std::error_code ec;
-  const fs::file_status st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) return err(ErrorKind::kIo, path, "cannot open file (does not exist)");
-  if (fs::is_directory(st)) return err(ErrorKind::kIo, path, "is a directory, not a mesh file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return err(ErrorKind::kIo, path, std::string("cannot open file (") + std::strerror(errno) + ")");
-  std::string data;
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) return err(ErrorKind::kIo, path, "cannot determine file size");
-  data.resize(size_t(size));
-  in.seekg(0, std::ios::beg);
-  if (size > 0 && !in.read(data.data(), size)) return err(ErrorKind::kIo, path, "read error");
-  if (data.empty()) return err(ErrorKind::kParse, path, "file is empty (0 bytes)");
+  Result<std::string> data = read_input_file(path, kMaxMeshFileBytes, "mesh file");
+  if (data && data->empty()) return err(ErrorKind::kParse, path, "file is empty (0 bytes)");
   return data;
 }
 
@@ -100,14 +85,14 @@ class LineReader {
     }
     return false;
   }
-  int line() const { return line_no_; }
+  long long line() const { return line_no_; }
 
  private:
   static bool is_space(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\f' || c == '\v' || c == '\0'; }
   std::string_view text_;
   char comment_;
   size_t pos_ = 0;
-  int line_no_ = 0;
+  long long line_no_ = 0;  // a 2 GiB file of newlines has more lines than an int counts
 };
 
 bool parse_double(std::string_view s, double& out) {
@@ -126,10 +111,11 @@ bool parse_long(std::string_view s, long long& out) {
   return ec == std::errc() && p == e;
 }
 
-std::string at_line(int line) { return "line " + std::to_string(line) + ": "; }
+std::string at_line(long long line) { return "line " + std::to_string(line) + ": "; }
 
 /// Appends a polygon as a triangle fan; indices are already 0-based.
-Status add_polygon(Mesh& mesh, const std::vector<long long>& poly, int face_no, const std::string& path, int line) {
+Status add_polygon(Mesh& mesh, const std::vector<long long>& poly, int face_no, const std::string& path,
+                   long long line) {
   const long long nv = (long long)mesh.vertices.size();
   if (poly.size() < 3)
     return err(ErrorKind::kDegenerateFace, path,
@@ -144,7 +130,7 @@ Status add_polygon(Mesh& mesh, const std::vector<long long>& poly, int face_no, 
   return Ok{};
 }
 
-Status check_finite(const Vec3& p, size_t index, const std::string& path, int line) {
+Status check_finite(const Vec3& p, size_t index, const std::string& path, long long line) {
   if (p.allFinite()) return Ok{};
   return err(ErrorKind::kNonFinite, path,
              (line > 0 ? at_line(line) : std::string()) + "vertex " + std::to_string(index) +
@@ -179,9 +165,16 @@ Result<Mesh> read_off(const std::string& path, std::string_view text) {
       nv > INT32_MAX || nf > INT32_MAX)
     return err(ErrorKind::kParse, path, at_line(lr.line()) + "expected 'vertices faces edges' counts");
 
+  // A lying header must not make us allocate or loop for nothing: the
+  // shortest vertex line is "0 0 0\n", the shortest face line "3 0 1 2\n".
+  const double needed = 6.0 * double(nv) + 8.0 * double(nf) - 1.0;
+  if (needed > double(text.size()))
+    return err(ErrorKind::kParse, path,
+               "header declares " + std::to_string(nv) + " vertices and " + std::to_string(nf) +
+                   " faces, which need at least " + std::to_string((long long)needed) + " bytes, but the file has " +
+                   std::to_string(text.size()) + " (truncated file or wrong header)");
   Mesh mesh;
-  // A lying header must not make us allocate gigabytes: a vertex needs at least 6 bytes.
-  mesh.vertices.reserve(size_t(std::min<long long>(nv, (long long)text.size() / 6 + 1)));
+  mesh.vertices.reserve(size_t(nv));
   for (long long i = 0; i < nv; ++i) {
     if (!lr.next(tok))
       return err(ErrorKind::kParse, path,
@@ -301,16 +294,31 @@ Result<Mesh> read_stl_binary(const std::string& path, std::string_view data) {
   return mesh;
 }
 
+// Several solids in one file (exporters write one per part or per colour)
+// are read into one mesh: all facets of all solids.
 Result<Mesh> read_stl_ascii(const std::string& path, std::string_view text) {
   LineReader lr(text, 0);
   std::vector<std::string_view> tok;
   Mesh mesh;
   Welder weld;
   std::vector<long long> loop;
-  bool in_loop = false, ended = false;
+  bool in_solid = false, in_loop = false;
+  long long solid_line = 0;
   int face_no = 0;
   while (lr.next(tok)) {
     const std::string_view k = tok[0];
+    if (k == "solid") {
+      if (in_solid)
+        return err(ErrorKind::kParse, path,
+                   at_line(lr.line()) + "'solid' inside the solid begun at line " + std::to_string(solid_line) +
+                       " (missing 'endsolid')");
+      in_solid = true;
+      solid_line = lr.line();
+      continue;
+    }
+    if (!in_solid)
+      return err(ErrorKind::kParse, path,
+                 at_line(lr.line()) + "'" + std::string(k.substr(0, 40)) + "' outside a 'solid' ... 'endsolid' block");
     if (k == "vertex") {
       if (!in_loop) return err(ErrorKind::kParse, path, at_line(lr.line()) + "'vertex' outside 'outer loop'");
       if (tok.size() < 4) return err(ErrorKind::kParse, path, at_line(lr.line()) + "vertex with fewer than 3 coordinates");
@@ -328,13 +336,13 @@ Result<Mesh> read_stl_ascii(const std::string& path, std::string_view text) {
       in_loop = false;
       if (Status s = add_polygon(mesh, loop, face_no++, path, lr.line()); !s) return s.error();
     } else if (k == "endsolid") {
-      ended = true;
-      break;
-    } else if (k != "solid" && k != "facet" && k != "endfacet") {
+      if (in_loop) return err(ErrorKind::kParse, path, at_line(lr.line()) + "'endsolid' inside an open 'outer loop'");
+      in_solid = false;
+    } else if (k != "facet" && k != "endfacet") {
       return err(ErrorKind::kParse, path, at_line(lr.line()) + "unexpected token '" + std::string(k.substr(0, 40)) + "'");
     }
   }
-  if (in_loop || !ended) return err(ErrorKind::kParse, path, "truncated ASCII STL (no 'endsolid')");
+  if (in_solid) return err(ErrorKind::kParse, path, "truncated ASCII STL (no 'endsolid')");
   return mesh;
 }
 
@@ -441,6 +449,38 @@ class PlyBody {
   size_t pos_ = 0;
 };
 
+/// Fewest bytes one row of `e` takes: every scalar and list count once (lists
+/// may be empty); in ASCII a token and a separator per property.
+double ply_min_row_bytes(const PlyElement& e, int format) {
+  double bytes = 0;
+  for (const PlyProperty& p : e.props) bytes += format == 0 ? 2.0 : double(ply_size(p.list ? p.count_type : p.type));
+  return bytes;
+}
+
+/// A header declaring more rows than the body can hold is refused before any
+/// row is read: a lying count must not make the reader allocate or spin.
+Status check_ply_counts(const std::string& path, const std::vector<PlyElement>& elements, int format,
+                        size_t body_bytes) {
+  double needed = 0;
+  for (const PlyElement& e : elements) needed += double(e.count) * ply_min_row_bytes(e, format);
+  if (format == 0) needed -= 1.0;  // the last token needs no separator
+  if (needed <= double(body_bytes)) return Ok{};
+  std::string declared;
+  int listed = 0;
+  for (const PlyElement& e : elements) {
+    if (e.count == 0 || e.props.empty()) continue;
+    if (++listed > 4) {
+      declared += ", ...";
+      break;
+    }
+    declared += (declared.empty() ? "" : ", ") + std::to_string(e.count) + " '" + e.name.substr(0, 40) + "'";
+  }
+  return err(ErrorKind::kParse, path,
+             "header declares " + declared + " rows, which need at least " + std::to_string((long long)needed) +
+                 " bytes, but the data after the header has " + std::to_string(body_bytes) +
+                 " (truncated file or wrong header)");
+}
+
 Result<Mesh> read_ply(const std::string& path, std::string_view data) {
   const size_t end_header = data.find("end_header");
   if (data.compare(0, 3, "ply") != 0) return err(ErrorKind::kParse, path, "missing 'ply' magic");
@@ -483,8 +523,10 @@ Result<Mesh> read_ply(const std::string& path, std::string_view data) {
     }
   }
   if (format < 0) return err(ErrorKind::kParse, path, "PLY header has no format line");
+  const std::string_view body_bytes = data.substr(body_start);
+  if (Status s = check_ply_counts(path, elements, format, body_bytes.size()); !s) return s.error();
 
-  PlyBody body(data.substr(body_start), format);
+  PlyBody body(body_bytes, format);
   Mesh mesh;
   std::vector<long long> poly;
   long long declared_vertices = -1;
@@ -504,6 +546,7 @@ Result<Mesh> read_ply(const std::string& path, std::string_view data) {
       declared_vertices = e.count;
     }
     if (is_face && iface < 0) return err(ErrorKind::kParse, path, "face element lacks a vertex_indices list");
+    if (e.props.empty()) continue;  // rows without properties hold no bytes: nothing to read, however many
     for (long long r = 0; r < e.count; ++r) {
       Vec3 p = Vec3::Zero();
       poly.clear();
@@ -557,40 +600,6 @@ void append_int(std::string& out, long long v) {
   char buf[24];
   const auto [p, ec] = std::to_chars(buf, buf + sizeof buf, v);
   out.append(buf, p);
-}
-
-std::string temp_path_for(const std::string& path) {
-  static std::atomic<unsigned> counter{0};
-  const fs::path p(path);
-  std::string name = ".";
-  name += p.filename().string();
-  name += ".tmp";
-  name += std::to_string(::getpid());
-  name += '_';
-  name += std::to_string(counter++);
-  return (p.parent_path() / name).string();
-}
-
-/// Writes to a temporary file in the target directory and renames it over the
-/// target, so readers never see a half-written mesh.
-Status write_atomic(const std::string& path, const std::string& bytes) {
-  if (fs::is_directory(path)) return err(ErrorKind::kIo, path, "is a directory");
-  const std::string tmp = temp_path_for(path);
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) return err(ErrorKind::kIo, path, std::string("cannot create file (") + std::strerror(errno) + ")");
-  const bool wrote = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
-  const bool closed = std::fclose(f) == 0;
-  if (!wrote || !closed) {
-    std::remove(tmp.c_str());
-    return err(ErrorKind::kIo, path, "write failed (disk full?)");
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    return err(ErrorKind::kIo, path, "cannot rename temporary file: " + ec.message());
-  }
-  return Ok{};
 }
 
 // One "x y z" line per vertex, after `prefix` ("v " for OBJ).
@@ -677,23 +686,6 @@ Status validate_indices(const std::string& path, const Mesh& m) {
   return Ok{};
 }
 
-// ---------------------------------------------------------------- 3MF
-
-/// Releases a lib3mf object on scope exit.
-struct Lib3mfHandle {
-  NMR::PLib3MFBase* p = nullptr;
-  ~Lib3mfHandle() {
-    if (p) NMR::lib3mf_release(p);
-  }
-};
-
-std::string lib3mf_message(NMR::PLib3MFBase* obj, const std::string& what) {
-  ::DWORD code = 0;
-  LPCSTR msg = nullptr;
-  if (obj && NMR::lib3mf_getlasterror(obj, &code, &msg) == LIB3MF_OK && msg) return what + ": " + msg;
-  return what;
-}
-
 }  // namespace
 
 Result<Mesh> read_mesh(const std::string& path) {
@@ -713,115 +705,12 @@ Result<Mesh> read_mesh(const std::string& path) {
 Status write_mesh(const std::string& path, const Mesh& mesh) {
   const std::string ext = lower_extension(path);
   if (Status s = validate_indices(path, mesh); !s) return s;
-  if (ext == ".off") return write_atomic(path, format_off(mesh));
-  if (ext == ".obj") return write_atomic(path, format_obj(mesh));
-  if (ext == ".ply") return write_atomic(path, format_ply(mesh));
-  if (ext == ".stl") return write_atomic(path, format_stl(mesh));
+  if (ext == ".off") return write_file_atomically(path, format_off(mesh));
+  if (ext == ".obj") return write_file_atomically(path, format_obj(mesh));
+  if (ext == ".ply") return write_file_atomically(path, format_ply(mesh));
+  if (ext == ".stl") return write_file_atomically(path, format_stl(mesh));
   if (ext == ".3mf") return write_3mf(path, {mesh});
   return err(ErrorKind::kUnsupportedFormat, path, "unsupported output extension '" + ext + "' (use .off .obj .stl .ply .3mf)");
-}
-
-Status write_3mf(const std::string& path, const std::vector<Mesh>& meshes) {
-  for (const Mesh& m : meshes)
-    if (Status s = validate_indices(path, m); !s) return s;
-  if (fs::is_directory(path)) return err(ErrorKind::kIo, path, "is a directory");
-  Lib3mfHandle model;
-  NMR::PLib3MFModel* raw_model = nullptr;
-  if (NMR::lib3mf_createmodel(&raw_model) != LIB3MF_OK || !raw_model)
-    return err(ErrorKind::kInternal, path, "lib3mf could not create a model");
-  model.p = raw_model;
-  NMR::lib3mf_model_setunit(raw_model, NMR::MODELUNIT_MILLIMETER);
-  std::vector<NMR::MODELMESHVERTEX> verts;
-  std::vector<NMR::MODELMESHTRIANGLE> tris;
-  for (size_t i = 0; i < meshes.size(); ++i) {
-    const Mesh& m = meshes[i];
-    Lib3mfHandle object;
-    NMR::PLib3MFModelMeshObject* raw_obj = nullptr;
-    if (NMR::lib3mf_model_addmeshobject(raw_model, &raw_obj) != LIB3MF_OK || !raw_obj)
-      return err(ErrorKind::kInternal, path, lib3mf_message(raw_model, "lib3mf could not add a mesh object"));
-    object.p = raw_obj;
-    const std::string name = "object " + std::to_string(i);
-    NMR::lib3mf_object_setnameutf8(raw_obj, name.c_str());
-    verts.resize(m.vertices.size());
-    for (size_t v = 0; v < m.vertices.size(); ++v)
-      for (int k = 0; k < 3; ++k) verts[v].m_fPosition[k] = float(m.vertices[v][k]);
-    tris.resize(m.faces.size());
-    for (size_t f = 0; f < m.faces.size(); ++f)
-      for (int k = 0; k < 3; ++k) tris[f].m_nIndices[k] = ::DWORD(m.faces[f][size_t(k)]);
-    if (NMR::lib3mf_meshobject_setgeometry(raw_obj, verts.data(), ::DWORD(verts.size()), tris.data(),
-                                           ::DWORD(tris.size())) != LIB3MF_OK)
-      return err(ErrorKind::kInternal, path, lib3mf_message(raw_obj, "lib3mf rejected the geometry of " + name));
-    Lib3mfHandle item;
-    NMR::PLib3MFModelBuildItem* raw_item = nullptr;
-    if (NMR::lib3mf_model_addbuilditem(raw_model, raw_obj, nullptr, &raw_item) != LIB3MF_OK)
-      return err(ErrorKind::kInternal, path, lib3mf_message(raw_model, "lib3mf could not add a build item"));
-    item.p = raw_item;
-  }
-  Lib3mfHandle writer;
-  NMR::PLib3MFModelWriter* raw_writer = nullptr;
-  if (NMR::lib3mf_model_querywriter(raw_model, "3mf", &raw_writer) != LIB3MF_OK || !raw_writer)
-    return err(ErrorKind::kInternal, path, "lib3mf has no 3mf writer");
-  writer.p = raw_writer;
-  const std::string tmp = temp_path_for(path);
-  if (NMR::lib3mf_writer_writetofileutf8(raw_writer, tmp.c_str()) != LIB3MF_OK) {
-    const std::string msg = lib3mf_message(raw_writer, "cannot write 3MF");
-    std::remove(tmp.c_str());
-    return err(ErrorKind::kIo, path, msg);
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    return err(ErrorKind::kIo, path, "cannot rename temporary file: " + ec.message());
-  }
-  return Ok{};
-}
-
-Result<std::vector<Mesh>> read_3mf(const std::string& path) {
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) return err(ErrorKind::kIo, path, "cannot open file (missing or not a file)");
-  Lib3mfHandle model;
-  NMR::PLib3MFModel* raw_model = nullptr;
-  if (NMR::lib3mf_createmodel(&raw_model) != LIB3MF_OK || !raw_model)
-    return err(ErrorKind::kInternal, path, "lib3mf could not create a model");
-  model.p = raw_model;
-  Lib3mfHandle reader;
-  NMR::PLib3MFModelReader* raw_reader = nullptr;
-  if (NMR::lib3mf_model_queryreader(raw_model, "3mf", &raw_reader) != LIB3MF_OK || !raw_reader)
-    return err(ErrorKind::kInternal, path, "lib3mf has no 3mf reader");
-  reader.p = raw_reader;
-  if (NMR::lib3mf_reader_readfromfileutf8(raw_reader, path.c_str()) != LIB3MF_OK)
-    return err(ErrorKind::kParse, path, lib3mf_message(raw_reader, "not a readable 3MF file"));
-  Lib3mfHandle iter;
-  NMR::PLib3MFModelResourceIterator* raw_iter = nullptr;
-  if (NMR::lib3mf_model_getmeshobjects(raw_model, &raw_iter) != LIB3MF_OK || !raw_iter)
-    return err(ErrorKind::kInternal, path, "lib3mf cannot list mesh objects");
-  iter.p = raw_iter;
-  std::vector<Mesh> out;
-  ::BOOL has_next = false;
-  while (NMR::lib3mf_resourceiterator_movenext(raw_iter, &has_next) == LIB3MF_OK && has_next) {
-    Lib3mfHandle res;
-    NMR::PLib3MFModelResource* raw_res = nullptr;
-    if (NMR::lib3mf_resourceiterator_getcurrent(raw_iter, &raw_res) != LIB3MF_OK || !raw_res) break;
-    res.p = raw_res;
-    auto* obj = static_cast<NMR::PLib3MFModelMeshObject*>(raw_res);
-    ::DWORD nv = 0, nt = 0;
-    NMR::lib3mf_meshobject_getvertexcount(obj, &nv);
-    NMR::lib3mf_meshobject_gettrianglecount(obj, &nt);
-    std::vector<NMR::MODELMESHVERTEX> verts(nv);
-    std::vector<NMR::MODELMESHTRIANGLE> tris(nt);
-    if (nv) NMR::lib3mf_meshobject_getvertices(obj, verts.data(), nv, nullptr);
-    if (nt) NMR::lib3mf_meshobject_gettriangleindices(obj, tris.data(), nt, nullptr);
-    Mesh m;
-    for (const auto& v : verts) m.vertices.emplace_back(v.m_fPosition[0], v.m_fPosition[1], v.m_fPosition[2]);
-    for (const auto& t : tris) {
-      for (int k = 0; k < 3; ++k)
-        if (t.m_nIndices[k] >= nv) return err(ErrorKind::kBadIndex, path, "3MF triangle refers to a missing vertex");
-      m.faces.push_back({int(t.m_nIndices[0]), int(t.m_nIndices[1]), int(t.m_nIndices[2])});
-    }
-    out.push_back(std::move(m));
-  }
-  return out;
 }
 
 }  // namespace ipack::geometry

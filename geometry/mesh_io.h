@@ -1,8 +1,10 @@
 #pragma once
 // Mesh files: OFF (also COFF/NOFF), OBJ, STL (ASCII and binary), PLY in;
-// OFF, OBJ, STL, PLY and 3MF out. OpenMesh and lib3mf stay in the .cpp.
+// OFF, OBJ, STL, PLY and 3MF out. 3MF builds (objects and transforms) are in
+// mesh_io_3mf.h, included here.
 
 #include "geometry/mesh.h"
+#include "geometry/mesh_io_3mf.h"
 #include "geometry/result.h"
 
 #include <string>
@@ -11,23 +13,17 @@
 namespace ipack::geometry {
 
 /// Reads a triangle mesh by extension (.off .obj .stl .ply, case-insensitive).
-/// Polygons are fan-triangulated. No topological checks (see mesh_check.h),
-/// but unreadable/truncated files, bad indices and non-finite coordinates are
-/// errors that name the file and the defect.
+/// Polygons are fan-triangulated; an ASCII STL with several solids gives one
+/// mesh of all their facets. No topological checks (see mesh_check.h), but
+/// unreadable/truncated files, headers declaring more than the file holds, bad
+/// indices and non-finite coordinates are errors that name the file and the
+/// defect. Only regular files of at most kMaxMeshFileBytes (2 GiB) are read:
+/// a directory, named pipe or device is refused at once (kIo).
 Result<Mesh> read_mesh(const std::string& path);
 
 /// Writes by extension (.off .obj .stl .ply .3mf). Text formats use 17
 /// significant digits so coordinates round-trip exactly; STL is binary
 /// (float). Written atomically (temp file + rename).
 Status write_mesh(const std::string& path, const Mesh& mesh);
-
-/// Several meshes (one object each) into one 3MF build for printers.
-Status write_3mf(const std::string& path, const std::vector<Mesh>& meshes);
-
-/// Reads every mesh object of a 3MF file (lib3mf), for checking 3MF output.
-/// @param path  a .3mf file
-/// @return one Mesh per mesh object (float precision, as 3MF stores it);
-///         kIo if missing, kParse if lib3mf cannot read it.
-Result<std::vector<Mesh>> read_3mf(const std::string& path);
 
 }  // namespace ipack::geometry

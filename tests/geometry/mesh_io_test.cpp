@@ -5,8 +5,12 @@
 
 #include <catch2/catch.hpp>
 
+#include <Eigen/Geometry>
+
+#include <chrono>
 #include <filesystem>
 #include <random>
+#include <sys/stat.h>
 
 using namespace ipack;
 using namespace ipack::geometry;
@@ -212,4 +216,202 @@ TEST_CASE("writers refuse bad indices and unwritable paths", "[mesh_io]") {
   Status unknown = write_mesh(dir.file("c.xyz"), make_cube(1.0));
   REQUIRE_FALSE(unknown.ok());
   CHECK(unknown.error().kind == ErrorKind::kUnsupportedFormat);
+}
+
+namespace {
+
+/// An ASCII STL solid: the unit-corner tetrahedron moved by `dx` along x.
+std::string stl_tetrahedron_solid(const std::string& name, double dx) {
+  const double corners[4][3] = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  const int faces[4][3] = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  std::string s = "solid " + name + "\n";
+  for (const auto& f : faces) {
+    s += "facet normal 0 0 0\n outer loop\n";
+    for (int c : f)
+      s += "  vertex " + std::to_string(corners[c][0] + dx) + " " + std::to_string(corners[c][1]) + " " +
+           std::to_string(corners[c][2]) + "\n";
+    s += " endloop\nendfacet\n";
+  }
+  return s + "endsolid " + name + "\n";
+}
+
+}  // namespace
+
+TEST_CASE("ASCII STL with several solids gives one mesh of all their facets", "[mesh_io]") {
+  const test::TempDir dir("io_stl_solids");
+  const std::string two = stl_tetrahedron_solid("a", 0.0) + stl_tetrahedron_solid("b", 5.0);
+  Result<Mesh> m = read_mesh(dir.write("two.stl", two));
+  INFO((m ? "" : m.error().message));
+  REQUIRE(m.ok());
+  CHECK(m->faces.size() == 8);
+  CHECK(m->vertices.size() == 8);
+  CHECK(signed_volume(*m) == Approx(2.0 / 6.0));
+  CHECK(bounding_box(*m).hi.x() == Approx(6.0));
+
+  // A second solid that never ends, or one begun inside another, is an error, not half a mesh.
+  const std::string open_second = two.substr(0, two.rfind("endsolid"));
+  Result<Mesh> cut = read_mesh(dir.write("cut.stl", open_second));
+  REQUIRE_FALSE(cut.ok());
+  CHECK(cut.error().kind == ErrorKind::kParse);
+  CHECK(cut.error().message.find("endsolid") != std::string::npos);
+  const std::string nested = "solid a\n" + stl_tetrahedron_solid("b", 0.0) + "endsolid a\n";
+  Result<Mesh> inner = read_mesh(dir.write("nested.stl", nested));
+  REQUIRE_FALSE(inner.ok());
+  CHECK(inner.error().message.find("line 2") != std::string::npos);
+  Result<Mesh> trailing = read_mesh(dir.write("trailing.stl", two + "facet normal 0 0 1\n"));
+  REQUIRE_FALSE(trailing.ok());
+  CHECK(trailing.error().message.find("outside a 'solid'") != std::string::npos);
+}
+
+TEST_CASE("a named pipe, a device or an oversized file as a mesh path is refused at once", "[mesh_io]") {
+  const test::TempDir dir("io_special");
+  for (const char* name : {"pipe.off", "pipe.stl", "pipe.3mf"}) {
+    const std::string fifo = dir.file(name);
+    REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  }
+  for (const char* name : {"pipe.off", "pipe.stl"}) {
+    Result<Mesh> m = read_mesh(dir.file(name));
+    REQUIRE_FALSE(m.ok());
+    CHECK(m.error().kind == ErrorKind::kIo);
+    CHECK(m.error().message.find("named pipe") != std::string::npos);
+  }
+  Result<std::vector<Mesh>> piped_3mf = read_3mf(dir.file("pipe.3mf"));
+  REQUIRE_FALSE(piped_3mf.ok());
+  CHECK(piped_3mf.error().kind == ErrorKind::kIo);
+  Result<Build3mf> piped_build = read_3mf_build(dir.file("pipe.3mf"));
+  REQUIRE_FALSE(piped_build.ok());
+  CHECK(piped_build.error().kind == ErrorKind::kIo);
+
+  // A sparse 3 GiB file takes no disk space but is over the 2 GiB cap.
+  const std::string huge = dir.write("huge.ply", "ply\n");
+  std::error_code ec;
+  fs::resize_file(huge, std::uintmax_t(3) << 30, ec);
+  if (!ec) {
+    Result<Mesh> m = read_mesh(huge);
+    REQUIRE_FALSE(m.ok());
+    CHECK(m.error().kind == ErrorKind::kIo);
+    CHECK(m.error().message.find("3 GiB, more than the 2 GiB limit") != std::string::npos);
+  }
+}
+
+TEST_CASE("headers declaring more than the file holds are refused before reading", "[mesh_io]") {
+  const test::TempDir dir("io_liars");
+  Result<Mesh> off = read_mesh(dir.write("liar.off", "OFF\n2000000000 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n"));
+  REQUIRE_FALSE(off.ok());
+  CHECK(off.error().kind == ErrorKind::kParse);
+  CHECK(off.error().message.find("header declares 2000000000 vertices") != std::string::npos);
+  CHECK(off.error().message.find("need at least") != std::string::npos);
+
+  const std::string ply_head =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 2000000000\n"
+      "property float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  Result<Mesh> ply = read_mesh(dir.write("liar.ply", ply_head + std::string(100, '\0')));
+  REQUIRE_FALSE(ply.ok());
+  CHECK(ply.error().kind == ErrorKind::kParse);
+  CHECK(ply.error().message.find("2000000000 'vertex'") != std::string::npos);
+  CHECK(ply.error().message.find("24000000001 bytes") != std::string::npos);
+
+  const std::string ascii =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty double x\nproperty double y\n"
+      "property double z\nelement face 1000000\nproperty list uchar int vertex_indices\n"
+      "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  Result<Mesh> ascii_liar = read_mesh(dir.write("liar_ascii.ply", ascii));
+  REQUIRE_FALSE(ascii_liar.ok());
+  CHECK(ascii_liar.error().message.find("1000000 'face'") != std::string::npos);
+}
+
+TEST_CASE("PLY elements without properties are skipped however large their count", "[mesh_io]") {
+  const test::TempDir dir("io_ply_empty");
+  // Each such element once took ~2^31 empty loop turns; forty of them spun for minutes.
+  std::string ply = "ply\nformat ascii 1.0\n";
+  for (int k = 0; k < 40; ++k) ply += "element nothing" + std::to_string(k) + " 2147483647\n";
+  ply +=
+      "element vertex 3\nproperty double x\nproperty double y\nproperty double z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  const auto start = std::chrono::steady_clock::now();
+  Result<Mesh> m = read_mesh(dir.write("empty_elements.ply", ply));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  INFO((m ? "" : m.error().message));
+  REQUIRE(m.ok());
+  CHECK(m->vertices.size() == 3);
+  CHECK(m->faces.size() == 1);
+  CHECK(seconds < 1.0);
+}
+
+TEST_CASE("a 3MF build's objects and item transforms read back as written", "[mesh_io]") {
+  const test::TempDir dir("io_3mf_build");
+  Build3mf build;
+  build.objects = {make_cube(1.0), make_box(Vec3(0, 0, 0), Vec3(0.25, 0.5, 2))};
+  Build3mfItem turned;
+  turned.object = 0;
+  turned.linear << 0, -1, 0, 1, 0, 0, 0, 0, 1;  // a quarter turn about z
+  turned.translation = Vec3(1.5, 0.25, -3.0);
+  Build3mfItem plain;
+  plain.object = 1;
+  Build3mfItem tilted;  // short decimals, not floats: the file holds "0.6", read back as the float nearest to it
+  tilted.object = 0;
+  tilted.linear << 0.6, -0.8, 0, 0.8, 0.6, 0, 0, 0, 1;
+  tilted.translation = Vec3(0.1, 2.5, -3.25);
+  build.items = {turned, plain, tilted};
+  const std::string path = dir.file("build.3mf");
+  REQUIRE(write_3mf_build(path, build).ok());
+
+  Result<Build3mf> back = read_3mf_build(path);
+  INFO((back ? "" : back.error().message));
+  REQUIRE(back.ok());
+  REQUIRE(back->objects.size() == 2);
+  REQUIRE(back->items.size() == 3);
+  for (size_t k = 0; k < 2; ++k) {
+    CHECK(back->objects[k].faces == build.objects[k].faces);
+    CHECK(back->objects[k].vertices == build.objects[k].vertices);
+  }
+  for (size_t i = 0; i < 3; ++i) {
+    INFO("item " << i);
+    CHECK(back->items[i].object == build.items[i].object);
+    CHECK(back->items[i].linear == build.items[i].linear.cast<float>().cast<double>());
+    CHECK(back->items[i].translation == build.items[i].translation.cast<float>().cast<double>());
+  }
+  CHECK(back->items[0].linear(0, 1) == -1.0);
+  CHECK(back->items[0].translation == Vec3(1.5, 0.25, -3.0));
+  CHECK(back->items[1].linear == Mat3::Identity());
+
+  // write_3mf: one object per mesh, identity transforms.
+  REQUIRE(write_3mf(dir.file("plain.3mf"), build.objects).ok());
+  Result<Build3mf> plain_back = read_3mf_build(dir.file("plain.3mf"));
+  REQUIRE(plain_back.ok());
+  REQUIRE(plain_back->items.size() == 2);
+  CHECK(plain_back->items[1].object == 1);
+  CHECK(plain_back->items[1].translation == Vec3::Zero());
+
+  Build3mf dangling = build;
+  dangling.items[2].object = 7;
+  Status refused = write_3mf_build(dir.file("dangling.3mf"), dangling);
+  REQUIRE_FALSE(refused.ok());
+  CHECK(refused.error().kind == ErrorKind::kBadIndex);
+  Result<Build3mf> garbage = read_3mf_build(dir.write("garbage.3mf", "PK\x03\x04 not really a zip"));
+  REQUIRE_FALSE(garbage.ok());
+  CHECK(garbage.error().kind == ErrorKind::kParse);
+  CHECK(garbage.error().message.find(dir.file("garbage.3mf")) == 0);
+}
+
+TEST_CASE("lib3mf 1.8 writes 3MF coordinates with 6 decimals, transforms with 6 digits", "[mesh_io]") {
+  // Measured, and pinned so that a change of writer is noticed: a 3MF written
+  // here holds less than a float. What `ipack validate FILE.3mf` certifies is
+  // what the file holds.
+  const test::TempDir dir("io_3mf_precision");
+  Build3mf build;
+  build.objects = {make_cube(1.0)};
+  build.objects[0].vertices[0] = Vec3(1.0 / 3.0, 1.23456789e-5, 0.5);
+  Build3mfItem item;
+  item.translation = Vec3(1e5 / 7.0, 0, 0);
+  build.items = {item};
+  REQUIRE(write_3mf_build(dir.file("p.3mf"), build).ok());
+  Result<Build3mf> back = read_3mf_build(dir.file("p.3mf"));
+  REQUIRE(back.ok());
+  const Vec3 v = back->objects[0].vertices[0];
+  CHECK(v.x() == double(0.333333f));
+  CHECK(v.y() == double(0.000012f));
+  CHECK(v.z() == 0.5);
+  CHECK(back->items[0].translation.x() == double(14285.7f));
 }
