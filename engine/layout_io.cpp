@@ -1,14 +1,13 @@
 #include "engine/layout_io.h"
 
+#include "geometry/file_io.h"
+
 #include <nlohmann/json.hpp>
 
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
-#include <unistd.h>
+#include <initializer_list>
 
 namespace ipack::engine {
 namespace {
@@ -31,6 +30,20 @@ const json& require(const json& obj, const char* key, const std::string& where) 
   return *it;
 }
 
+// A misspelt key is refused, not ignored: "translaton" would otherwise be
+// reported as a missing "translation", "seeed" not at all.
+void only_keys(const json& obj, std::initializer_list<const char*> keys, const std::string& where) {
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    bool known = false;
+    for (const char* k : keys) known |= it.key() == k;
+    if (known) continue;
+    std::string expected;
+    for (const char* k : keys) expected += std::string(expected.empty() ? "" : ", ") + k;
+    throw FieldError{ErrorKind::kParse, where.empty() ? it.key() : where + "." + it.key(),
+                     "is not a known key (expected " + expected + ")"};
+  }
+}
+
 double number(const json& j, const std::string& field) {
   if (!j.is_number()) throw FieldError{ErrorKind::kParse, field, "is not a number"};
   const double v = j.get<double>();
@@ -43,8 +56,20 @@ std::string string(const json& j, const std::string& field) {
   return j.get<std::string>();
 }
 
-std::int64_t integer(const json& j, const std::string& field) {
+double non_negative(const json& j, const std::string& field) {
+  const double v = number(j, field);
+  if (v < 0.0) throw FieldError{ErrorKind::kParse, field, "is negative"};
+  return v;
+}
+
+// An integer within [lo, hi]; JSON's unsigned integers above INT64_MAX are
+// out of range rather than wrapped.
+std::int64_t integer(const json& j, const std::string& field, std::int64_t lo, std::int64_t hi) {
   if (!j.is_number_integer()) throw FieldError{ErrorKind::kParse, field, "is not an integer"};
+  const bool too_large = j.is_number_unsigned() && j.get<std::uint64_t>() > std::uint64_t(hi);
+  if (too_large || j.get<std::int64_t>() < lo || j.get<std::int64_t>() > hi)
+    throw FieldError{ErrorKind::kParse, field,
+                     "is out of range (" + std::to_string(lo) + " to " + std::to_string(hi) + ")"};
   return j.get<std::int64_t>();
 }
 
@@ -69,22 +94,24 @@ geometry::Vec3 vec3(const json& j, const std::string& field) {
 
 Layout parse_layout(const json& root) {
   if (!root.is_object()) throw FieldError{ErrorKind::kParse, "(root)", "is not an object"};
+  only_keys(root, {"format", "container", "items", "unplaced", "stats"}, "");
   const std::string format = string(require(root, "format", ""), "format");
   if (format != kLayoutFormat)
     throw FieldError{ErrorKind::kUnsupportedFormat, "format",
                      "is \"" + format + "\", expected \"" + std::string(kLayoutFormat) + "\""};
   Layout layout;
-  layout.container_mesh = string(require(require(root, "container", ""), "mesh", "container"), "container.mesh");
+  const json& container = require(root, "container", "");
+  if (container.is_object()) only_keys(container, {"mesh"}, "container");
+  layout.container_mesh = string(require(container, "mesh", "container"), "container.mesh");
   const json& items = require(root, "items", "");
   if (!items.is_array()) throw FieldError{ErrorKind::kParse, "items", "is not an array"};
   layout.items.reserve(items.size());
   for (std::size_t i = 0; i < items.size(); ++i) {
     const std::string f = "items[" + std::to_string(i) + "]";
     const json& it = items[i];
+    if (it.is_object()) only_keys(it, {"id", "mesh", "rotation", "translation"}, f);
     LayoutItem item;
-    const std::int64_t id = integer(require(it, "id", f), f + ".id");
-    if (id < INT32_MIN || id > INT32_MAX) throw FieldError{ErrorKind::kParse, f + ".id", "is out of range"};
-    item.id = int(id);
+    item.id = int(integer(require(it, "id", f), f + ".id", INT32_MIN, INT32_MAX));
     item.mesh = string(require(it, "mesh", f), f + ".mesh");
     item.pose.rotation = rotation(require(it, "rotation", f), f + ".rotation");
     item.pose.translation = vec3(require(it, "translation", f), f + ".translation");
@@ -94,18 +121,19 @@ Layout parse_layout(const json& root) {
     if (!u->is_array()) throw FieldError{ErrorKind::kParse, "unplaced", "is not an array"};
     for (std::size_t i = 0; i < u->size(); ++i) {
       const std::string f = "unplaced[" + std::to_string(i) + "]";
+      const json& entry = (*u)[i];
+      if (entry.is_object()) only_keys(entry, {"mesh", "count"}, f);
       UnplacedEntry e;
-      e.mesh = string(require((*u)[i], "mesh", f), f + ".mesh");
-      const std::int64_t count = integer(require((*u)[i], "count", f), f + ".count");
-      if (count < 0 || count > INT32_MAX) throw FieldError{ErrorKind::kParse, f + ".count", "is out of range"};
-      e.count = int(count);
+      e.mesh = string(require(entry, "mesh", f), f + ".mesh");
+      e.count = int(integer(require(entry, "count", f), f + ".count", 0, INT32_MAX));
       layout.unplaced.push_back(std::move(e));
     }
   }
   if (auto s = root.find("stats"); s != root.end()) {
     if (!s->is_object()) throw FieldError{ErrorKind::kParse, "stats", "is not an object"};
+    only_keys(*s, {"coverage", "container_volume", "packed_volume", "seconds", "seed"}, "stats");
     auto opt = [&](const char* key, double& out) {
-      if (auto v = s->find(key); v != s->end()) out = number(*v, std::string("stats.") + key);
+      if (auto v = s->find(key); v != s->end()) out = non_negative(*v, std::string("stats.") + key);
     };
     opt("coverage", layout.stats.coverage);
     opt("container_volume", layout.stats.container_volume);
@@ -133,14 +161,11 @@ std::string quoted(const std::string& s) { return json(s).dump(-1, ' ', false, j
 }  // namespace
 
 Result<Layout> read_layout(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return make_error(ErrorKind::kIo, path + ": cannot open layout file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) return make_error(ErrorKind::kIo, path + ": cannot read layout file");
+  Result<std::string> text = geometry::read_input_file(path, geometry::kMaxJsonFileBytes, "layout file");
+  if (!text) return text.error();
   json root;
   try {
-    root = json::parse(buffer.str());
+    root = json::parse(*text);
   } catch (const json::parse_error& e) {
     return make_error(ErrorKind::kParse, path + ": not valid JSON (" + std::string(e.what()) + ")");
   } catch (const json::out_of_range& e) {
@@ -204,26 +229,7 @@ std::string resolve_relative(const std::string& layout_path, const std::string& 
 }
 
 Status write_file_atomically(const std::string& path, const std::string& text) {
-  static std::atomic<unsigned> counter{0};
-  const std::string tmp = path + ".tmp." + std::to_string(::getpid()) + "." + std::to_string(counter++);
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) return make_error(ErrorKind::kIo, path + ": cannot create temporary file " + tmp);
-    out.write(text.data(), std::streamsize(text.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::remove(tmp.c_str());
-      return make_error(ErrorKind::kIo, path + ": write failed (disk full?)");
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    return make_error(ErrorKind::kIo, path + ": cannot rename temporary file into place (" + ec.message() + ")");
-  }
-  return Ok{};
+  return geometry::write_file_atomically(path, text);
 }
 
 }  // namespace ipack::engine

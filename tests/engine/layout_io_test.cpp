@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sys/stat.h>
+#include <unistd.h>
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -111,9 +113,10 @@ TEST_CASE("layout reader: malformed files are errors naming file and field", "[l
       {R"({"format": "ipack.layout/1", "items": []})", ErrorKind::kParse, "container"},
       {R"({"format": "ipack.layout/1", "container": {}, "items": []})", ErrorKind::kParse, "container.mesh"},
       {R"({"format": "ipack.layout/1", "container": {"mesh": "b.off"}})", ErrorKind::kParse, "items"},
-      {layout_with_item(R"({"id": 0, "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,0,0]})"), ErrorKind::kParse,
-       "items[0].mesh"},
-      {layout_with_item(R"({"id": 0, "mesh": "m.off", "translation": [0,0,0]})"), ErrorKind::kParse, "items[0].rotation"},
+      {layout_with_item(R"({"id": 0, "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,0,0]})"),
+       ErrorKind::kParse, "items[0].mesh"},
+      {layout_with_item(R"({"id": 0, "mesh": "m.off", "translation": [0,0,0]})"), ErrorKind::kParse,
+       "items[0].rotation"},
       {layout_with_item(R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]]})"), ErrorKind::kParse,
        "items[0].translation"},
       {layout_with_item(R"({"mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,0,0]})"),
@@ -122,16 +125,46 @@ TEST_CASE("layout reader: malformed files are errors naming file and field", "[l
        ErrorKind::kParse, "items[0].rotation"},
       {layout_with_item(R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1],[0,0,1]], "translation": [0,0,0]})"),
        ErrorKind::kParse, "items[0].rotation[1]"},
-      {layout_with_item(R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,"x"],[0,0,1]], "translation": [0,0,0]})"),
+      {layout_with_item(
+           R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,"x"],[0,0,1]], "translation": [0,0,0]})"),
        ErrorKind::kParse, "items[0].rotation[1][2]"},
       {layout_with_item(R"({"id": 0, "mesh": "m.off", "rotation": [1,0,0,0,1,0,0,0,1], "translation": [0,0,0]})"),
        ErrorKind::kParse, "items[0].rotation"},
-      {layout_with_item(R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,1e999,0]})"),
+      {layout_with_item(
+           R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,1e999,0]})"),
        ErrorKind::kNonFinite, "1e999"},
-      {layout_with_item(R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,NaN,0]})"),
+      {layout_with_item(
+           R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,NaN,0]})"),
        ErrorKind::kParse, "JSON"},
       {layout_with_item(std::string(kItem) + ", " + kItem).substr(0, 120), ErrorKind::kParse, "JSON"},
       {"[1, 2]", ErrorKind::kParse, "(root)"},
+      // Misspelt keys are named, at every level, rather than ignored or reported as a missing key.
+      {R"({"format": "ipack.layout/1", "container": {"mesh": "b.off"}, "items": [], "stat": {}})", ErrorKind::kParse,
+       "field stat is not a known key"},
+      {R"({"format": "ipack.layout/1", "container": {"mesh": "b.off", "colour": 1}, "items": []})", ErrorKind::kParse,
+       "container.colour"},
+      {layout_with_item(R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translaton": [0,0,0]})"),
+       ErrorKind::kParse, "items[0].translaton is not a known key"},
+      {R"({"format": "ipack.layout/1", "container": {"mesh": "b.off"}, "items": [], "unplaced": [{"mesh": "a", "cnt": 1}]})",
+       ErrorKind::kParse, "unplaced[0].cnt"},
+      {R"({"format": "ipack.layout/1", "container": {"mesh": "b.off"}, "items": [], "stats": {"seeed": 1}})",
+       ErrorKind::kParse, "stats.seeed"},
+      // Integers out of range are refused, not wrapped (2^64 - 1 once read as id -1).
+      {layout_with_item(
+           R"({"id": 18446744073709551615, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,0,0]})"),
+       ErrorKind::kParse, "items[0].id is out of range"},
+      {layout_with_item(
+           R"({"id": 1.5, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,0,0]})"),
+       ErrorKind::kParse, "items[0].id is not an integer"},
+      {R"({"format": "ipack.layout/1", "container": {"mesh": "b.off"}, "items": [], "unplaced": [{"mesh": "a", "count": -2}]})",
+       ErrorKind::kParse, "unplaced[0].count is out of range"},
+      {R"({"format": "ipack.layout/1", "container": {"mesh": "b.off"}, "items": [], "stats": {"seconds": -1}})",
+       ErrorKind::kParse, "stats.seconds is negative"},
+      {layout_with_item(R"({"id": 0, "mesh": 3, "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,0,0]})"),
+       ErrorKind::kParse, "items[0].mesh is not a string"},
+      {layout_with_item(
+           R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,"1",0]})"),
+       ErrorKind::kParse, "items[0].translation[1] is not a number"},
   };
   for (const Case& c : cases) {
     INFO(c.text);
@@ -168,4 +201,18 @@ TEST_CASE("mesh paths resolve against the layout's directory", "[layout_io]") {
   CHECK(resolve_relative("out/run/layout.json", "../b.off") == "out/b.off");
   CHECK(resolve_relative("layout.json", "a.off") == "a.off");
   CHECK(resolve_relative("out/layout.json", "/abs/a.off") == "/abs/a.off");
+}
+
+TEST_CASE("layout reader: a named pipe or a directory is refused at once, naming the file", "[layout_io]") {
+  TempDir dir;
+  const std::string fifo = dir.file("pipe.json");
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  auto piped = read_layout(fifo);  // an ifstream would block here until a writer opened the pipe
+  REQUIRE_FALSE(piped.ok());
+  CHECK(piped.error().kind == ErrorKind::kIo);
+  CHECK(piped.error().message.find(fifo) == 0);
+  CHECK(piped.error().message.find("named pipe") != std::string::npos);
+  auto directory = read_layout(dir.path.string());
+  REQUIRE_FALSE(directory.ok());
+  CHECK(directory.error().message.find("directory") != std::string::npos);
 }
