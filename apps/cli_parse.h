@@ -1,13 +1,18 @@
 #pragma once
 // Argument parsing shared by the subcommands. CLI11 reports --help and usage
 // errors by throwing; every command prints them the same way and maps them to
-// the same exit codes, so the try/catch lives here once.
+// the same exit codes, so the try/catch lives here once. The value checks are
+// here too: CLI11's own Range lets NaN through and prints infinite bounds with
+// 300 digits, and its unsigned conversion wraps "-1" to 2^64 - 1.
 
 #include "apps/commands.h"
+#include "apps/param_table.h"
 
 #include <CLI/CLI.hpp>
 
+#include <limits>
 #include <optional>
+#include <string>
 
 namespace ipack::apps {
 
@@ -27,5 +32,23 @@ namespace ipack::apps {
   }
   return std::nullopt;
 }
+
+/// A check for a numeric option: the value must be finite and in `range`
+/// (whole, for an integer range). NaN and inf are refused for every option.
+/// @param range accepted values; the error and --help describe it in words
+/// @return the validator, to pass to CLI::Option::check
+CLI::Validator value_in(const ValueRange& range);
+
+/// Any finite number (coordinates, directions).
+inline const ValueRange kAnyFinite{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity(),
+                                   false};
+/// A finite number >= 0 (times, clearances).
+inline const ValueRange kNonNegative{0.0, std::numeric_limits<double>::infinity(), false};
+/// --threads: 0 (all cores) to 4096.
+inline const ValueRange kThreadCount{0.0, 4096.0, true};
+
+/// A check for an unsigned 64-bit option such as --seed: decimal digits only,
+/// at most 2^64 - 1 (a minus sign is refused instead of wrapping).
+CLI::Validator unsigned_64();
 
 }  // namespace ipack::apps

@@ -4,6 +4,7 @@
 
 #include "apps/cli_parse.h"
 #include "apps/commands.h"
+#include "apps/param_table.h"
 #include "engine/continuous/growth.h"
 #include "engine/continuous/overlap_guard.h"
 #include "engine/object_geometry.h"
@@ -79,15 +80,24 @@ int run_grow(int argc, char** argv) {
   app.add_option("--container", container_path, "container mesh (closed)")->required();
   app.add_option("--object", object_path, "object mesh (closed)")->required();
   app.add_option("--out", out_dir, "directory for grown.off, container.off and layout.json");
-  app.add_option("--seed", params.seed, "seed of the tetrahedralization jitter")->capture_default_str();
+  // The settings pack also has are checked against pack's ranges.
+  const std::vector<ParamField> fields = param_fields(params);
+  app.add_option("--seed", params.seed, "seed of the tetrahedralization jitter")
+      ->capture_default_str()
+      ->check(unsigned_64());
   app.add_option("--max-rotation", params.growth.max_rotation, "rotation bound per step, radians (pi/12)")
-      ->capture_default_str();
-  app.add_option("--iterations", iterations, "iteration limit")->capture_default_str()->check(CLI::PositiveNumber);
+      ->capture_default_str()
+      ->check(value_in(value_range(*find_param(fields, "max-rotation"))));
+  app.add_option("--iterations", iterations, "iteration limit")
+      ->capture_default_str()
+      ->check(value_in({1.0, 1e6, true}));
   app.add_option("--tolerance", tolerance, "stop when the relative scale gain of an iteration is below this")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(value_in({0.0, 1.0, false}));
   app.add_option("--sample-spacing", params.growth.sample_spacing,
                  "object surface sample spacing, times its bounding radius")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(value_in(value_range(*find_param(fields, "sample-spacing"))));
   if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
   const auto t0 = std::chrono::steady_clock::now();
 

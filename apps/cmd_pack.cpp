@@ -37,7 +37,9 @@ void add_param_flags(CLI::App& app, Params& p) {
   for (const ParamField& f : param_fields(p))
     std::visit(
         [&](auto* field) {
-          app.add_option(std::string("--") + f.name, *field, f.help)->capture_default_str()->check(CLI::Range(f.lo, f.hi));
+          app.add_option(std::string("--") + f.name, *field, f.help)
+              ->capture_default_str()
+              ->check(value_in(value_range(f)));
         },
         f.field);
 }
@@ -174,10 +176,11 @@ int run_pack(int argc, char** argv) {
   app.add_option("--object,-o", objects, "object mesh with optional copy count, MESH[:COUNT] (repeatable)");
   app.add_option("--out", out_dir, "output directory (created)")->required();
   app.add_option("--seed", params.seed, "random seed; same seed and thread count give the same layout")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(unsigned_64());
   app.add_option("--time-limit", time_limit, "stop at the next safe point after this many seconds (0 = none)")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--threads", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+      ->check(value_in(kNonNegative));
+  app.add_option("--threads", threads, "worker threads (0 = all cores)")->check(value_in(kThreadCount));
   app.add_flag("--quiet,-q", quiet, "no progress on stderr");
   app.add_flag("--verbose,-v", verbose, "also print where each growth iteration's time went");
   add_param_flags(app, params);

@@ -69,9 +69,16 @@ int run_render(int argc, char** argv) {
   app.add_option("--container", container_path, "instead of a layout: container mesh ...");
   app.add_option("--items", items_path, "... and one mesh of all items (e.g. pack's grown.ply); components get colours");
   app.add_option("--out", out, "PNG file to write")->required();
-  app.add_option("--width", options.width, "image width in pixels")->capture_default_str()->check(CLI::Range(16, 8000));
-  app.add_option("--height", options.height, "image height in pixels")->capture_default_str()->check(CLI::Range(16, 8000));
-  app.add_option("--view", view, "viewing direction x,y,z (the camera looks along it)")->delimiter(',')->expected(3);
+  app.add_option("--width", options.width, "image width in pixels")
+      ->capture_default_str()
+      ->check(value_in({16, 8000, true}));
+  app.add_option("--height", options.height, "image height in pixels")
+      ->capture_default_str()
+      ->check(value_in({16, 8000, true}));
+  app.add_option("--view", view, "viewing direction x,y,z (the camera looks along it)")
+      ->delimiter(',')
+      ->expected(3)
+      ->check(value_in(kAnyFinite));
   bool no_container = false;
   app.add_flag("--no-container", no_container, "do not draw the container's walls");
   if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;

@@ -53,20 +53,25 @@ int run_shapes(int argc, char** argv) {
   app.add_option("kind", kind, "shape kind (see above)")->required();
   app.add_option("--out,-o", out, "output file (.off .obj .ply .stl .3mf); a directory for cube-pieces")->required();
   app.add_option("--size", size,
-                 "cube/tetrahedron/l-piece/cube-pieces: one edge length (default 1); box: X Y Z (default 1 1 1)")
+                 "cube/tetrahedron/l-piece/cube-pieces: one edge length (default 1)->check(value_in(kAnyFinite)); box: "
+                 "X Y Z (default 1 1 1)")
       ->expected(1, 3);
-  app.add_option("--radius", radius, "sphere, cylinder radius (default 0.5)");
-  app.add_option("--radii", radii, "ellipsoid semi-axes A B C (default 1 0.5 0.25)")->expected(3);
-  app.add_option("--height", height, "cylinder height (default 1)");
-  app.add_option("--major", major, "torus ring radius R (default 1)");
-  app.add_option("--minor", minor, "torus tube radius r < R (default 0.25)");
+  app.add_option("--radius", radius, "sphere, cylinder radius (default 0.5)")->check(value_in(kAnyFinite));
+  app.add_option("--radii", radii, "ellipsoid semi-axes A B C (default 1 0.5 0.25)")
+      ->expected(3)
+      ->check(value_in(kAnyFinite));
+  app.add_option("--height", height, "cylinder height (default 1)")->check(value_in(kAnyFinite));
+  app.add_option("--major", major, "torus ring radius R (default 1)")->check(value_in(kAnyFinite));
+  app.add_option("--minor", minor, "torus tube radius r < R (default 0.25)")->check(value_in(kAnyFinite));
   app.add_option("--segments", segments, "sphere/ellipsoid/torus/cylinder segments around z (>= 3)");
   app.add_option("--rings", rings, "sphere/ellipsoid latitude rings (>= 2)");
   app.add_option("--tube-segments", tube_segments, "torus segments around the tube (>= 3)");
   app.add_option("--index", index, "l-piece: which half, 0 or 1 (1 is 0 turned 180 deg about the cube's z axis)");
   app.add_option("--n", n, "cube-pieces: pieces per axis (default 4: the 64 cubes of Fig. 12)");
   app.add_option("--format", format, "cube-pieces: file extension of the pieces (default off)");
-  app.add_option("--center", center, "translate the shape so its origin lands here (default 0 0 0)")->expected(3);
+  app.add_option("--center", center, "translate the shape so its origin lands here (default 0 0 0)")
+      ->expected(3)
+      ->check(value_in(kAnyFinite));
   app.footer(
       "examples:\n"
       "  ipack shapes cube --size 0.5 --out cube.off\n"

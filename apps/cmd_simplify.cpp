@@ -28,8 +28,10 @@ int run_simplify(int argc, char** argv) {
   double ratio = 0.0;
   app.add_option("input", in, "mesh to simplify (.off .obj .stl .ply)")->required();
   app.add_option("output", out, "mesh to write (.off .obj .stl .ply .3mf)")->required();
-  auto* by_count = app.add_option("--vertices", vertices, "target number of vertices (>= 4)")->check(CLI::Range(4, 1 << 30));
-  auto* by_ratio = app.add_option("--ratio", ratio, "fraction of the vertices to keep, in (0, 1]");
+  auto* by_count =
+      app.add_option("--vertices", vertices, "target number of vertices (>= 4)")->check(value_in({4, 1 << 30, true}));
+  auto* by_ratio =
+      app.add_option("--ratio", ratio, "fraction of the vertices to keep, in (0, 1]")->check(value_in(kAnyFinite));
   by_count->excludes(by_ratio);
   by_ratio->excludes(by_count);
   if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;

@@ -118,9 +118,9 @@ int run_validate(int argc, char** argv) {
   int threads = 0;
   app.add_option("layout", layout_path, "layout file (ipack.layout/1)")->required();
   app.add_option("--clearance", clearance, "required gap between items and to the container wall (mesh units)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(value_in(kNonNegative));
   app.add_option("--json", json_path, "also write a machine-readable report here");
-  app.add_option("--threads", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  app.add_option("--threads", threads, "worker threads (0 = all cores)")->check(value_in(kThreadCount));
   app.footer(
       "example:\n"
       "  ipack validate result/layout.json --clearance 0.001 --json result/validate.json\n\n"

@@ -1,6 +1,37 @@
 #include "apps/param_table.h"
 
+#include <cmath>
+#include <cstdio>
+
 namespace ipack::apps {
+
+namespace {
+
+std::string bound_text(double v, bool integer) {
+  char buf[40];
+  if (integer && std::abs(v) < 9e18)
+    std::snprintf(buf, sizeof buf, "%lld", (long long)v);
+  else
+    std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
+
+bool ValueRange::contains(double value) const {
+  return std::isfinite(value) && value >= lo && value <= hi && (!integer || value == std::floor(value));
+}
+
+std::string ValueRange::text() const {
+  const std::string kind = integer ? "a whole number" : "a number";
+  const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+  if (has_lo && has_hi)
+    return integer ? kind + " from " + bound_text(lo, true) + " to " + bound_text(hi, true)
+                   : kind + " in [" + bound_text(lo, false) + ", " + bound_text(hi, false) + "]";
+  if (has_lo) return kind + " >= " + bound_text(lo, integer);
+  if (has_hi) return kind + " <= " + bound_text(hi, integer);
+  return integer ? kind : "a finite number";
+}
 
 std::vector<ParamField> param_fields(engine::Params& p) {
   return {
@@ -55,6 +86,16 @@ std::vector<ParamField> param_fields(engine::Params& p) {
       {"lod-alpha", "alpha of the level-of-detail curve rho(k) (paper: 0.05)", &p.lod.alpha, 1e-4, 1.0},
       {"lod-beta", "beta of rho(k), in (0,1) (paper: 0.5)", &p.lod.beta, 0.01, 0.99},
   };
+}
+
+ValueRange value_range(const ParamField& field) {
+  return {field.lo, field.hi, std::holds_alternative<int*>(field.field)};
+}
+
+const ParamField* find_param(const std::vector<ParamField>& fields, const std::string& name) {
+  for (const ParamField& f : fields)
+    if (name == f.name) return &f;
+  return nullptr;
 }
 
 std::string json_key(const ParamField& field) {

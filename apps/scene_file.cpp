@@ -1,21 +1,129 @@
 #include "apps/scene_file.h"
 
 #include "apps/param_table.h"
+#include "geometry/file_io.h"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cstdint>
 #include <filesystem>
-#include <fstream>
+#include <initializer_list>
+#include <limits>
 
 namespace ipack::apps {
 
 namespace {
 
 namespace fs = std::filesystem;
+using nlohmann::json;
 
-Error scene_error(const std::string& path, const std::string& what) {
-  return make_error(ErrorKind::kParse, path + ": " + what);
+constexpr int kMaxCount = 1000000;  // as for MESH:COUNT on the command line
+
+// Reading stops at the first defect; the key path ("objects[2].count") and
+// the defect go into the message.
+struct SceneError {
+  ErrorKind kind;
+  std::string key;
+  std::string what;
+};
+
+// A misspelt key ("seeed") is refused, not silently ignored. `where` is
+// "top-level" or "in objects[2]".
+void only_keys(const json& obj, std::initializer_list<const char*> keys, const std::string& where) {
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    bool known = false;
+    for (const char* k : keys) known |= it.key() == k;
+    if (known) continue;
+    std::string expected;
+    for (const char* k : keys) expected += std::string(expected.empty() ? "\"" : ", \"") + k + "\"";
+    const bool top = where == "top-level";
+    throw SceneError{ErrorKind::kParse,
+                     "unknown " + (top ? where + " key \"" + it.key() + "\"" : "key \"" + it.key() + "\" " + where),
+                     "(expected " + expected + ")"};
+  }
+}
+
+std::string shown(const json& value) {
+  std::string text = value.dump(-1, ' ', false, json::error_handler_t::replace);
+  return text.size() > 40 ? text.substr(0, 40) + "..." : text;
+}
+
+// A JSON number within `range`; "3" (a string) or 1.5 for a count are refused, naming the key.
+double number_in(const json& value, const ValueRange& range, const std::string& key) {
+  if (!value.is_number()) throw SceneError{ErrorKind::kParse, key, "must be " + range.text() + ", not " + shown(value)};
+  const double v = value.get<double>();
+  if (!range.contains(v))
+    throw SceneError{ErrorKind::kInvalidArgument, key, "must be " + range.text() + ", not " + shown(value)};
+  return v;
+}
+
+std::string string_value(const json& value, const std::string& key) {
+  if (!value.is_string())
+    throw SceneError{ErrorKind::kParse, key, "must be a string (a mesh path), not " + shown(value)};
+  return value.get<std::string>();
+}
+
+std::uint64_t seed_value(const json& value) {
+  if (!value.is_number_unsigned() && !(value.is_number_integer() && value.get<std::int64_t>() >= 0))
+    throw SceneError{ErrorKind::kInvalidArgument, "\"seed\"",
+                     "must be a whole number from 0 to 18446744073709551615, not " + shown(value)};
+  return value.get<std::uint64_t>();
+}
+
+SceneObject object_entry(const json& o, std::size_t index,
+                         const std::function<std::string(const std::string&)>& resolve) {
+  const std::string where = "objects[" + std::to_string(index) + "]";
+  if (!o.is_object()) throw SceneError{ErrorKind::kParse, where, "must be an object {\"mesh\": ..., \"count\": N}"};
+  only_keys(o, {"mesh", "count"}, "in " + where);
+  if (!o.contains("mesh")) throw SceneError{ErrorKind::kParse, where, "needs \"mesh\""};
+  SceneObject so;
+  so.mesh = resolve(string_value(o["mesh"], where + ".mesh"));
+  if (o.contains("count")) so.count = int(number_in(o["count"], {1, kMaxCount, true}, where + ".count"));
+  return so;
+}
+
+void apply_params(const json& p, engine::Params& params, const std::function<bool(const std::string&)>& given) {
+  if (!p.is_object()) throw SceneError{ErrorKind::kParse, "\"params\"", "must be an object"};
+  const std::vector<ParamField> fields = param_fields(params);
+  for (auto it = p.begin(); it != p.end(); ++it) {
+    const auto f =
+        std::find_if(fields.begin(), fields.end(), [&](const ParamField& x) { return json_key(x) == it.key(); });
+    if (f == fields.end())
+      throw SceneError{ErrorKind::kParse, "parameter \"" + it.key() + "\" in \"params\"", "is unknown"};
+    const double value = number_in(it.value(), value_range(*f), "parameter \"" + it.key() + "\"");
+    if (given(std::string("--") + f->name)) continue;
+    std::visit([&](auto* field) { *field = static_cast<std::decay_t<decltype(*field)>>(value); }, f->field);
+  }
+}
+
+Scene parse_scene(const json& j, const fs::path& base, engine::Params& params, double* time_limit,
+                  const std::function<bool(const std::string&)>& given) {
+  auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (base / p).string(); };
+  if (!j.is_object())
+    throw SceneError{ErrorKind::kParse, "(root)", "must be an object {\"container\": ..., \"objects\": [...]}"};
+  only_keys(j, {"container", "objects", "seed", "time_limit", "params"}, "top-level");
+  Scene scene;
+  if (!j.contains("container"))
+    throw SceneError{ErrorKind::kParse, "\"container\"", "is missing (\"container\": \"MESH\")"};
+  scene.container = resolve(string_value(j["container"], "\"container\""));
+  if (!j.contains("objects") || !j["objects"].is_array() || j["objects"].empty())
+    throw SceneError{ErrorKind::kParse, "\"objects\"",
+                     "must be a non-empty array [{\"mesh\": ..., \"count\": N}, ...]"};
+  for (std::size_t i = 0; i < j["objects"].size(); ++i)
+    scene.objects.push_back(object_entry(j["objects"][i], i, resolve));
+  // Values are checked even when a flag overrides them: a bad file is bad either way.
+  if (j.contains("seed")) {
+    const std::uint64_t seed = seed_value(j["seed"]);
+    if (!given("--seed")) params.seed = seed;
+  }
+  if (j.contains("time_limit")) {
+    const double limit =
+        number_in(j["time_limit"], {0.0, std::numeric_limits<double>::infinity(), false}, "\"time_limit\"");
+    if (!given("--time-limit")) *time_limit = limit;
+  }
+  if (j.contains("params")) apply_params(j["params"], params, given);
+  return scene;
 }
 
 }  // namespace
@@ -52,50 +160,20 @@ Result<Scene> scene_from_arguments(const std::string& container, const std::vect
 
 Result<Scene> read_scene(const std::string& path, engine::Params& params, double* time_limit,
                          const std::function<bool(const std::string&)>& given) {
-  std::ifstream in(path);
-  if (!in) return make_error(ErrorKind::kIo, path + ": cannot open scene file");
-  nlohmann::json j;
+  Result<std::string> text = geometry::read_input_file(path, geometry::kMaxJsonFileBytes, "scene file");
+  if (!text) return text.error();
+  json j;
   try {
-    in >> j;
-  } catch (const nlohmann::json::exception& e) {
-    return scene_error(path, std::string("not valid JSON (") + e.what() + ")");
+    j = json::parse(*text);
+  } catch (const json::exception& e) {
+    return make_error(ErrorKind::kParse, path + ": not valid JSON (" + std::string(e.what()) + ")");
   }
-  const fs::path base = fs::path(path).parent_path();
-  auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (base / p).string(); };
   try {
-    Scene scene;
-    if (!j.is_object() || !j.contains("container") || !j["container"].is_string())
-      return scene_error(path, "needs \"container\": \"MESH\"");
-    scene.container = resolve(j["container"].get<std::string>());
-    if (!j.contains("objects") || !j["objects"].is_array() || j["objects"].empty())
-      return scene_error(path, "needs \"objects\": [{\"mesh\": ..., \"count\": N}, ...]");
-    for (const auto& o : j["objects"]) {
-      if (!o.is_object() || !o.contains("mesh") || !o["mesh"].is_string())
-        return scene_error(path, "every entry of \"objects\" needs \"mesh\"");
-      SceneObject so{resolve(o["mesh"].get<std::string>()), o.value("count", 1)};
-      if (so.count < 1) return scene_error(path, "\"count\" of " + so.mesh + " must be at least 1");
-      scene.objects.push_back(so);
-    }
-    if (j.contains("seed") && !given("--seed")) params.seed = j["seed"].get<std::uint64_t>();
-    if (j.contains("time_limit") && !given("--time-limit")) *time_limit = j["time_limit"].get<double>();
-    if (j.contains("params")) {
-      const auto& p = j["params"];
-      if (!p.is_object()) return scene_error(path, "\"params\" must be an object");
-      const std::vector<ParamField> fields = param_fields(params);
-      for (auto it = p.begin(); it != p.end(); ++it) {
-        const auto f = std::find_if(fields.begin(), fields.end(), [&](const ParamField& x) { return json_key(x) == it.key(); });
-        if (f == fields.end()) return scene_error(path, "unknown parameter \"" + it.key() + "\" in \"params\"");
-        if (given(std::string("--") + f->name)) continue;
-        const double value = it.value().get<double>();
-        if (!(value >= f->lo && value <= f->hi))
-          return scene_error(path, "parameter \"" + it.key() + "\" = " + it.value().dump() + " is outside [" +
-                                       std::to_string(f->lo) + ", " + std::to_string(f->hi) + "]");
-        std::visit([&](auto* field) { *field = static_cast<std::decay_t<decltype(*field)>>(value); }, f->field);
-      }
-    }
-    return scene;
-  } catch (const nlohmann::json::exception& e) {
-    return scene_error(path, std::string("wrong value type (") + e.what() + ")");
+    return parse_scene(j, fs::path(path).parent_path(), params, time_limit, given);
+  } catch (const SceneError& e) {
+    return make_error(e.kind, path + ": " + e.key + " " + e.what);
+  } catch (const json::exception& e) {
+    return make_error(ErrorKind::kParse, path + ": " + std::string(e.what()));
   }
 }
 
