@@ -343,25 +343,30 @@ ValidationReport validate_items(const Mesh& container, const std::vector<Validat
 }
 
 Result<ValidationReport> validate_layout_file(const std::string& layout_path, const ValidateOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
   Result<Layout> layout = read_layout(layout_path);
   if (!layout) return layout.error();
+  return validate_layout(*layout, layout_path, options);
+}
+
+Result<ValidationReport> validate_layout(const Layout& layout, const std::string& layout_path,
+                                         const ValidateOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
 
   auto load = [&](const std::string& relative, const std::string& field) -> Result<Mesh> {
     Result<Mesh> mesh = geometry::load_checked_mesh(resolve_relative(layout_path, relative));
     if (!mesh) return make_error(mesh.error().kind, layout_path + ": " + field + ": " + mesh.error().message);
     return mesh;
   };
-  Result<Mesh> container = load(layout->container_mesh, "container.mesh");
+  Result<Mesh> container = load(layout.container_mesh, "container.mesh");
   if (!container) return container.error();
 
   // Many items share a mesh: each file is read and checked once.
   std::map<std::string, std::unique_ptr<Mesh>> meshes;
   std::map<std::string, double> volumes;
   std::vector<ValidateItem> items;
-  items.reserve(layout->items.size());
-  for (std::size_t i = 0; i < layout->items.size(); ++i) {
-    const LayoutItem& it = layout->items[i];
+  items.reserve(layout.items.size());
+  for (std::size_t i = 0; i < layout.items.size(); ++i) {
+    const LayoutItem& it = layout.items[i];
     const std::string key = resolve_relative(layout_path, it.mesh);
     auto pos = meshes.find(key);
     if (pos == meshes.end()) {

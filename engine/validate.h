@@ -70,8 +70,18 @@ struct ValidationReport {
 ValidationReport validate_items(const geometry::Mesh& container, const std::vector<ValidateItem>& items,
                                 const ValidateOptions& options);
 
-/// Loads the layout's meshes (checked) and certifies it. Errors are bad input
-/// (unreadable layout or mesh), never violations.
+/// Loads the meshes of a layout already read (checked, each file once) and
+/// certifies exactly that layout: the file is not read again, so the report's
+/// item indices are indices into `layout.items`.
+/// @param layout       the layout (read_layout)
+/// @param layout_path  where it came from: mesh paths resolve against its directory, messages name it
+/// @param options      clearance and threads
+/// @return the report; errors are bad input (unreadable or defective mesh), never violations
+Result<ValidationReport> validate_layout(const Layout& layout, const std::string& layout_path,
+                                         const ValidateOptions& options);
+
+/// read_layout + validate_layout. Errors are bad input (unreadable layout or
+/// mesh), never violations.
 Result<ValidationReport> validate_layout_file(const std::string& layout_path, const ValidateOptions& options);
 
 }  // namespace ipack::engine

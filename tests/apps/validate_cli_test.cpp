@@ -73,3 +73,65 @@ TEST_CASE("ipack validate: exit codes 0, 1, 2 and the JSON report", "[validate_c
   CHECK(help.exit_code == 0);
   CHECK(help.output.find("example") != std::string::npos);
 }
+
+TEST_CASE("ipack validate FILE.3mf --container: a build certified as written", "[validate_cli]") {
+  const ipack::test::TempDir tmp("validate_cli_3mf");
+  const fs::path& dir = tmp.path;
+  const std::string box = (dir / "box.off").string();
+  REQUIRE(ipack::geometry::write_mesh(box, ipack::geometry::make_box(Vec3(0, 0, 0), Vec3(4, 3, 3))).ok());
+  auto cube_at = [](const Vec3& t) {
+    ipack::geometry::Mesh m = ipack::geometry::make_cube(1.0);
+    for (Vec3& v : m.vertices) v += t;
+    return m;
+  };
+  const std::string good = (dir / "good.3mf").string(), bad = (dir / "bad.3mf").string();
+  REQUIRE(ipack::geometry::write_3mf(good, {cube_at(Vec3(1.25, 1.5, 1.5)), cube_at(Vec3(2.75, 1.5, 1.5))}).ok());
+  REQUIRE(ipack::geometry::write_3mf(bad, {cube_at(Vec3(1.25, 1.5, 1.5)), cube_at(Vec3(2.0, 1.5, 1.5))}).ok());
+  const std::string report = (dir / "report.json").string();
+
+  const auto certified = run_validate(good + " --container " + box + " --json " + report);
+  INFO(certified.output);
+  CHECK(certified.exit_code == 0);
+  CHECK(certified.output.find("build:") != std::string::npos);
+  CHECK(certified.output.find("CERTIFIED") != std::string::npos);
+  const auto j = nlohmann::json::parse(read_text(report));
+  CHECK(j["build"] == good);
+  CHECK(j["container"] == box);
+  CHECK(j["items"] == 2);
+
+  const auto fused = run_validate(bad + " --container " + box + " --json " + report);
+  CHECK(fused.exit_code == 1);
+  CHECK(fused.output.find("surface-intersection") != std::string::npos);
+  CHECK(fused.output.find("item 0 (object 0) - item 1 (object 1)") != std::string::npos);
+  const auto k = nlohmann::json::parse(read_text(report));
+  REQUIRE(k["violations"].size() == 1);
+  CHECK(k["violations"][0]["object_b"] == 1);
+
+  const auto no_container = run_validate(good);
+  CHECK(no_container.exit_code == 2);
+  CHECK(no_container.output.find("--container") != std::string::npos);
+  ipack::engine::Layout layout;
+  layout.container_mesh = "box.off";
+  const std::string layout_path = (dir / "layout.json").string();
+  REQUIRE(ipack::engine::write_layout(layout_path, layout).ok());
+  CHECK(run_validate(layout_path + " --container " + box).exit_code == 2);
+  const auto help = run_validate("--help");
+  CHECK(help.output.find("3MF") != std::string::npos);
+}
+
+TEST_CASE("ipack pack's packed.3mf can be validated as written", "[validate_cli]") {
+  const ipack::test::TempDir tmp("validate_cli_packed");
+  const std::string scenes = std::string(IPACK_SOURCE_DIR) + "/data/scenes/";
+  const std::string out = tmp.file("out");
+  const auto pack = ipack::test::run_ipack("pack --container " + scenes + "box.off --object " + scenes +
+                                           "cube.off:6 --iterations 2 --regrow-rounds 1 --quiet --seed 3 --out " + out);
+  INFO(pack.output);
+  REQUIRE(pack.exit_code == 0);
+  const auto build = run_validate(out + "/packed.3mf --container " + scenes + "box.off");
+  INFO(build.output);
+  // Certified or not (float rounding may close gaps pack left), the build is read and judged, not refused.
+  CHECK((build.exit_code == 0 || build.exit_code == 1));
+  const auto report = nlohmann::json::parse(read_text(out + "/report.json"));
+  const int placed = report["counts"]["placed"].get<int>();
+  CHECK(build.output.find("items:           " + std::to_string(placed) + "\n") != std::string::npos);
+}
