@@ -129,8 +129,8 @@ TEST_CASE("ipack pack's packed.3mf can be validated as written", "[validate_cli]
   REQUIRE(pack.exit_code == 0);
   const auto build = run_validate(out + "/packed.3mf --container " + scenes + "box.off");
   INFO(build.output);
-  // Certified or not (float rounding may close gaps pack left), the build is read and judged, not refused.
-  CHECK((build.exit_code == 0 || build.exit_code == 1));
+  // pack keeps a clearance that survives the file's rounding: certified as written.
+  CHECK(build.exit_code == 0);
   const auto report = nlohmann::json::parse(read_text(out + "/report.json"));
   const int placed = report["counts"]["placed"].get<int>();
   CHECK(build.output.find("items:           " + std::to_string(placed) + "\n") != std::string::npos);
