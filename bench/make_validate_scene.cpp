@@ -6,12 +6,15 @@
 //   make_validate_scene --check REPORT.json planted.txt
 //       exit 0 when the report lists exactly the planted pairs as overlaps
 //
-// Self-contained (Eigen + nlohmann-json headers) so that the benchmark's
-// ground truth does not come from the code it measures. Non-overlap is
+// Self-contained (Eigen + nlohmann-json headers, and geometry/random.h for
+// distributions that are the same with every standard library) so that the
+// benchmark's ground truth does not come from the code it measures. Non-overlap is
 // decided on the ellipsoids, not the meshes: the mesh is inscribed in its
 // ellipsoid (vertices on it, convex), so disjoint ellipsoids grown by 3 %
 // give disjoint meshes with a gap; and the mesh contains the ellipsoid shrunk
 // to 95 %, so overlapping shrunk ellipsoids give overlapping meshes.
+
+#include "geometry/random.h"  // header-only, the standard library alone
 
 #include <Eigen/Dense>
 #include <nlohmann/json.hpp>
@@ -19,7 +22,6 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
-#include <random>
 #include <set>
 #include <string>
 #include <vector>
@@ -158,9 +160,9 @@ int main(int argc, char** argv) {
   }
   const std::string dir = argv[1];
   const int n = argc > 2 ? std::atoi(argv[2]) : 10;
-  std::mt19937_64 rng(20240611);
-  std::uniform_real_distribution<double> jitter(-kJitter, kJitter);
-  std::normal_distribution<double> gauss;
+  ipack::geometry::Rng rng(20240611);
+  auto jitter = [&] { return ipack::geometry::uniform(rng, -kJitter, kJitter); };
+  auto gauss = [&] { return ipack::geometry::standard_normal(rng); };
   auto index = [n](int x, int y, int z) { return x + n * (y + n * z); };
 
   std::vector<Item> items(std::size_t(n) * n * n);
@@ -168,10 +170,13 @@ int main(int argc, char** argv) {
     for (int y = 0; y < n; ++y)
       for (int x = 0; x < n; ++x) {
         Item& it = items[index(x, y, z)];
-        const Vec3 centre = kSpacing * Vec3(x, y, z) + Vec3(jitter(rng), jitter(rng), jitter(rng));
+        // One draw per statement: the order of a constructor's arguments is unspecified.
+        const double jx = jitter(), jy = jitter(), jz = jitter();
+        const Vec3 centre = kSpacing * Vec3(x, y, z) + Vec3(jx, jy, jz);
         bool ok = false;
         for (int attempt = 0; attempt < 1000 && !ok; ++attempt) {
-          it.r = Eigen::Quaterniond(gauss(rng), gauss(rng), gauss(rng), gauss(rng)).normalized().toRotationMatrix();
+          const double qw = gauss(), qx = gauss(), qy = gauss(), qz = gauss();
+          it.r = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
           it.t = centre;
           ok = true;
           // Neighbours already placed (lower index) within one cell.
@@ -203,9 +208,9 @@ int main(int argc, char** argv) {
   std::vector<Item> planted = items;
   std::vector<std::pair<int, int>> pairs;
   std::set<int> used;
-  std::uniform_int_distribution<int> cell(0, n - 1);
+  auto cell = [&] { return static_cast<int>(ipack::geometry::uniform_index(rng, static_cast<std::uint64_t>(n))); };
   for (int attempt = 0; attempt < 10000 && int(pairs.size()) < kPlanted; ++attempt) {
-    const int x = cell(rng) % (n - 1), y = cell(rng), z = cell(rng);
+    const int x = cell() % (n - 1), y = cell(), z = cell();
     const int a = index(x, y, z), b = index(x + 1, y, z);
     bool near_used = false;
     for (int u : used) {

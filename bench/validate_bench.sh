@@ -12,7 +12,7 @@ ipack="$build/bin/ipack"
 out="$build/bench/validate"
 mkdir -p "$out"
 # Eigen and nlohmann-json only: the ground truth does not come from ipack.
-c++ -O2 -std=c++20 -I/usr/include/eigen3 "$root/bench/make_validate_scene.cpp" -o "$out/make_validate_scene"
+c++ -O2 -std=c++20 -I/usr/include/eigen3 -I"$root" "$root/bench/make_validate_scene.cpp" -o "$out/make_validate_scene"
 "$out/make_validate_scene" "$out" 10
 
 median() { sort -g | awk '{a[NR]=$1} END {print (NR%2) ? a[(NR+1)/2] : (a[NR/2]+a[NR/2+1])/2}'; }

@@ -1,10 +1,11 @@
 #include "geometry/samples.h"
 
+#include "geometry/random.h"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 
 namespace ipack::geometry {
 namespace {
@@ -62,9 +63,8 @@ std::vector<Vec3> random_surface_points(const Mesh& mesh, int count, std::uint64
     cumulative[i] = total;
   }
   if (!(total > 0.0)) return out;
-  std::mt19937_64 rng(seed);
-  // 53-bit uniforms in [0, 1): same sequence on every standard library.
-  auto unit = [&] { return double(rng() >> 11) * 0x1.0p-53; };
+  Rng rng(seed);
+  auto unit = [&] { return uniform01(rng); };
   out.reserve(count);
   for (int s = 0; s < count; ++s) {
     const double target = unit() * total;

@@ -1,5 +1,7 @@
 #include "geometry/tetrahedralize.h"
 
+#include "geometry/random.h"
+
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
@@ -7,7 +9,6 @@
 #include <tbb/parallel_sort.h>
 
 #include <cmath>
-#include <random>
 #include <string>
 
 namespace ipack::geometry {
@@ -102,15 +103,19 @@ Result<LabelledTets> tetrahedralize(std::vector<Vec3> points, std::vector<int> l
 
   std::vector<std::pair<Point, int>> sites;
   sites.reserve(n);
-  std::mt19937_64 rng(params.seed);
+  Rng rng(params.seed);
   const double amp = params.jitter * diag;
-  // 53-bit uniform in [-1, 1) without std::uniform_real_distribution, whose
-  // output is not fixed by the standard.
-  auto unit = [&] { return double(rng() >> 11) * 0x1.0p-52 - 1.0; };
   for (int i = 0; i < n; ++i) {
     const Vec3& p = points[i];
-    if (amp > 0.0) sites.emplace_back(Point(p.x() + amp * unit(), p.y() + amp * unit(), p.z() + amp * unit()), i);
-    else sites.emplace_back(Point(p.x(), p.y(), p.z()), i);
+    if (amp > 0.0) {
+      // One draw per statement: the order of a constructor's arguments is unspecified.
+      const double dx = amp * uniform(rng, -1.0, 1.0);
+      const double dy = amp * uniform(rng, -1.0, 1.0);
+      const double dz = amp * uniform(rng, -1.0, 1.0);
+      sites.emplace_back(Point(p.x() + dx, p.y() + dy, p.z() + dz), i);
+    } else {
+      sites.emplace_back(Point(p.x(), p.y(), p.z()), i);
+    }
   }
 
   LabelledTets out;

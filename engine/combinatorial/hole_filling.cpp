@@ -15,7 +15,6 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
-#include <random>
 
 namespace ipack::engine {
 namespace {
@@ -120,7 +119,7 @@ struct Insertion {
 // paper's suitability, Algorithm 2, for a hole), the newcomers grow alone in
 // their CDT cells, the others holding still: the program turns and moves
 // each to the largest size its hole allows.
-Insertion insert(const Problem& problem, const State& cur, const std::vector<Hole>& holes, std::mt19937_64& rng,
+Insertion insert(const Problem& problem, const State& cur, const std::vector<Hole>& holes, geometry::Rng& rng,
                  const Params& params, Observer& observer) {
   Insertion ins;
   ins.trial = cur;
@@ -242,7 +241,7 @@ State grow_with_neighbours(const Problem& problem, const State& cur, const Inser
 State fill_holes(const Problem& problem, const State& state, const Params& params, Observer& observer) {
   State cur = state;
   if (params.fill.max_failures <= 0) return cur;
-  std::mt19937_64 rng(params.seed ^ 0x5bd1e995ull);
+  geometry::Rng rng(params.seed ^ 0x5bd1e995ull);
   std::vector<Hole> failed;  // holes whose insertions failed: probes in them are skipped
   int failures = 0;
   // With a time limit the rounds go on until it (failed holes are skipped,

@@ -11,7 +11,6 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
-#include <random>
 #include <string>
 
 namespace ipack::engine {
@@ -94,7 +93,7 @@ State restore_stalled(const Problem& problem, const State& state, const OverlapR
 // the least overlapping of params.relax.turns random turns (its energy in
 // *start_energy).
 State with_newcomer(const Problem& problem, const State& state, int shape, const Hole& hole,
-                    const OverlapRelaxation& relaxation, const Params& params, std::mt19937_64& rng,
+                    const OverlapRelaxation& relaxation, const Params& params, geometry::Rng& rng,
                     double* start_energy) {
   State trial = state;
   const auto pick = std::find_if(trial.unplaced.begin(), trial.unplaced.end(),
@@ -128,7 +127,7 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
   int attempt = 0;
   State cur = restore_stalled(problem, state, relaxation, params, observer, attempt);
 
-  std::mt19937_64 rng(params.seed ^ 0x2545f4914f6cdd1dull);
+  geometry::Rng rng(params.seed ^ 0x2545f4914f6cdd1dull);
   std::vector<Hole> holes;
   bool holes_stale = true;
   int failures = 0, inserted = 0;

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 
 namespace ipack::engine {
 namespace {
@@ -30,7 +29,7 @@ Fit suitability(const Problem& problem, const State& state, int slot, int candid
   const double step = params.growth.barrier_step > 0.0 ? params.growth.barrier_step : 0.1;
   std::vector<ObjectState> others = state.objects;  // what the newcomer must clear
   others.erase(others.begin() + slot);
-  std::mt19937_64 rng(seed);
+  geometry::Rng rng(seed);
   for (int trial = 0; trial < std::max(1, trials); ++trial) {
     State cell = state;
     ObjectState& b = cell.objects[slot];

@@ -2,13 +2,13 @@
 
 #include "engine/continuous/overlap_guard.h"
 #include "engine/object_geometry.h"
+#include "geometry/random.h"
 
 #include <tbb/parallel_for.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <numeric>
-#include <random>
 
 namespace ipack::engine {
 
@@ -47,19 +47,22 @@ double worst_relative_error(const std::vector<int>& counts, const std::vector<do
 
 }  // namespace
 
-Mat3 random_rotation(std::mt19937_64& rng, double max_angle) {
-  std::normal_distribution<double> normal;
+Mat3 random_rotation(geometry::Rng& rng, double max_angle) {
+  // One draw per statement: the order of a constructor's arguments is unspecified.
+  double g[4];
   if (max_angle >= M_PI) {
-    Eigen::Quaterniond q(normal(rng), normal(rng), normal(rng), normal(rng));
+    for (double& x : g) x = geometry::standard_normal(rng);
+    Eigen::Quaterniond q(g[0], g[1], g[2], g[3]);
     q.normalize();
     return q.toRotationMatrix();
   }
-  const Vec3 axis = Vec3(normal(rng), normal(rng), normal(rng)).normalized();
-  const double angle = std::uniform_real_distribution<double>(0.0, max_angle)(rng);
+  for (int k = 0; k < 3; ++k) g[k] = geometry::standard_normal(rng);
+  const Vec3 axis = Vec3(g[0], g[1], g[2]).normalized();
+  const double angle = geometry::uniform(rng, 0.0, max_angle);
   return Eigen::AngleAxisd(angle, axis).toRotationMatrix();
 }
 
-std::vector<Vec3> grid_sites(const Problem& problem, int count, std::mt19937_64& rng) {
+std::vector<Vec3> grid_sites(const Problem& problem, int count, geometry::Rng& rng) {
   const geometry::Box3& box = problem.container_box;
   const Vec3 size = box.size();
   const double longest = size.maxCoeff();
@@ -84,24 +87,26 @@ std::vector<Vec3> grid_sites(const Problem& problem, int count, std::mt19937_64&
         }
   }
   if (static_cast<int>(nodes.size()) > count) {  // more centres than objects: a random subset
-    std::shuffle(nodes.begin(), nodes.end(), rng);
+    geometry::shuffle(nodes.begin(), nodes.end(), rng);
     nodes.resize(count);
   }
   return nodes;
 }
 
 std::vector<Vec3> interior_samples(const Problem& problem, int count, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
+  geometry::Rng rng(seed);
   const geometry::Box3& box = problem.container_box;
-  std::uniform_real_distribution<double> ux(box.lo.x(), box.hi.x()), uy(box.lo.y(), box.hi.y()),
-      uz(box.lo.z(), box.hi.z());
   std::vector<Vec3> points;
   points.reserve(count);
   // Candidates in batches, side tests in parallel; a container filling 1 % of
   // its box would need ~100 batches: bounded so a degenerate one cannot hang.
   for (int batch = 0; batch < 400 && int(points.size()) < count; ++batch) {
     std::vector<Vec3> candidates(std::max(1024, count));
-    for (Vec3& c : candidates) c = Vec3(ux(rng), uy(rng), uz(rng));
+    for (Vec3& c : candidates) {
+      const double x = geometry::uniform(rng, box.lo.x(), box.hi.x());
+      const double y = geometry::uniform(rng, box.lo.y(), box.hi.y());
+      c = Vec3(x, y, geometry::uniform(rng, box.lo.z(), box.hi.z()));
+    }
     std::vector<char> inside(candidates.size());
     tbb::parallel_for(size_t(0), candidates.size(), [&](size_t i) {
       inside[i] = problem.container_query->side(candidates[i]) == geometry::Side::kInside;
@@ -150,13 +155,13 @@ std::vector<Vec3> capacity_power_diagram(const std::vector<Vec3>& points, const 
 }
 
 State initial_placement(const Problem& problem, const Params& params, Observer& observer, PlacementStats* stats) {
-  std::mt19937_64 rng(params.seed);
+  geometry::Rng rng(params.seed);
   State state;
 
   // Random selection until the next object would pass r·V(C).
   std::vector<int> order(problem.candidates.size());
   std::iota(order.begin(), order.end(), 0);
-  std::shuffle(order.begin(), order.end(), rng);
+  geometry::shuffle(order.begin(), order.end(), rng);
   const double budget = params.placement.initial_coverage * problem.container_volume;
   double selected_volume = 0.0;
   std::vector<int> selected;
@@ -188,7 +193,7 @@ State initial_placement(const Problem& problem, const Params& params, Observer& 
     sites.clear();
     std::vector<size_t> pick(points.size());
     std::iota(pick.begin(), pick.end(), 0);
-    std::shuffle(pick.begin(), pick.end(), rng);
+    geometry::shuffle(pick.begin(), pick.end(), rng);
     for (size_t j = 0; j < selected.size(); ++j) sites.push_back(points[pick[j % pick.size()]]);
   }
   std::vector<int> assignment;

@@ -8,8 +8,7 @@
 #include "engine/params.h"
 #include "engine/problem.h"
 #include "engine/state.h"
-
-#include <random>
+#include "geometry/random.h"
 
 namespace ipack::engine {
 
@@ -34,7 +33,7 @@ std::vector<Vec3> capacity_power_diagram(const std::vector<Vec3>& points, const 
 
 /// Uniform on SO(3) when max_angle >= π (normalised Gaussian quaternion),
 /// otherwise a turn by an angle uniform in [0, max_angle] about a uniform axis.
-Mat3 random_rotation(std::mt19937_64& rng, double max_angle);
+Mat3 random_rotation(geometry::Rng& rng, double max_angle);
 
 /// Start sites of the power diagram: `count` centres of the cells of a
 /// regular grid over the container's box (each axis split evenly into cells
@@ -43,7 +42,7 @@ Mat3 random_rotation(std::mt19937_64& rng, double max_angle);
 /// which jams equal cubes; a lattice start is a fixed point for a box
 /// container (measured on Fig. 12, see README "Design decisions"). Fewer
 /// than `count` only for a container too thin for the finest grid tried.
-std::vector<Vec3> grid_sites(const Problem& problem, int count, std::mt19937_64& rng);
+std::vector<Vec3> grid_sites(const Problem& problem, int count, geometry::Rng& rng);
 
 /// Points uniformly distributed inside the container (rejection sampling
 /// against the exact side test), seeded.

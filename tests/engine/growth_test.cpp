@@ -2,13 +2,13 @@
 #include "engine/continuous/overlap_guard.h"
 #include "engine/continuous/regrow.h"
 #include "engine/object_geometry.h"
+#include "geometry/random.h"
 #include "geometry/shapes.h"
 #include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <random>
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -90,13 +90,14 @@ TEST_CASE("growth: eight shrunk, randomly turned cubes in a box of side 1.04 all
   params.growth.sample_spacing = Params().growth.sample_spacing;
   auto problem = box_problem(1.04, geometry::make_cube(0.5), 8, params);
   const int seed = GENERATE(7, 8, 9, 10, 11);
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> angle(-M_PI, M_PI), coord(-1.0, 1.0);
+  geometry::Rng rng(seed);
+  auto angle = [&] { return geometry::uniform(rng, -M_PI, M_PI); };
+  auto coord = [&] { return geometry::uniform(rng, -1.0, 1.0); };
   State state;
   for (int k = 0; k < 8; ++k) {
     const Vec3 centre(k & 1 ? 0.26 : -0.26, k & 2 ? 0.26 : -0.26, k & 4 ? 0.26 : -0.26);
-    const Vec3 axis(coord(rng), coord(rng), coord(rng));
-    state.objects.push_back({k, 0, {0.1, axis_rotation(axis, angle(rng)), centre}});
+    const Vec3 axis(coord(), coord(), coord());
+    state.objects.push_back({k, 0, {0.1, axis_rotation(axis, angle()), centre}});
   }
   REQUIRE(intersection_free(*problem, state));
   Observer observer;

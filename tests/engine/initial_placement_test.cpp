@@ -2,13 +2,13 @@
 #include "engine/object_geometry.h"
 #include "engine/validate.h"
 #include "engine/pack.h"
+#include "geometry/random.h"
 #include "geometry/shapes.h"
 
 #include <catch2/catch.hpp>
 
 #include <array>
 #include <cmath>
-#include <random>
 #include <set>
 
 using namespace ipack;
@@ -29,10 +29,10 @@ std::unique_ptr<Problem> cube_problem(double box_side, double cube_side, int cou
 }  // namespace
 
 TEST_CASE("power diagram cells meet their capacities", "[placement]") {
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
+  geometry::Rng rng(7);
+  auto u = [&] { return geometry::uniform01(rng); };
   std::vector<Vec3> points(6000);
-  for (Vec3& p : points) p = Vec3(u(rng), u(rng), u(rng));
+  for (Vec3& p : points) p = Vec3(u(), u(), u());
   const std::vector<double> share = {1, 2, 3, 4};
   std::vector<double> capacities;
   for (double s : share) capacities.push_back(points.size() * s / 10.0);
@@ -113,7 +113,7 @@ TEST_CASE("grid start: 64 equal objects in a box container start on its 4x4x4 la
   Params params;
   params.lod.edge_ratios = {};
   auto problem = cube_problem(1.0, 0.2, 64, params);
-  std::mt19937_64 rng(1);
+  geometry::Rng rng(1);
   const std::vector<Vec3> sites = grid_sites(*problem, 64, rng);
   REQUIRE(sites.size() == 64);
   std::set<std::array<int, 3>> cells;
@@ -135,7 +135,7 @@ TEST_CASE("grid start: in a torus the sites are inside and as many as the object
   auto pr = build_problem("torus.off", geometry::make_torus(1.0, 0.4, 48, 24),
                           {{"cube.off", geometry::make_cube(0.1), 30}}, params);
   REQUIRE(pr.ok());
-  std::mt19937_64 rng(2);
+  geometry::Rng rng(2);
   const std::vector<Vec3> sites = grid_sites(*pr.value(), 30, rng);
   REQUIRE(sites.size() == 30);
   for (const Vec3& s : sites) CHECK(pr.value()->container_query->side(s) == geometry::Side::kInside);

@@ -1,4 +1,5 @@
 #include "engine/layout_io.h"
+#include "geometry/random.h"
 
 #include <catch2/catch.hpp>
 
@@ -6,7 +7,6 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <random>
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -39,17 +39,17 @@ std::string layout_with_item(const std::string& item) {
 
 TEST_CASE("layout round trip is bit-identical", "[layout_io]") {
   TempDir dir;
-  std::mt19937_64 rng(42);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  geometry::Rng rng(42);
+  auto u = [&] { return geometry::uniform(rng, -1.0, 1.0); };
   Layout layout;
   layout.container_mesh = "container dir/box \"quoted\".off";
   for (int i = 0; i < 50; ++i) {
     LayoutItem it;
     it.id = i * 7 - 3;
     it.mesh = i % 2 ? "a.off" : "sub/b.stl";
-    Eigen::Quaterniond q(u(rng), u(rng), u(rng), u(rng));
+    Eigen::Quaterniond q(u(), u(), u(), u());
     it.pose.rotation = q.normalized().toRotationMatrix();
-    it.pose.translation = geometry::Vec3(u(rng) * 1e-300, u(rng) * 1e300, std::nextafter(0.1, 1.0));
+    it.pose.translation = geometry::Vec3(u() * 1e-300, u() * 1e300, std::nextafter(0.1, 1.0));
     if (i == 3) it.pose.translation.x() = 5e-324;  // smallest subnormal
     layout.items.push_back(it);
   }

@@ -1,11 +1,11 @@
 #include "engine/continuous/overlap_guard.h"
 #include "engine/continuous/overlap_screen.h"
 #include "engine/object_geometry.h"
+#include "geometry/random.h"
 #include "geometry/shapes.h"
 
 #include <catch2/catch.hpp>
 
-#include <random>
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -27,15 +27,15 @@ std::unique_ptr<Problem> sphere_problem() {
 
 TEST_CASE("overlap screen: it never clears a pair the exact test finds touching", "[screen]") {
   auto problem = sphere_problem();
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> coord(-1.0, 1.0);
+  geometry::Rng rng(5);
+  auto coord = [&] { return geometry::uniform(rng, -1.0, 1.0); };
   int cleared = 0, touching = 0;
   for (int k = 0; k < 400; ++k) {
-    ObjectState a{0, 0, {1.0, Eigen::AngleAxisd(3 * coord(rng), Vec3(coord(rng), coord(rng), 1).normalized()).toRotationMatrix(),
+    ObjectState a{0, 0, {1.0, Eigen::AngleAxisd(3 * coord(), Vec3(coord(), coord(), 1).normalized()).toRotationMatrix(),
                          Vec3::Zero()}};
-    ObjectState b{1, 0, {0.5 + 0.5 * std::abs(coord(rng)),
-                         Eigen::AngleAxisd(3 * coord(rng), Vec3(1, coord(rng), coord(rng)).normalized()).toRotationMatrix(),
-                         Vec3(coord(rng), 0.6 * coord(rng), 0.4 * coord(rng))}};
+    ObjectState b{1, 0, {0.5 + 0.5 * std::abs(coord()),
+                         Eigen::AngleAxisd(3 * coord(), Vec3(1, coord(), coord()).normalized()).toRotationMatrix(),
+                         Vec3(coord(), 0.6 * coord(), 0.4 * coord())}};
     const auto pa = placed_object(*problem, a), pb = placed_object(*problem, b);
     const bool apart = objects_disjoint(pa, pb);
     touching += !apart;
@@ -50,11 +50,11 @@ TEST_CASE("overlap screen: it never clears a pair the exact test finds touching"
 
 TEST_CASE("overlap screen: inside-container answers agree with the exact test", "[screen]") {
   auto problem = sphere_problem();
-  std::mt19937_64 rng(6);
-  std::uniform_real_distribution<double> coord(-2.2, 2.2);
+  geometry::Rng rng(6);
+  auto coord = [&] { return geometry::uniform(rng, -2.2, 2.2); };
   int cleared = 0;
   for (int k = 0; k < 400; ++k) {
-    ObjectState a{0, 0, {1.0, geometry::Mat3::Identity(), Vec3(coord(rng), coord(rng), coord(rng))}};
+    ObjectState a{0, 0, {1.0, geometry::Mat3::Identity(), Vec3(coord(), coord(), coord())}};
     const auto pa = placed_object(*problem, a);
     if (screen_inside_container(*problem, pa)) {
       ++cleared;

@@ -1,5 +1,6 @@
 #include "engine/validate.h"
 #include "geometry/mesh_io.h"
+#include "geometry/random.h"
 #include "geometry/shapes.h"
 
 #include <catch2/catch.hpp>
@@ -7,7 +8,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <random>
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -23,9 +23,9 @@ ValidateItem item(const Mesh& m, const Vec3& t, const Mat3& r = Mat3::Identity()
 
 Mat3 rot_z(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
 
-Mat3 random_rotation(std::mt19937& rng) {
-  std::normal_distribution<double> g;
-  Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+Mat3 random_rotation(geometry::Rng& rng) {
+  auto g = [&] { return geometry::standard_normal(rng); };
+  Eigen::Quaterniond q(g(), g(), g(), g());
   return q.normalized().toRotationMatrix();
 }
 
@@ -115,7 +115,7 @@ TEST_CASE("validate: clean grid of 64 randomly rotated cubes and spheres", "[val
   const Mesh cube = geometry::make_cube(0.5);
   const Mesh ball = geometry::make_sphere(0.45, 16, 8);
   const Mesh container = geometry::make_box(Vec3(-1, -1, -1), Vec3(4, 4, 4));
-  std::mt19937 rng(7);
+  geometry::Rng rng(7);
   std::vector<ValidateItem> items;
   for (int i = 0; i < 64; ++i)
     items.push_back(item(i % 2 ? cube : ball, Vec3(i % 4, (i / 4) % 4, i / 16), random_rotation(rng)));

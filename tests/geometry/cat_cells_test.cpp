@@ -1,11 +1,11 @@
 #include "geometry/cat_cells.h"
+#include "geometry/random.h"
 
 #include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 
 #include <algorithm>
 #include <map>
-#include <random>
 
 using namespace ipack::geometry;
 
@@ -104,17 +104,17 @@ TEST_CASE("CAT of a single-label tetrahedron is empty", "[cat]") {
 }
 
 TEST_CASE("CAT facets of random tets separate the labels and partition the tet", "[cat]") {
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Rng rng(7);
+  auto u = [&] { return uniform(rng, -1.0, 1.0); };
   const std::vector<std::array<int, 4>> patterns = {{1, 2, 2, 2}, {1, 1, 2, 2}, {1, 2, 3, 3}, {1, 2, 3, 4}};
   int checked_points = 0;
   for (int trial = 0; trial < 400; ++trial) {
     std::array<Vec3, 4> c;
-    for (auto& p : c) p = Vec3(u(rng), u(rng), u(rng));
+    for (auto& p : c) p = Vec3(u(), u(), u());
     const double vol = (c[1] - c[0]).dot((c[2] - c[0]).cross(c[3] - c[0])) / 6.0;
     if (std::abs(vol) < 1e-3) continue;
     std::array<int, 4> labels = patterns[trial % 4];
-    std::shuffle(labels.begin(), labels.end(), rng);
+    ipack::geometry::shuffle(labels.begin(), labels.end(), rng);
     for (int& l : labels) l *= 10;  // labels need not be small or contiguous
     const auto tris = cat_triangles_of_tet(c, labels);
     for (const auto& t : tris) {
@@ -128,10 +128,10 @@ TEST_CASE("CAT facets of random tets separate the labels and partition the tet",
     }
     // Every point of the tet is claimed by exactly one label: the one whose
     // owned half-spaces all contain it (the cells close and do not overlap).
-    std::uniform_real_distribution<double> w(0.0, 1.0);
+    auto w = [&] { return uniform01(rng); };
     for (int s = 0; s < 50; ++s) {
       double b[4], sum = 0;
-      for (double& x : b) sum += (x = -std::log(w(rng) + 1e-300));
+      for (double& x : b) sum += (x = -std::log(w() + 1e-300));
       Vec3 x = Vec3::Zero();
       for (int k = 0; k < 4; ++k) x += b[k] / sum * c[k];
       std::map<int, bool> inside;

@@ -1,5 +1,6 @@
 #include "geometry/mesh_io.h"
 
+#include "geometry/random.h"
 #include "geometry/shapes.h"
 #include "support/fixtures.h"
 
@@ -17,9 +18,9 @@ namespace {
 /// Coordinates with full 53-bit mantissas, so a lossy writer cannot pass.
 Mesh awkward_mesh() {
   Mesh m = make_sphere(1.0 / 3.0, 7, 5);
-  std::mt19937_64 rng(7);
-  std::uniform_real_distribution<double> d(-1e-3, 1e-3);
-  for (Vec3& v : m.vertices) v += Vec3(d(rng), d(rng), d(rng)) + Vec3(1e5 / 7.0, -std::acos(-1.0), 1e-7);
+  geometry::Rng rng(7);
+  auto d = [&] { return geometry::uniform(rng, -1e-3, 1e-3); };
+  for (Vec3& v : m.vertices) v += Vec3(d(), d(), d()) + Vec3(1e5 / 7.0, -std::acos(-1.0), 1e-7);
   return m;
 }
 

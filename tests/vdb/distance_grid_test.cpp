@@ -1,10 +1,10 @@
 #include "vdb/distance_grid.h"
 
+#include "geometry/random.h"
 #include "geometry/shapes.h"
 
 #include <catch2/catch.hpp>
 
-#include <random>
 
 using namespace ipack;
 using geometry::Vec3;
@@ -13,11 +13,11 @@ TEST_CASE("distance grid: a sphere's signed distance and gradient, inside, outsi
   const double radius = 1.0, h = 0.05;
   // A fine polyhedral sphere lies within 0.01 of the true one.
   const vdb::DistanceGrid grid(geometry::make_sphere(radius, 96, 48), h, 0.3, radius);
-  std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> coord(-1.3, 1.3);
+  geometry::Rng rng(5);
+  auto coord = [&] { return geometry::uniform(rng, -1.3, 1.3); };
   double worst = 0.0, worst_angle = 0.0;
   for (int k = 0; k < 5000; ++k) {
-    const Vec3 p(coord(rng), coord(rng), coord(rng));
+    const Vec3 p(coord(), coord(), coord());
     // Inside the grid (the sphere's box grown by 0.3 + h); the gradient turns at the centre.
     if (p.norm() < 0.2 || p.norm() > 1.3) continue;
     Vec3 g;

@@ -1,11 +1,11 @@
 #include "vdb/level_set.h"
 
+#include "geometry/random.h"
 #include "geometry/shapes.h"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <random>
 
 using namespace ipack;
 using geometry::Vec3;
@@ -23,11 +23,11 @@ double box_distance(const Vec3& p, double h) {
 TEST_CASE("level set: the distance bound never overstates the true distance", "[vdb]") {
   const double h = 0.5;
   const vdb::LevelSet ls(geometry::make_box(Vec3::Constant(-h), Vec3::Constant(h)), 0.02);
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> coord(-1.0, 1.0);
+  geometry::Rng rng(3);
+  auto coord = [&] { return geometry::uniform(rng, -1.0, 1.0); };
   int outside = 0, inside = 0, unknown = 0;
   for (int k = 0; k < 20000; ++k) {
-    const Vec3 p(coord(rng), coord(rng), coord(rng));
+    const Vec3 p(coord(), coord(), coord());
     const double d = box_distance(p, h);
     const double bound = ls.distance_bound(p);
     if (bound > 0) {
