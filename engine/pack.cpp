@@ -8,6 +8,8 @@
 #include "engine/continuous/regrow.h"
 #include "engine/object_geometry.h"
 
+#include <tbb/task_arena.h>
+
 #include <algorithm>
 #include <set>
 
@@ -75,7 +77,9 @@ std::vector<ValidateItem> validate_items_of(const Problem& problem, const State&
   return items;
 }
 
-PackResult pack(const Problem& problem, const Params& params, Observer& observer) {
+namespace {
+
+PackResult run_stages(const Problem& problem, const Params& params, Observer& observer) {
   PackResult result;
   State state = timed(result.stages, "initial placement", observer,
                       [&] { return initial_placement(problem, params, observer, &result.placement); });
@@ -121,6 +125,14 @@ PackResult pack(const Problem& problem, const Params& params, Observer& observer
   const Progress done = progress_of(problem, result.state, "done", 1.0, 0, observer);
   observer.on_progress(done);
   return result;
+}
+
+}  // namespace
+
+PackResult pack(const Problem& problem, const Params& params, Observer& observer) {
+  if (params.threads <= 0) return run_stages(problem, params, observer);
+  tbb::task_arena arena(params.threads);
+  return arena.execute([&] { return run_stages(problem, params, observer); });
 }
 
 }  // namespace ipack::engine

@@ -35,6 +35,8 @@ struct PackResult {
 /// unplaced objects, 3 finish:
 /// keep objects at full size, certify exactly, drop any object the
 /// certificate rejects until it passes. The result is always certified.
+/// With params.threads > 0 every parallel loop of the run is bounded by a
+/// task arena of that many threads.
 PackResult pack(const Problem& problem, const Params& params, Observer& observer);
 
 /// The items of `state` as the certifier and the layout see them.

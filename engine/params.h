@@ -72,7 +72,7 @@ struct Params {
   RelaxParams relax;
   FillParams fill;
   std::uint64_t seed = 1;  ///< every random choice derives from it
-  int threads = 0;         ///< 0 = all cores (TBB default)
+  int threads = 0;         ///< pack() and grow_step() run their parallel loops in a task arena of this many threads (0 = TBB's default: all cores, or what a tbb::global_control allows)
 };
 
 }  // namespace ipack::engine

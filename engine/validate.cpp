@@ -314,7 +314,9 @@ ValidationReport validate_items(const Mesh& container, const std::vector<Validat
   return run_validation(container, items, options);
 }
 
-Result<ValidationReport> validate_layout_file(const std::string& layout_path, const ValidateOptions& options) {
+namespace {
+
+Result<ValidationReport> load_and_validate(const std::string& layout_path, const ValidateOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   Result<Layout> layout = read_layout(layout_path);
   if (!layout) return layout.error();
@@ -347,6 +349,16 @@ Result<ValidationReport> validate_layout_file(const std::string& layout_path, co
   ValidationReport report = validate_items(*container, items, options);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
+}
+
+}  // namespace
+
+Result<ValidationReport> validate_layout_file(const std::string& layout_path, const ValidateOptions& options) {
+  // The mesh checks while loading run parallel loops too (CGAL's
+  // self-intersection test): the thread bound covers them as well.
+  if (options.threads <= 0) return load_and_validate(layout_path, options);
+  tbb::task_arena arena(options.threads);
+  return arena.execute([&] { return load_and_validate(layout_path, options); });
 }
 
 }  // namespace ipack::engine

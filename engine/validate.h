@@ -12,7 +12,7 @@ namespace ipack::engine {
 
 struct ValidateOptions {
   double clearance = 0.0;  ///< required gap between items and to the wall (0 = touching forbidden only)
-  int threads = 0;         ///< 0 = all cores
+  int threads = 0;         ///< every parallel loop (mesh checks while loading included) runs in a task arena of this many threads; 0 = all cores
 };
 
 enum class ViolationKind {

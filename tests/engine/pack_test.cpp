@@ -1,8 +1,11 @@
 #include "engine/pack.h"
 #include "engine/object_geometry.h"
 #include "geometry/shapes.h"
+#include "support/arena_workers.h"
 
 #include <catch2/catch.hpp>
+
+#include <thread>
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -70,4 +73,21 @@ TEST_CASE("a time limit stops early with a certified layout", "[pack]") {
   const PackResult result = pack(*problem, params, observer);
   CHECK(result.stopped_early);
   CHECK(result.certificate.certified);
+}
+
+TEST_CASE("params.threads bounds every parallel loop of pack", "[pack]") {
+  Params params = fast_params();
+  auto problem = small_problem(params);
+  if (std::thread::hardware_concurrency() > 1) {  // the control: without a bound, workers join in
+    test::DefaultArenaWorkers workers;
+    Observer observer;
+    pack(*problem, params, observer);
+    CHECK(workers.entries() > 0);
+  }
+  params.threads = 1;
+  test::DefaultArenaWorkers workers;
+  Observer observer;
+  const PackResult result = pack(*problem, params, observer);
+  CHECK(result.certificate.certified);
+  CHECK(workers.entries() == 0);
 }

@@ -2,12 +2,14 @@
 #include "geometry/mesh_io.h"
 #include "geometry/random.h"
 #include "geometry/shapes.h"
+#include "support/arena_workers.h"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -229,5 +231,32 @@ TEST_CASE("validate_layout_file: meshes loaded once, bad input is an error", "[v
   REQUIRE_FALSE(defective.ok());
   CHECK(defective.error().kind == ErrorKind::kOpenBoundary);
   CHECK(defective.error().message.find("open.off") != std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("validate_layout_file: --threads bounds the mesh checks while loading too", "[validate]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("ipack_validate_threads_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  // Fine spheres: CGAL's self-intersection test of each has enough pairs to run in parallel.
+  REQUIRE(geometry::write_mesh((dir / "box.off").string(), geometry::make_box(Vec3(0, 0, 0), Vec3(4, 4, 4))).ok());
+  REQUIRE(geometry::write_mesh((dir / "ball.off").string(), geometry::make_sphere(0.4, 96, 48)).ok());
+  Layout layout;
+  layout.container_mesh = "box.off";
+  for (int i = 0; i < 4; ++i) layout.items.push_back({i, "ball.off", {Mat3::Identity(), Vec3(1 + 2 * (i % 2), 1 + 2 * (i / 2), 2)}});
+  const std::string path = (dir / "layout.json").string();
+  REQUIRE(write_layout(path, layout).ok());
+  if (std::thread::hardware_concurrency() > 1) {  // the control: unbounded, workers join in
+    test::DefaultArenaWorkers workers;
+    REQUIRE(validate_layout_file(path, {}).ok());
+    CHECK(workers.entries() > 0);
+  }
+  ValidateOptions one;
+  one.threads = 1;
+  test::DefaultArenaWorkers workers;
+  auto report = validate_layout_file(path, one);
+  REQUIRE(report.ok());
+  CHECK(report->certified);
+  CHECK(workers.entries() == 0);
   fs::remove_all(dir);
 }
