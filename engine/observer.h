@@ -1,12 +1,16 @@
 #pragma once
-// One optional observer carries progress, cancellation and the time budget
+// One optional observer carries progress, cancellation and the budgets
 // (STYLE.md rule 8). The engine never prints.
 
 #include <atomic>
 #include <chrono>
+#include <csignal>
+#include <limits>
 #include <string>
 
 namespace ipack::engine {
+
+struct State;
 
 /// A snapshot of solver progress.
 struct Progress {
@@ -20,6 +24,16 @@ struct Progress {
   std::string detail;      ///< where the iteration's time went, for --verbose
 };
 
+/// Why should_stop() turned true (the first reason that held).
+enum class StopReason { kNone, kCancelled, kTimeLimit, kWorkLimit };
+
+/// A stage's share of the budgets left: it may run until the clock reads
+/// `seconds` and the work counter reads `work` (see Observer::share_of_rest).
+struct StageBudget {
+  double seconds = std::numeric_limits<double>::infinity();
+  long long work = std::numeric_limits<long long>::max();
+};
+
 class Observer {
  public:
   using Clock = std::chrono::steady_clock;
@@ -29,22 +43,83 @@ class Observer {
   /// A free-form note ("dropped 3 objects below full size").
   virtual void on_message(const std::string&) {}
 
-  /// Stop at the next safe point: a time budget or an external request.
-  bool should_stop() const {
-    if (cancelled_.load(std::memory_order_relaxed)) return true;
-    return time_limit_seconds_ > 0 && seconds() >= time_limit_seconds_;
+  /// Checkpoints: when this returns true, the driver certifies the
+  /// full-size objects at the end of each stage (when they changed) and
+  /// hands them to on_checkpoint, so that a run killed later still leaves
+  /// a certified layout behind. Off by default (certifying costs time).
+  virtual bool wants_checkpoints() const { return false; }
+  /// A certified state: full-size objects only (scale 1), certified exactly
+  /// as the layout file will define it.
+  virtual void on_checkpoint(const State&) {}
+
+  /// Stop at the next safe point: a cancel, the time limit or the work limit.
+  /// The work limit is met only where work is counted (add_work), at points
+  /// whose order does not depend on threads or the clock, so a run under a
+  /// work limit alone is reproducible.
+  bool should_stop() const { return stop_reason() != StopReason::kNone; }
+  /// Stop inside a step: a cancel or the time limit only (the work counter
+  /// does not change within a step, so its limit is for the step's callers).
+  bool interrupted() const {
+    const StopReason r = stop_reason();
+    return r == StopReason::kCancelled || r == StopReason::kTimeLimit;
+  }
+  StopReason stop_reason() const {
+    if (cancelled_.load(std::memory_order_relaxed) || (flag_ && *flag_ != 0)) return StopReason::kCancelled;
+    if (time_limit_seconds_ > 0 && seconds() >= time_limit_seconds_) return StopReason::kTimeLimit;
+    if (work_limit_ > 0 && work_.load(std::memory_order_relaxed) >= work_limit_) return StopReason::kWorkLimit;
+    return StopReason::kNone;
   }
   void cancel() { cancelled_.store(true); }
+  /// Also cancelled while *flag != 0: for a signal handler, which may only
+  /// store to a volatile sig_atomic_t. The flag must outlive the observer's use.
+  void watch_flag(const volatile std::sig_atomic_t* flag) { flag_ = flag; }
+
   void set_time_limit(double seconds) { time_limit_seconds_ = seconds; }
   bool has_time_limit() const { return time_limit_seconds_ > 0; }
   /// Seconds since the start at which should_stop() turns true (0: no limit).
   double time_limit() const { return time_limit_seconds_; }
   double seconds() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
 
+  /// Work units after which should_stop() turns true (0: no limit).
+  void set_work_limit(long long units) { work_limit_ = units; }
+  bool has_work_limit() const { return work_limit_ > 0; }
+  long long work_limit() const { return work_limit_; }
+  /// Counts work done. Call only where the count cannot depend on thread
+  /// scheduling (outside parallel regions, or a fixed amount per region).
+  void add_work(long long units) { work_.fetch_add(units, std::memory_order_relaxed); }
+  long long work() const { return work_.load(std::memory_order_relaxed); }
+
+  /// A time or work limit is set: stages that would otherwise stop after a
+  /// fixed number of fruitless rounds go on while budget is left.
+  bool has_budget() const { return has_time_limit() || has_work_limit(); }
+  /// `share` of each budget left now (no limit: unbounded in that budget).
+  StageBudget share_of_rest(double share) const {
+    StageBudget b;
+    if (has_time_limit()) b.seconds = seconds() + share * (time_limit_seconds_ - seconds());
+    if (has_work_limit()) b.work = work() + static_cast<long long>(share * static_cast<double>(work_limit_ - work()));
+    return b;
+  }
+  /// The stage's share is used up (in time or in work).
+  bool exhausted(const StageBudget& b) const { return seconds() >= b.seconds || work() >= b.work; }
+
  private:
   Clock::time_point start_ = Clock::now();
   double time_limit_seconds_ = 0.0;
+  long long work_limit_ = 0;
+  std::atomic<long long> work_{0};
   std::atomic<bool> cancelled_{false};
+  const volatile std::sig_atomic_t* flag_ = nullptr;
 };
+
+/// Names for reports: "cancelled", "time-limit", "work-limit"; "" for none.
+inline const char* stop_reason_name(StopReason r) {
+  switch (r) {
+    case StopReason::kCancelled: return "cancelled";
+    case StopReason::kTimeLimit: return "time-limit";
+    case StopReason::kWorkLimit: return "work-limit";
+    case StopReason::kNone: return "";
+  }
+  return "";
+}
 
 }  // namespace ipack::engine

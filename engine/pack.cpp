@@ -26,6 +26,18 @@ auto timed(std::vector<StageTime>& stages, const char* name, Observer& observer,
   return out;
 }
 
+// Same objects (candidate and pose, bit for bit) and the same unplaced candidates.
+bool same_objects(const State& a, const State& b) {
+  if (a.objects.size() != b.objects.size() || a.unplaced != b.unplaced) return false;
+  for (std::size_t j = 0; j < a.objects.size(); ++j) {
+    const geometry::ScaledPose &p = a.objects[j].pose, &q = b.objects[j].pose;
+    if (a.objects[j].candidate != b.objects[j].candidate || p.scale != q.scale || p.rotation != q.rotation ||
+        p.position != q.position)
+      return false;
+  }
+  return true;
+}
+
 // Objects below full size are dropped (paper §4.2: only objects at their
 // original size count); full-size ones get scale exactly 1.
 State keep_full_size(const State& state, int* dropped) {
@@ -81,6 +93,26 @@ namespace {
 
 PackResult run_stages(const Problem& problem, const Params& params, Observer& observer) {
   PackResult result;
+  // The last checkpoint: the full-size objects it was made of, and what
+  // certify() made of them.
+  State checkpoint_input, checkpoint;
+  ValidationReport checkpoint_report;
+  int checkpoint_dropped = 0;
+  bool have_checkpoint = false;
+  auto make_checkpoint = [&](const State& state) {
+    if (!observer.wants_checkpoints()) return;
+    int below = 0;
+    State kept = keep_full_size(state, &below);
+    if (kept.objects.empty() || (have_checkpoint && same_objects(kept, checkpoint_input))) return;
+    const double start = observer.seconds();
+    checkpoint_input = kept;
+    checkpoint = certify(problem, std::move(kept), &checkpoint_report, &checkpoint_dropped);
+    have_checkpoint = true;
+    ++result.checkpoints;
+    result.checkpoint_seconds += observer.seconds() - start;
+    observer.on_checkpoint(checkpoint);
+  };
+
   State state = timed(result.stages, "initial placement", observer,
                       [&] { return initial_placement(problem, params, observer, &result.placement); });
   observer.on_message("initial placement: " + std::to_string(state.objects.size()) + " objects selected, " +
@@ -88,39 +120,54 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
 
   state = timed(result.stages, "continuous growth", observer,
                 [&] { return continuous_growth(problem, state, params, observer); });
+  make_checkpoint(state);
 
   // Shrink-and-regrow rounds while some object is stalled below full size.
   state = timed(result.stages, "regrow", observer, [&] { return regrow_stalled(problem, state, params, observer); });
+  make_checkpoint(state);
 
   // Objects still stalled grow into the room their neighbours leave (§4.4).
   state = timed(result.stages, "enlargement", observer, [&] { return enlarge_stalled(problem, state, params, observer); });
+  make_checkpoint(state);
 
   // Objects still stalled make way for better-suited unplaced ones or leave (§4.5).
   state = timed(result.stages, "replacement", observer, [&] { return replace_stalled(problem, state, params, observer); });
+  make_checkpoint(state);
 
   // Objects still below full size set to it, then unplaced objects at full
   // size into the largest holes, everyone shifting to make room (our addition).
   state = timed(result.stages, "relaxation", observer,
                 [&] { return insert_by_relaxation(problem, state, params, observer); });
+  make_checkpoint(state);
 
-  // Unplaced objects into the largest holes left, while time remains.
+  // Unplaced objects into the largest holes left, while budget remains.
   state = timed(result.stages, "hole filling", observer, [&] { return fill_holes(problem, state, params, observer); });
+  make_checkpoint(state);
 
   // Hole filling stops when no hole is large enough for an unplaced object;
-  // relaxation, which makes its own room, takes the time still left.
-  if (observer.has_time_limit() && !observer.should_stop()) {
+  // relaxation, which makes its own room, takes the budget still left.
+  if (observer.has_budget() && !observer.should_stop()) {
     Params rest = params;
     rest.relax.time_share = 1.0;
     state = timed(result.stages, "relaxation again", observer,
                   [&] { return insert_by_relaxation(problem, state, rest, observer); });
   }
-  result.stopped_early = observer.should_stop();
+  result.stop_reason = observer.stop_reason();
+  result.stopped_early = result.stop_reason != StopReason::kNone;
+  result.work = observer.work();
   result.grown = state;
 
+  // The finish is not interrupted: it is what makes the result certified.
   state = timed(result.stages, "finish", observer, [&] {
     State kept = keep_full_size(state, &result.below_full_size);
+    if (have_checkpoint && same_objects(kept, checkpoint_input)) {
+      result.certificate = checkpoint_report;
+      result.dropped_by_certificate = checkpoint_dropped;
+      return checkpoint;
+    }
     return certify(problem, std::move(kept), &result.certificate, &result.dropped_by_certificate);
   });
+  if (result.checkpoints > 0) result.stages.push_back({"checkpoints", result.checkpoint_seconds});
   result.state = std::move(state);
   const Progress done = progress_of(problem, result.state, "done", 1.0, 0, observer);
   observer.on_progress(done);

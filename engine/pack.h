@@ -27,16 +27,26 @@ struct PackResult {
   PlacementStats placement;
   int below_full_size = 0;          ///< objects dropped because they did not reach scale 1
   int dropped_by_certificate = 0;   ///< objects dropped because the exact check rejected them
-  bool stopped_early = false;       ///< time limit or cancel
+  bool stopped_early = false;       ///< a limit or a cancel ended the stages (stop_reason says which)
+  StopReason stop_reason = StopReason::kNone;  ///< observer.stop_reason() when the stages ended
+  int checkpoints = 0;              ///< certified states handed to observer.on_checkpoint
+  double checkpoint_seconds = 0.0;  ///< time spent certifying them (also a "checkpoints" entry of stages)
+  long long work = 0;               ///< observer.work() when the stages ended
 };
 
 /// Runs: 1 initial placement (§4.1), 2 continuous growth (§4.2), 2b regrow
-/// rounds for objects stalled below full size, 2c hole filling (§4.6) with
-/// unplaced objects, 3 finish:
-/// keep objects at full size, certify exactly, drop any object the
+/// rounds for objects stalled below full size, enlargement, replacement,
+/// insertion by relaxation, 2c hole filling (§4.6) with unplaced objects,
+/// 3 finish: keep objects at full size, certify exactly, drop any object the
 /// certificate rejects until it passes. The result is always certified.
-/// With params.threads > 0 every parallel loop of the run is bounded by a
-/// task arena of that many threads.
+/// At observer.should_stop() every stage returns at its next safe point and
+/// the finish certifies what there is. When observer.wants_checkpoints(),
+/// the full-size objects are certified after every stage that changed them
+/// and passed to observer.on_checkpoint (the finish reuses the last one when
+/// nothing changed since).
+/// Work counted (Observer::add_work, for a reproducible budget): see
+/// engine/work_units.h. With params.threads > 0 every parallel loop of the
+/// run is bounded by a task arena of that many threads.
 PackResult pack(const Problem& problem, const Params& params, Observer& observer);
 
 /// The items of `state` as the certifier and the layout see them.

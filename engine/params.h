@@ -28,7 +28,7 @@ struct GrowthParams {
   int max_nlp_evaluations = 200;      ///< NLopt evaluation cap per object and step
   int backoff_halvings = 6;           ///< step halvings before an overlapping step is undone
   double sample_spacing = 0.3;        ///< surface sample spacing, times the object's bounding radius
-  int regrow_rounds = 8;              ///< rounds of shrink-and-regrow for objects stalled below full size (N = 8 in the paper's outer loop)
+  int regrow_rounds = 8;              ///< rounds of shrink-and-regrow for objects stalled below full size (N = 8 in the paper's outer loop); with a time or work limit, rounds in a row without improvement
   double regrow_shrink = 0.9;         ///< scale factor applied to stalled objects at the start of a round (paper §4.5: 0.9)
   int contact_life = 8;               ///< iterations a contact found by the exact guard keeps its separating plane
   double container_sample_spacing = 0.5; ///< container sample spacing, times the mean object sample spacing at current scale
@@ -36,9 +36,9 @@ struct GrowthParams {
 };
 
 struct FillParams {
-  int max_failures = 3;    ///< rounds in a row without gain after which hole filling stops when there is no time limit (0 = no hole filling)
+  int max_failures = 3;    ///< rounds in a row without gain after which hole filling stops when there is no time or work limit (0 = no hole filling)
   int probes = 4000;       ///< interior points probed for the largest empty ball
-  int max_rounds = 0;      ///< insertion rounds in all (0 = until max_failures or the time limit)
+  int max_rounds = 0;      ///< insertion rounds in all (0 = until max_failures or the time or work limit)
   int compaction_steps = 10;  ///< steps objects at full size settle downward before each round (0 = none)
   int batch = 1;           ///< holes filled per round, each with one object (0 = every hole found apart from the others)
 };
@@ -47,7 +47,7 @@ struct RelaxParams {
   int attempts = 30;              ///< insertions in a row that fail before insertion by relaxation stops (0 = no such stage)
   int max_evaluations = 1500;     ///< energy evaluations per relaxation (L-BFGS)
   int turns = 16;                 ///< random turns tried per newcomer; the least overlapping one starts
-  double time_share = 0.6;        ///< with a time limit: share of the time left at its start the stage may use (hole filling gets the rest)
+  double time_share = 0.6;        ///< with a time or work limit: share of the budget left at its start the stage may use (hole filling gets the rest)
   double margin = 0.01;           ///< clearance the relaxation asks between surfaces, times the smallest bounding radius
   double sample_spacing = 0.08;   ///< surface sample spacing of the relaxation, times the bounding radius
   double voxels_per_radius = 24;  ///< distance grid points per bounding radius

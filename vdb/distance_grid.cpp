@@ -9,9 +9,21 @@
 #include <cmath>
 
 namespace ipack::vdb {
+namespace {
+
+// OpenVDB's interrupter interface over a plain predicate (the base class's
+// instantiation of meshToSignedDistanceField is the one the library ships).
+struct PollingInterrupter : openvdb::util::NullInterrupter {
+  explicit PollingInterrupter(const std::function<bool()>& poll) : poll_(poll) {}
+  bool wasInterrupted(int) override { return poll_ && poll_(); }
+  const std::function<bool()>& poll_;
+};
+
+}  // namespace
 
 
-DistanceGrid::DistanceGrid(const geometry::Mesh& mesh, double voxel_size, double exterior, double interior)
+DistanceGrid::DistanceGrid(const geometry::Mesh& mesh, double voxel_size, double exterior, double interior,
+                           const std::function<bool()>& interrupted)
     : voxel_(voxel_size) {
   detail::initialize_openvdb_once();
   const geometry::Box3 box = geometry::bounding_box(mesh);
@@ -31,18 +43,25 @@ DistanceGrid::DistanceGrid(const geometry::Mesh& mesh, double voxel_size, double
   // band's edge interpolate exact values.
   const float ex_band = static_cast<float>(exterior / voxel_size + 1.0);
   const float in_band = static_cast<float>(interior / voxel_size + 1.0);
+  PollingInterrupter interrupter(interrupted);
   const openvdb::FloatGrid::Ptr grid = openvdb::tools::meshToSignedDistanceField<openvdb::FloatGrid>(
-      *transform, vdb_mesh.points, vdb_mesh.triangles, no_quads, ex_band, in_band);
+      interrupter.interrupter(), *transform, vdb_mesh.points, vdb_mesh.triangles, no_quads, ex_band, in_band);
+  if (interrupted && interrupted()) return;
   const openvdb::FloatGrid::ConstAccessor access = grid->getConstAccessor();
   const float outside = static_cast<float>(exterior + voxel_size), inside = static_cast<float>(-interior);
   values_.resize(static_cast<std::size_t>(nx_) * ny_ * nz_);
-  for (int k = 0; k < nz_; ++k)
+  for (int k = 0; k < nz_; ++k) {
+    if (interrupted && interrupted()) {
+      values_.clear();
+      return;
+    }
     for (int j = 0; j < ny_; ++j)
       for (int i = 0; i < nx_; ++i) {
         // Inactive voxels hold ±background: the sign is right, the size the band's.
         const float v = access.getValue(openvdb::Coord(i, j, k));
         values_[(static_cast<std::size_t>(k) * ny_ + j) * nx_ + i] = std::clamp(v, inside, outside);
       }
+  }
 }
 
 double DistanceGrid::value(const Vec3& p, Vec3* gradient) const {

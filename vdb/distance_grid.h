@@ -7,6 +7,7 @@
 
 #include "geometry/mesh.h"
 
+#include <functional>
 #include <vector>
 
 namespace ipack::vdb {
@@ -22,7 +23,11 @@ class DistanceGrid {
   ///        the grid spans the mesh's box grown by this much
   /// @param interior how far inside it is exact (length); deeper points read
   ///        −interior (use the mesh's radius to cover the whole inside)
-  DistanceGrid(const geometry::Mesh& mesh, double voxel_size, double exterior, double interior);
+  /// @param interrupted optional, polled (from several threads) while the
+  ///        field is computed: once it returns true the construction stops
+  ///        and the grid is left empty()
+  DistanceGrid(const geometry::Mesh& mesh, double voxel_size, double exterior, double interior,
+               const std::function<bool()>& interrupted = {});
 
   /// Signed distance at p (negative inside), trilinear; `gradient` (may be
   /// null) receives its gradient. Beyond the grid: the value at the nearest

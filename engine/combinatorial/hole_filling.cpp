@@ -7,6 +7,7 @@
 #include "engine/continuous/overlap_guard.h"
 #include "engine/continuous/regrow.h"
 #include "engine/object_geometry.h"
+#include "engine/work_units.h"
 
 #include <tbb/parallel_for.h>
 
@@ -125,6 +126,7 @@ Insertion insert(const Problem& problem, const State& cur, const std::vector<Hol
   ins.trial = cur;
   State& trial = ins.trial;
   for (const Hole& hole : holes) {
+    if (observer.interrupted()) break;
     int pick = -1;
     for (int c : trial.unplaced) {
       const Shape& shape = problem.shapes[problem.candidates[c]];
@@ -142,7 +144,7 @@ Insertion insert(const Problem& problem, const State& cur, const std::vector<Hol
     // object is thin.
     const double half = std::min(1.0, kStartFraction * hole.radius / problem.shapes[object.shape].radius);
     double best_scale = 0.0;
-    for (int turn = 0; turn < kStartTurns; ++turn) {
+    for (int turn = 0; turn < kStartTurns && !observer.interrupted(); ++turn) {
       ObjectState probe = object;
       probe.pose.rotation = random_rotation(rng, M_PI);
       probe.pose.scale = half;
@@ -181,7 +183,10 @@ Insertion insert(const Problem& problem, const State& cur, const std::vector<Hol
     ins.used.push_back(hole);
     ins.start_scale = std::min(ins.start_scale, object.pose.scale);
   }
-  if (ins.newcomers.empty()) return ins;
+  if (ins.newcomers.empty() || observer.interrupted()) {
+    ins.newcomers.clear();
+    return ins;
+  }
   ins.alone = enlarge_group(problem, trial, ins.newcomers, kAloneIterations, "hole filling", params, observer);
   ins.alone_scale = 1.0;
   for (int j : ins.newcomers) ins.alone_scale = std::min(ins.alone_scale, ins.alone.objects[j].pose.scale);
@@ -244,9 +249,10 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
   geometry::Rng rng(params.seed ^ 0x5bd1e995ull);
   std::vector<Hole> failed;  // holes whose insertions failed: probes in them are skipped
   int failures = 0;
-  // With a time limit the rounds go on until it (failed holes are skipped,
-  // so they end when no hole is left); without, after max_failures in a row.
-  auto give_up = [&] { return !observer.has_time_limit() && failures >= params.fill.max_failures; };
+  // With a time or work limit the rounds go on until it (failed holes are
+  // skipped, so they end when no hole is left); without, after max_failures
+  // in a row.
+  auto give_up = [&] { return !observer.has_budget() && failures >= params.fill.max_failures; };
   for (int round = 0; !cur.unplaced.empty() && !give_up() && !observer.should_stop() &&
                       (params.fill.max_rounds <= 0 || round < params.fill.max_rounds);
        ++round) {
@@ -263,6 +269,7 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
     for (int c : cur.unplaced) smallest = std::min(smallest, volume_radius(problem.shapes[problem.candidates[c]]));
     const int batch = params.fill.batch > 0 ? params.fill.batch : static_cast<int>(cur.unplaced.size());
     const int wanted = batch == 1 ? kProbeHoles : std::min<int>(batch, static_cast<int>(cur.unplaced.size()));
+    observer.add_work(kWorkPerGrowthStep);
     const std::vector<Hole> holes = find_holes(problem, cur, params.fill.probes, params.seed + 7919ull * (round + 1),
                                                smallest / kMaxObjectPerHole, wanted, failed);
     if (holes.empty()) {

@@ -55,7 +55,7 @@ std::vector<Hole> find_holes(const Problem& problem, const State& state, int pro
 /// newcomers' start poses and scale, with regrow rounds while they help;
 /// newcomers below full size are dropped; the round is kept when the volume
 /// at full size grew, else undone. Stops at observer.should_stop(), when no
-/// candidate fits the largest hole, or — without a time limit — after
+/// candidate fits the largest hole, or — without a time or work limit — after
 /// params.fill.max_failures rounds in a row without gain.
 /// @param state an intersection-free state
 /// @return an intersection-free state with at least the full-size objects of `state`

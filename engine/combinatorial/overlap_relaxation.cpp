@@ -1,5 +1,6 @@
 #include "engine/combinatorial/overlap_relaxation.h"
 
+#include "engine/work_units.h"
 #include "geometry/samples.h"
 
 #include <nlopt.h>
@@ -9,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace ipack::engine {
 
@@ -61,8 +63,10 @@ Mat3 left_jacobian(const Vec3& w) {
 }  // namespace
 
 OverlapRelaxation::OverlapRelaxation(const Problem& problem, double voxels_per_radius, double sample_spacing,
-                                     double margin)
+                                     double margin, const Observer* observer)
     : problem_(problem) {
+  std::function<bool()> interrupted;
+  if (observer) interrupted = [observer] { return observer->interrupted(); };
   double smallest = std::numeric_limits<double>::infinity(), largest = 0.0;
   for (const Shape& shape : problem.shapes) {
     smallest = std::min(smallest, shape.radius);
@@ -73,7 +77,8 @@ OverlapRelaxation::OverlapRelaxation(const Problem& problem, double voxels_per_r
     const double h = shape.radius / voxels_per_radius;
     // Exact to the margin outside, through the whole inside (a sample may
     // arrive deep inside a newcomer put at full size into a gap).
-    grids_.emplace_back(shape.mesh, h, margin_ + 2.0 * h, shape.radius);
+    grids_.emplace_back(shape.mesh, h, margin_ + 2.0 * h, shape.radius, interrupted);
+    if (grids_.back().empty()) return;  // interrupted
     const double spacing = sample_spacing * shape.radius;
     std::vector<Vec3> samples = geometry::surface_samples(shape.mesh, spacing);
     surface_counts_.push_back(samples.size());
@@ -93,7 +98,9 @@ OverlapRelaxation::OverlapRelaxation(const Problem& problem, double voxels_per_r
   // points per axis (~100 MB of floats) for containers much larger than it.
   const Vec3 extent = problem.container_box.size();
   const double h = std::max(smallest / voxels_per_radius, extent.maxCoeff() / 300.0);
-  container_grid_ = vdb::DistanceGrid(problem.container, h, largest + margin_, 1.1 * largest + margin_ + 2.0 * h);
+  container_grid_ =
+      vdb::DistanceGrid(problem.container, h, largest + margin_, 1.1 * largest + margin_ + 2.0 * h, interrupted);
+  ready_ = !container_grid_.empty();
 }
 
 std::vector<OverlapRelaxation::Body> OverlapRelaxation::bodies_of(const State& state) const {
@@ -226,7 +233,7 @@ struct OverlapRelaxation::Run {
   double settled = 0.0;
   nlopt_opt opt = nullptr;
   std::vector<double> settled_at;
-  const Observer* observer = nullptr;
+  Observer* observer = nullptr;
 
   void place(const double* x) {
     for (std::size_t k = 0; k < moving.size(); ++k) {
@@ -247,7 +254,10 @@ struct OverlapRelaxation::Run {
       run.settled_at.assign(x, x + 6 * run.moving.size());
       nlopt_force_stop(run.opt);
     }
-    if (run.observer && run.observer->should_stop()) nlopt_force_stop(run.opt);
+    if (run.observer) {
+      run.observer->add_work(kWorkPerRelaxEvaluation);
+      if (run.observer->should_stop()) nlopt_force_stop(run.opt);
+    }
     if (grad)
       for (std::size_t k = 0; k < run.moving.size(); ++k) {
         const int j = run.moving[k];
@@ -260,7 +270,7 @@ struct OverlapRelaxation::Run {
 };
 
 RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<char>& movable, int max_evaluations,
-                                          const Observer* observer) const {
+                                          Observer* observer) const {
   Run run;
   run.self = this;
   run.observer = observer;

@@ -37,7 +37,15 @@ class OverlapRelaxation {
   /// container: `voxels_per_radius` grid points per bounding radius,
   /// samples `sample_spacing` bounding radii apart; the margin is
   /// `margin` times the smallest shape's bounding radius.
-  OverlapRelaxation(const Problem& problem, double voxels_per_radius, double sample_spacing, double margin);
+  /// @param observer optional: at observer->interrupted() the construction
+  ///        stops early and the relaxation is not ready() (building the
+  ///        grids of a large container takes seconds)
+  OverlapRelaxation(const Problem& problem, double voxels_per_radius, double sample_spacing, double margin,
+                    const Observer* observer = nullptr);
+
+  /// Every grid was built: energy() and relax() may be called (false only
+  /// after an interrupted construction).
+  bool ready() const { return ready_; }
 
   /// Σ weight · shortfall² of a state (nothing moves).
   double energy(const State& state) const;
@@ -47,9 +55,10 @@ class OverlapRelaxation {
   /// energy evaluations: interior points alone first, then every sample,
   /// then rounds in which the pairs still overlapping weigh more. Stops
   /// once settled (RelaxationResult::settled).
-  /// @param observer optional: the relaxation stops early at observer->should_stop()
+  /// @param observer optional: counts kWorkPerRelaxEvaluation work per
+  ///        evaluation (engine/work_units.h); the relaxation stops early at observer->should_stop()
   RelaxationResult relax(const State& state, const std::vector<char>& movable, int max_evaluations,
-                         const Observer* observer = nullptr) const;
+                         Observer* observer = nullptr) const;
 
   double margin() const { return margin_; }
 
@@ -74,6 +83,7 @@ class OverlapRelaxation {
   std::vector<std::vector<Vec3>> samples_;        ///< per shape: surface samples, then interior points; rest coordinates minus the centroid
   vdb::DistanceGrid container_grid_;             ///< exact to the largest radius inside, so a body's centre tells whether any sample can reach the wall
   double margin_ = 0.0;
+  bool ready_ = false;
 };
 
 }  // namespace ipack::engine

@@ -5,6 +5,7 @@
 #include "engine/continuous/initial_placement.h"
 #include "engine/continuous/overlap_guard.h"
 #include "engine/object_geometry.h"
+#include "engine/work_units.h"
 
 #include <algorithm>
 #include <cmath>
@@ -40,7 +41,9 @@ std::optional<State> relax_and_check(const Problem& problem, const State& before
                                      int attempt, const std::string& what, double start_energy) {
   const std::vector<char> movable(trial.objects.size(), 1);
   const RelaxationResult relaxed = relaxation.relax(trial, movable, params.relax.max_evaluations, &observer);
-  const bool kept = relaxed.settled && conflicting_objects(problem, relaxed.state, movable).empty();
+  // Interrupted (signal, time limit): the exact test is skipped and the attempt fails.
+  const bool kept =
+      relaxed.settled && !observer.interrupted() && conflicting_objects(problem, relaxed.state, movable).empty();
   Progress pg = progress_of(problem, kept ? relaxed.state : before, "relaxation", 1.0, attempt, observer);
   char detail[240];
   std::snprintf(detail, sizeof detail, "%s, start energy %.3g, after %d evaluations %.3g (deepest %.3g)%s",
@@ -73,6 +76,7 @@ State restore_stalled(const Problem& problem, const State& state, const OverlapR
     trial.objects[j].contacts.clear();
     char what[64];
     std::snprintf(what, sizeof what, "object %d from scale %.3g to full size", j, cur.objects[j].pose.scale);
+    observer.add_work(kWorkPerRelaxEvaluation);
     std::optional<State> relaxed =
         relax_and_check(problem, cur, trial, relaxation, params, observer, ++attempt, what, relaxation.energy(trial));
     if (relaxed) cur = std::move(*relaxed), ++restored;
@@ -94,7 +98,7 @@ State restore_stalled(const Problem& problem, const State& state, const OverlapR
 // *start_energy).
 State with_newcomer(const Problem& problem, const State& state, int shape, const Hole& hole,
                     const OverlapRelaxation& relaxation, const Params& params, geometry::Rng& rng,
-                    double* start_energy) {
+                    Observer& observer, double* start_energy) {
   State trial = state;
   const auto pick = std::find_if(trial.unplaced.begin(), trial.unplaced.end(),
                                  [&](int c) { return problem.candidates[c] == shape; });
@@ -108,6 +112,7 @@ State with_newcomer(const Problem& problem, const State& state, int shape, const
   Mat3 best_turn = Mat3::Identity();
   for (int t = 0; t < params.relax.turns; ++t) {
     trial.objects.back().pose.rotation = random_rotation(rng, M_PI);
+    observer.add_work(kWorkPerRelaxEvaluation);
     const double e = relaxation.energy(trial);
     if (e < best) best = e, best_turn = trial.objects.back().pose.rotation;
   }
@@ -123,7 +128,8 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
                                    [](const ObjectState& o) { return o.pose.scale < 1.0; });
   if (params.relax.attempts <= 0 || observer.should_stop() || (!stalled && state.unplaced.empty())) return state;
   const OverlapRelaxation relaxation(problem, params.relax.voxels_per_radius, params.relax.sample_spacing,
-                                     params.relax.margin);
+                                     params.relax.margin, &observer);
+  if (!relaxation.ready()) return state;  // interrupted while building its grids
   int attempt = 0;
   State cur = restore_stalled(problem, state, relaxation, params, observer, attempt);
 
@@ -133,15 +139,14 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
   int failures = 0, inserted = 0;
   // Successive failures try the next smaller shape, then wrap around.
   std::size_t shape_cursor = 0;
-  // With a time limit, hole filling gets a share of what is left: on dense
-  // scenes (fig12's cubes) its growth-based rounds place what relaxation
-  // cannot.
-  const double deadline = observer.has_time_limit()
-                              ? observer.seconds() + params.relax.time_share * (observer.time_limit() - observer.seconds())
-                              : std::numeric_limits<double>::infinity();
+  // With a time or work limit, hole filling gets a share of what is left:
+  // on dense scenes (fig12's cubes) its growth-based rounds place what
+  // relaxation cannot.
+  const StageBudget budget = observer.share_of_rest(params.relax.time_share);
   while (!cur.unplaced.empty() && failures < params.relax.attempts && !observer.should_stop() &&
-         observer.seconds() < deadline) {
+         !observer.exhausted(budget)) {
     if (holes_stale) {
+      observer.add_work(kWorkPerGrowthStep);
       holes = find_holes(problem, cur, params.fill.probes, params.seed + 104729ull * (attempt + 1ull), 0.0, kHoles);
       holes_stale = false;
     }
@@ -153,7 +158,7 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
     const std::vector<int> shapes = unplaced_shapes(problem, cur);
     double start_energy = 0.0;
     const State trial = with_newcomer(problem, cur, shapes[shape_cursor % shapes.size()], hole, relaxation, params,
-                                      rng, &start_energy);
+                                      rng, observer, &start_energy);
     char what[64];
     std::snprintf(what, sizeof what, "newcomer in a hole of radius %.4g", hole.radius);
     std::optional<State> relaxed =

@@ -22,8 +22,9 @@ namespace ipack::engine {
 /// the energy reaches zero and the exact test (conflicting_objects) finds
 /// no crossing among the moved objects. Stops after params.relax.attempts
 /// failures in a row, when no candidate is left, at observer.should_stop(),
-/// or — with a time limit — once it has used params.relax.time_share of the
-/// time left when the attempts began.
+/// or — with a time or work limit — once it has used params.relax.time_share
+/// of the budget left when the attempts began (Observer::share_of_rest).
+/// Interrupted (Observer::interrupted) mid-attempt, the attempt fails.
 /// Progress per attempt under stage "relaxation".
 /// @param state an intersection-free state
 /// @return an intersection-free state of full-size objects only: those of `state` (moved), the restored and the kept newcomers

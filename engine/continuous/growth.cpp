@@ -3,6 +3,7 @@
 #include "engine/continuous/growth_nlp.h"
 #include "engine/continuous/overlap_guard.h"
 #include "engine/object_geometry.h"
+#include "engine/work_units.h"
 #include "geometry/exact_intersect.h"
 #include "geometry/samples.h"
 #include "geometry/tetrahedralize.h"
@@ -164,7 +165,8 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
   st = {};
   const auto t_start = Clock::now();
   const int n = static_cast<int>(state.objects.size());
-  if (n == 0) return state;
+  if (n == 0 || observer.should_stop()) return state;
+  observer.add_work(kWorkPerGrowthStep);
   const double cap = options.barrier;
 
   // The objects' original meshes at their current poses: their boxes pick a
@@ -269,6 +271,12 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
     return state;
   }
   st.tets = static_cast<int>(tets->tets.size());
+  // Interrupted (signal, time limit): the input state is intersection-free;
+  // what follows would only be thrown away.
+  if (observer.interrupted()) {
+    st.seconds_total = since(t_start);
+    return state;
+  }
   t0 = Clock::now();
   const geometry::PointConstraints pc = geometry::cat_point_constraints(*tets);
   st.seconds_constraints = since(t0);
@@ -297,6 +305,7 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
   in_arena(params.threads, [&] {
     tbb::parallel_for(0, n, [&](int j) {
       if (!all_active && !options.active[j]) return;  // holds still: `proposed` keeps its pose
+      if (observer.interrupted()) return;
       const ObjectState& o = state.objects[j];
       const Shape& shape = problem.shapes[o.shape];
       GrowthNlpProblem pr;
@@ -310,6 +319,7 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
       pr.max_rotation = params.growth.max_rotation;
       pr.max_evaluations = params.growth.max_nlp_evaluations;
       pr.length_scale = std::max(shape.radius * o.pose.scale, 1e-300);
+      pr.observer = &observer;
       const int lo = base + first[j], hi = base + first[j + 1];
       if (static_cast<std::size_t>(hi) < pc.offsets.size()) {
         pr.constraints.reserve(pc.offsets[hi] - pc.offsets[lo]);
@@ -344,12 +354,18 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
   for (long e : evals) st.nlp_evaluations += e;
   for (double f : fractions) st.min_step_fraction = std::min(st.min_step_fraction, f);
   st.seconds_nlp = since(t0);
+  if (observer.interrupted()) {  // some programs were cut short or skipped: the step is dropped
+    st.seconds_total = since(t_start);
+    return state;
+  }
 
   // 4. Exact guard: back off whatever the vertex constraints let through.
   t0 = Clock::now();
   GuardStats gs;
   State out;
-  in_arena(params.threads, [&] { out = guard_step(problem, state, proposed, params.growth.backoff_halvings, &gs); });
+  in_arena(params.threads, [&] {
+    out = guard_step(problem, state, proposed, params.growth.backoff_halvings, &gs, &observer);
+  });
   // Contacts age; those the guard just found (appended or renewed) start at 0.
   for (int j = 0; j < n; ++j)
     for (std::size_t c = 0; c < out.objects[j].contacts.size(); ++c)

@@ -43,6 +43,7 @@ struct Packed {
   // Scratch per evaluation (one Packed per solve, so no sharing between threads).
   std::vector<Vec3> ru, d0, d1, d2;
   int evaluations = 0;
+  nlopt_opt opt = nullptr;  // to force a stop at problem->observer->interrupted()
 };
 
 // Packs the constraints listed in `working` (indices into problem.constraints).
@@ -93,6 +94,7 @@ void constraints(unsigned m, double* result, unsigned, const double* x, double* 
   Packed& pk = *static_cast<Packed*>(data);
   const GrowthNlpProblem& pr = *pk.problem;
   ++pk.evaluations;
+  if (pr.observer && pk.opt && pr.observer->interrupted()) nlopt_force_stop(pk.opt);
   const double f = x[0];
   const Vec3 theta(x[1], x[2], x[3]);
   const double len = pr.length_scale;
@@ -218,6 +220,7 @@ SlsqpAnswer run_slsqp(const GrowthNlpProblem& pr, const std::vector<int>& workin
   Packed pk = pack(pr, working);
   nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, kVars);
   if (!opt) return answer;
+  pk.opt = opt;
   const double rot = pr.max_rotation;
   // The translation is bounded only to keep the line search sane: a cell is a
   // few object sizes wide at most.
@@ -343,6 +346,7 @@ GrowthNlpResult solve_growth_nlp(const GrowthNlpProblem& pr) {
     if (!answer.any) break;
     any = true;
     std::copy(answer.x, answer.x + kVars, x);
+    if (pr.observer && pr.observer->interrupted()) break;
     if (working.size() == pr.constraints.size() || !extend_working_set(pr, x, working)) break;
   }
   out.solver_ok = any;

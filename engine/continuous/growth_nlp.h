@@ -3,6 +3,7 @@
 // program"): the largest scale factor f, with a small rotation θ and a free
 // translation t, at which every sample stays on its side of its CAT facets.
 
+#include "engine/observer.h"
 #include "geometry/transform.h"
 
 #include <limits>
@@ -43,6 +44,9 @@ struct GrowthNlpProblem {
   /// those the answer violates (see solve_growth_nlp); false: all from the start.
   bool working_set = true;
   double length_scale = 1.0;      ///< typical size of the object now (s · radius): scales t for the solver
+  /// Optional: the solver stops at its next evaluation once
+  /// observer->interrupted() (the answer is then only what was verified so far).
+  const Observer* observer = nullptr;
 };
 
 /// The step found and the pose it leads to.

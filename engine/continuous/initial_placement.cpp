@@ -119,7 +119,8 @@ std::vector<Vec3> interior_samples(const Problem& problem, int count, std::uint6
 
 std::vector<Vec3> capacity_power_diagram(const std::vector<Vec3>& points, const std::vector<double>& capacities,
                                          std::vector<Vec3> sites, const PlacementParams& params,
-                                         std::vector<int>* assignment, double* worst_error) {
+                                         std::vector<int>* assignment, double* worst_error,
+                                         const Observer* observer) {
   const size_t m = sites.size();
   std::vector<double> weights(m, 0.0);
   std::vector<int> cell;
@@ -135,7 +136,7 @@ std::vector<Vec3> capacity_power_diagram(const std::vector<Vec3>& points, const 
     std::fill(counts.begin(), counts.end(), 0);
     for (int c : cell) ++counts[c];
   };
-  for (int round = 0; round < params.lloyd_rounds; ++round) {
+  for (int round = 0; round < params.lloyd_rounds && !(observer && observer->interrupted()); ++round) {
     // Capacity: raise the weight of cells that hold too few points.
     for (int it = 0; it < kWeightIterations; ++it) {
       count_cells();
@@ -157,6 +158,10 @@ std::vector<Vec3> capacity_power_diagram(const std::vector<Vec3>& points, const 
 State initial_placement(const Problem& problem, const Params& params, Observer& observer, PlacementStats* stats) {
   geometry::Rng rng(params.seed);
   State state;
+  if (observer.should_stop()) {
+    for (int c = 0; c < static_cast<int>(problem.candidates.size()); ++c) state.unplaced.push_back(c);
+    return state;
+  }
 
   // Random selection until the next object would pass r·V(C).
   std::vector<int> order(problem.candidates.size());
@@ -198,7 +203,8 @@ State initial_placement(const Problem& problem, const Params& params, Observer& 
   }
   std::vector<int> assignment;
   double worst_error = 0.0;
-  sites = capacity_power_diagram(points, capacities, std::move(sites), params.placement, &assignment, &worst_error);
+  sites = capacity_power_diagram(points, capacities, std::move(sites), params.placement, &assignment, &worst_error,
+                                 &observer);
 
   // A non-convex container's cell centroid may lie outside: snap it to the
   // nearest sample of the same cell (samples are inside by construction).

@@ -27,9 +27,11 @@ struct PlacementStats {
 /// @param points     interior samples of the region
 /// @param capacities wanted point count per cell (sums to points.size())
 /// @param sites      initial sites, updated in place
+/// @param observer   optional: the Lloyd rounds end early at observer->interrupted()
 std::vector<Vec3> capacity_power_diagram(const std::vector<Vec3>& points, const std::vector<double>& capacities,
                                          std::vector<Vec3> sites, const PlacementParams& params,
-                                         std::vector<int>* assignment = nullptr, double* worst_error = nullptr);
+                                         std::vector<int>* assignment = nullptr, double* worst_error = nullptr,
+                                         const Observer* observer = nullptr);
 
 /// Uniform on SO(3) when max_angle >= π (normalised Gaussian quaternion),
 /// otherwise a turn by an angle uniform in [0, max_angle] about a uniform axis.
@@ -49,7 +51,9 @@ std::vector<Vec3> grid_sites(const Problem& problem, int count, geometry::Rng& r
 std::vector<Vec3> interior_samples(const Problem& problem, int count, std::uint64_t seed);
 
 /// Stage 1: selects objects and places them, intersection-free (objects whose
-/// start pose would touch a neighbour or the wall are shrunk further).
+/// start pose would touch a neighbour or the wall are shrunk further). At
+/// observer.should_stop() on entry every candidate stays unplaced; when
+/// interrupted later the power diagram has fewer Lloyd rounds.
 State initial_placement(const Problem& problem, const Params& params, Observer& observer,
                         PlacementStats* stats = nullptr);
 

@@ -196,7 +196,7 @@ std::vector<int> conflicting_objects(const Problem& problem, const State& state,
 }
 
 State guard_step(const Problem& problem, const State& old, const State& proposed, int backoff_halvings,
-                 GuardStats* stats) {
+                 GuardStats* stats, const Observer* observer) {
   GuardStats local;
   GuardStats& st = stats ? *stats : local;
   st = {};
@@ -211,6 +211,7 @@ State guard_step(const Problem& problem, const State& old, const State& proposed
   for (int j = 0; j < n; ++j) dirty[j] = !same_pose(old.objects[j].pose, cur.objects[j].pose);
 
   for (;;) {
+    if (observer && observer->interrupted()) return old;  // intersection-free, unlike a half-guarded step
     ++st.rounds;
     const std::vector<Check> checks = checks_of(placed, dirty);
     if (checks.empty()) break;

@@ -5,6 +5,7 @@
 // against the container and its neighbours, and conflicting steps are halved
 // and finally undone.
 
+#include "engine/observer.h"
 #include "engine/problem.h"
 #include "engine/state.h"
 
@@ -58,8 +59,9 @@ std::vector<int> conflicting_objects(const Problem& problem, const State& state,
 /// @param proposed the same objects after the step
 /// @param backoff_halvings halvings before a step is undone
 /// @param stats optional: what the guard did
+/// @param observer optional: at observer->interrupted() between check rounds the guard gives up and returns `old`
 /// @return the guarded state (same objects, same order)
 State guard_step(const Problem& problem, const State& old, const State& proposed, int backoff_halvings,
-                 GuardStats* stats = nullptr);
+                 GuardStats* stats = nullptr, const Observer* observer = nullptr);
 
 }  // namespace ipack::engine

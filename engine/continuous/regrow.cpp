@@ -46,7 +46,7 @@ State regrow_stalled(const Problem& problem, const State& state, const Params& p
   int since_best = 0;
   for (int round = 0; !observer.should_stop(); ++round) {
     if (params.growth.regrow_rounds <= 0 || count_full_size(current) == int(current.objects.size())) break;
-    if (observer.has_time_limit() ? since_best >= params.growth.regrow_rounds : round >= params.growth.regrow_rounds)
+    if (observer.has_budget() ? since_best >= params.growth.regrow_rounds : round >= params.growth.regrow_rounds)
       break;
     current = regrow_round(problem, current, params, observer);
     ++since_best;

@@ -22,9 +22,10 @@ State regrow_round(const Problem& problem, const State& state, const Params& par
                    const std::vector<char>& active = {});
 
 /// Rounds of regrow_round while some object is below full size, keeping the
-/// best state seen (more_full_size_volume, ties to more coverage). Without a time limit there are
-/// params.growth.regrow_rounds rounds; with one, rounds go on until the limit
-/// or until that many rounds in a row bring no improvement. Returns at
+/// best state seen (more_full_size_volume, ties to more coverage). Without a
+/// time or work limit there are params.growth.regrow_rounds rounds; with one,
+/// rounds go on until the limit or until that many rounds in a row bring no
+/// improvement. Returns at
 /// observer.should_stop() after a completed round.
 /// @param state an intersection-free state
 /// @return the best intersection-free state seen

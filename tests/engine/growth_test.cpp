@@ -2,6 +2,7 @@
 #include "engine/continuous/overlap_guard.h"
 #include "engine/continuous/regrow.h"
 #include "engine/object_geometry.h"
+#include "engine/work_units.h"
 #include "geometry/random.h"
 #include "geometry/shapes.h"
 #include "support/fixtures.h"
@@ -186,4 +187,31 @@ TEST_CASE("growth: a local step solves only the active objects and leaves far on
   const State grown = continuous_growth(problem, state, params, observer, -1.0, first.active);
   CHECK(grown.objects[0].pose.scale == 1.0);
   for (int k = 1; k < 4; ++k) CHECK(grown.objects[k].pose.scale == state.objects[k].pose.scale);
+}
+
+TEST_CASE("growth: a step that is stopped or interrupted leaves the state as it was and counts its work", "[growth]") {
+  const Params params = fast_params();
+  auto problem = box_problem(2.0, geometry::make_cube(1.0), 1, params);
+  State state;
+  state.objects.push_back({0, 0, {0.5, Mat3::Identity(), Vec3::Zero()}});
+  GrowthStepOptions options;
+  options.barrier = 1.0;
+
+  Observer free_run;
+  const State grown = grow_step(*problem, state, options, params, free_run);
+  CHECK(grown.objects[0].pose.scale > 0.5);  // the control: an unhindered step grows
+  CHECK(free_run.work() == kWorkPerGrowthStep);
+
+  Observer cancelled;
+  cancelled.cancel();
+  const State kept = grow_step(*problem, state, options, params, cancelled);
+  CHECK(kept.objects[0].pose.scale == 0.5);
+  CHECK(kept.objects[0].pose.position == state.objects[0].pose.position);
+  CHECK(cancelled.work() == 0);
+
+  Observer at_limit;
+  at_limit.set_work_limit(kWorkPerGrowthStep);
+  at_limit.add_work(kWorkPerGrowthStep);
+  CHECK(grow_step(*problem, state, options, params, at_limit).objects[0].pose.scale == 0.5);
+  CHECK(at_limit.work() == kWorkPerGrowthStep);
 }

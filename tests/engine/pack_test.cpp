@@ -75,6 +75,84 @@ TEST_CASE("a time limit stops early with a certified layout", "[pack]") {
   CHECK(result.certificate.certified);
 }
 
+namespace {
+
+// Keeps every checkpoint the driver hands over.
+class CheckpointRecorder : public Observer {
+ public:
+  bool wants_checkpoints() const override { return true; }
+  void on_checkpoint(const State& state) override { checkpoints.push_back(state); }
+  std::vector<State> checkpoints;
+};
+
+bool same_layout(const State& a, const State& b) {
+  if (a.objects.size() != b.objects.size() || a.unplaced != b.unplaced) return false;
+  for (std::size_t i = 0; i < a.objects.size(); ++i)
+    if (a.objects[i].candidate != b.objects[i].candidate || a.objects[i].pose.position != b.objects[i].pose.position ||
+        a.objects[i].pose.rotation != b.objects[i].pose.rotation || a.objects[i].pose.scale != b.objects[i].pose.scale)
+      return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("a cancel before the start leaves every candidate unplaced, certified", "[pack]") {
+  const Params params = fast_params();
+  auto problem = small_problem(params);
+  Observer observer;
+  observer.cancel();
+  const PackResult result = pack(*problem, params, observer);
+  CHECK(result.stop_reason == StopReason::kCancelled);
+  CHECK(result.certificate.certified);
+  CHECK(result.state.objects.empty());
+  CHECK(result.state.unplaced.size() == problem->candidates.size());
+  CHECK(result.work == 0);
+}
+
+TEST_CASE("checkpoints are certified full-size states and the last one is the result", "[pack]") {
+  const Params params = fast_params();
+  auto problem = small_problem(params);
+  CheckpointRecorder observer;
+  const PackResult result = pack(*problem, params, observer);
+  REQUIRE(!observer.checkpoints.empty());
+  CHECK(result.checkpoints == static_cast<int>(observer.checkpoints.size()));
+  for (const State& c : observer.checkpoints) {
+    CHECK(!c.objects.empty());
+    for (const ObjectState& o : c.objects) CHECK(o.pose.scale == 1.0);
+    CHECK(c.objects.size() + c.unplaced.size() == problem->candidates.size());
+    CHECK(validate_items(problem->container, validate_items_of(*problem, c), {}).certified);
+  }
+  for (std::size_t k = 1; k < observer.checkpoints.size(); ++k)
+    CHECK_FALSE(same_layout(observer.checkpoints[k - 1], observer.checkpoints[k]));  // only changes are handed over
+  // The finish did not change the last stage's objects here, so the result is the last checkpoint.
+  CHECK(same_layout(result.state, observer.checkpoints.back()));
+  CHECK(result.stages.back().name == "checkpoints");
+}
+
+TEST_CASE("a work limit ends the run at the same point every time", "[pack]") {
+  Params params = fast_params();
+  params.fill.max_rounds = 0;  // hole filling until the budget ends it
+  auto problem = small_problem(params);
+  Observer unlimited;
+  const PackResult full = pack(*problem, params, unlimited);
+  const long long limit = full.work / 2;
+  REQUIRE(limit > 0);
+  std::vector<PackResult> runs;
+  for (int k = 0; k < 2; ++k) {
+    Observer observer;
+    observer.set_work_limit(limit);
+    runs.push_back(pack(*problem, params, observer));
+  }
+  for (const PackResult& r : runs) {
+    CHECK(r.stop_reason == StopReason::kWorkLimit);
+    CHECK(r.certificate.certified);
+    // The limit is met at a safe point: one step or relaxation may finish past it.
+    CHECK(r.work >= limit);
+  }
+  CHECK(runs[0].work == runs[1].work);
+  CHECK(same_layout(runs[0].state, runs[1].state));
+}
+
 TEST_CASE("params.threads bounds every parallel loop of pack", "[pack]") {
   Params params = fast_params();
   auto problem = small_problem(params);

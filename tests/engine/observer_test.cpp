@@ -1,0 +1,56 @@
+#include "engine/observer.h"
+
+#include <catch2/catch.hpp>
+
+#include <csignal>
+
+using namespace ipack::engine;
+
+TEST_CASE("the work limit stops at the counted work, not inside a step", "[observer]") {
+  Observer observer;
+  CHECK_FALSE(observer.has_budget());
+  observer.set_work_limit(100);
+  CHECK(observer.has_budget());
+  observer.add_work(99);
+  CHECK_FALSE(observer.should_stop());
+  observer.add_work(1);
+  CHECK(observer.should_stop());
+  CHECK(observer.stop_reason() == StopReason::kWorkLimit);
+  // A step under way is not cut short by the work limit: only its callers stop.
+  CHECK_FALSE(observer.interrupted());
+}
+
+TEST_CASE("a watched flag cancels like cancel()", "[observer]") {
+  volatile std::sig_atomic_t flag = 0;
+  Observer observer;
+  observer.watch_flag(&flag);
+  CHECK_FALSE(observer.should_stop());
+  flag = SIGINT;
+  CHECK(observer.should_stop());
+  CHECK(observer.interrupted());
+  CHECK(observer.stop_reason() == StopReason::kCancelled);
+}
+
+TEST_CASE("a time limit interrupts steps and reports its reason", "[observer]") {
+  Observer observer;
+  observer.set_time_limit(1e-9);
+  CHECK(observer.interrupted());
+  CHECK(observer.stop_reason() == StopReason::kTimeLimit);
+  observer.cancel();
+  CHECK(observer.stop_reason() == StopReason::kCancelled);  // a cancel is reported first
+}
+
+TEST_CASE("a stage's share of the work left", "[observer]") {
+  Observer observer;
+  const StageBudget unbounded = observer.share_of_rest(0.5);
+  observer.add_work(1000000);
+  CHECK_FALSE(observer.exhausted(unbounded));
+  observer.set_work_limit(1000100);
+  const StageBudget half = observer.share_of_rest(0.5);  // 50 of the 100 units left
+  CHECK(half.work == 1000050);
+  observer.add_work(49);
+  CHECK_FALSE(observer.exhausted(half));
+  observer.add_work(1);
+  CHECK(observer.exhausted(half));
+  CHECK_FALSE(observer.should_stop());
+}
