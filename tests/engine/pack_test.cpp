@@ -156,15 +156,19 @@ TEST_CASE("a work limit ends the run at the same point every time", "[pack]") {
 TEST_CASE("params.threads bounds every parallel loop of pack", "[pack]") {
   Params params = fast_params();
   auto problem = small_problem(params);
+  // A work limit keeps both runs short (growth steps, the stop and the finish run).
+  const long long kWork = 300;
   if (std::thread::hardware_concurrency() > 1) {  // the control: without a bound, workers join in
     test::DefaultArenaWorkers workers;
     Observer observer;
+    observer.set_work_limit(kWork);
     pack(*problem, params, observer);
     CHECK(workers.entries() > 0);
   }
   params.threads = 1;
   test::DefaultArenaWorkers workers;
   Observer observer;
+  observer.set_work_limit(kWork);
   const PackResult result = pack(*problem, params, observer);
   CHECK(result.certificate.certified);
   CHECK(workers.entries() == 0);

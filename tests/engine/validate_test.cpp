@@ -247,8 +247,10 @@ TEST_CASE("validate_layout_file: --threads bounds the mesh checks while loading 
   const std::string path = (dir / "layout.json").string();
   REQUIRE(write_layout(path, layout).ok());
   if (std::thread::hardware_concurrency() > 1) {  // the control: unbounded, workers join in
+    // (On a loaded machine the calling thread may finish a loop before a
+    // sleeping worker wakes: a few tries.)
     test::DefaultArenaWorkers workers;
-    REQUIRE(validate_layout_file(path, {}).ok());
+    for (int k = 0; k < 5 && workers.entries() == 0; ++k) REQUIRE(validate_layout_file(path, {}).ok());
     CHECK(workers.entries() > 0);
   }
   ValidateOptions one;
