@@ -9,12 +9,15 @@
 #include "engine/layout_io.h"
 #include "engine/object_geometry.h"
 #include "engine/pack.h"
+#include "engine/work_units.h"
 #include "geometry/mesh_check.h"
 #include "geometry/mesh_io.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
+#include <sys/resource.h>
 #include <tbb/global_control.h>
+#include <unistd.h>
 
 #include <csignal>
 #include <cstdio>
@@ -28,9 +31,90 @@ namespace {
 namespace fs = std::filesystem;
 using engine::Params;
 
-engine::Observer* g_interrupt_target = nullptr;
-extern "C" void on_interrupt(int) {
-  if (g_interrupt_target) g_interrupt_target->cancel();
+// The first SIGINT or SIGTERM asks the engine to stop at its next safe point
+// (the observer watches the flag); a second one exits at once, leaving the
+// last checkpoint on disk. Only async-signal-safe operations here.
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int signal_number) {
+  if (g_stop_signal != 0) _exit(128 + signal_number);
+  g_stop_signal = signal_number;
+}
+
+// Restores the previous handlers when the run is over.
+class StopSignals {
+ public:
+  StopSignals() {
+    struct sigaction action {};
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESTART;
+    sigaction(SIGINT, &action, &old_int_);
+    sigaction(SIGTERM, &action, &old_term_);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+
+ private:
+  struct sigaction old_int_ {};
+  struct sigaction old_term_ {};
+};
+
+// The files pack writes into --out, removed before a run so that none is
+// left from an earlier one beside the new ones.
+constexpr const char* kOwnedFiles[] = {"layout.json", "packed.ply", "packed.3mf", "grown.ply", "report.json"};
+
+// An `ipack validate --json` report: the README's workflow writes it as
+// certificate.json into the output directory, where it describes the layout
+// pack is about to replace.
+bool is_validate_report(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec) || fs::file_size(path, ec) > (64u << 20)) return false;
+  std::FILE* f = std::fopen(path.string().c_str(), "rb");
+  if (!f) return false;
+  std::string text;
+  char buffer[65536];
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, f)) > 0;) text.append(buffer, n);
+  std::fclose(f);
+  const nlohmann::json j = nlohmann::json::parse(text, nullptr, false);
+  return j.is_object() && j.value("format", "") == "ipack.validate-report/1";
+}
+
+// Removes pack's own outputs from `dir`, the temporary files a killed run may
+// have left of them, and certificate.json when it is a validate report.
+Status clear_outputs(const fs::path& dir, bool quiet) {
+  std::vector<fs::path> doomed;
+  std::error_code ec;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    for (const char* owned : kOwnedFiles) {
+      const std::string o = owned;
+      // write_file_atomically: NAME.tmp.PID.N; the mesh writers: .NAME.tmpPID_N
+      if (name == o || name.rfind(o + ".tmp.", 0) == 0 || name.rfind("." + o + ".tmp", 0) == 0)
+        doomed.push_back(entry.path());
+    }
+  }
+  if (ec) return make_error(ErrorKind::kIo, dir.string() + ": cannot list the output directory (" + ec.message() + ")");
+  const fs::path certificate = dir / "certificate.json";
+  if (is_validate_report(certificate)) {
+    doomed.push_back(certificate);
+    if (!quiet) std::fprintf(stderr, "removing %s: it certifies the layout being replaced\n", certificate.string().c_str());
+  }
+  for (const fs::path& path : doomed) {
+    fs::remove(path, ec);
+    if (ec) return make_error(ErrorKind::kIo, path.string() + ": cannot remove the earlier run's file (" + ec.message() + ")");
+  }
+  return Ok{};
+}
+
+// Peak resident set size of this process, in bytes (Linux: ru_maxrss in KiB).
+long long peak_rss_bytes() {
+  struct rusage usage {};
+  if (getrusage(RUSAGE_SELF, &usage) != 0) return 0;
+  return static_cast<long long>(usage.ru_maxrss) * 1024;
 }
 
 void add_param_flags(CLI::App& app, Params& p) {
@@ -58,7 +142,7 @@ Result<std::unique_ptr<engine::Problem>> load_problem(const Scene& scene, const 
   return engine::build_problem(scene.container, std::move(container.value()), std::move(shapes), params);
 }
 
-engine::Layout make_layout(const engine::Problem& problem, const engine::PackResult& result, const fs::path& out_dir,
+engine::Layout make_layout(const engine::Problem& problem, const engine::State& state, const fs::path& out_dir,
                            double seconds, std::uint64_t seed) {
   auto relative_to_out = [&](const std::string& path) {
     return fs::relative(fs::absolute(path), fs::absolute(out_dir)).generic_string();
@@ -67,21 +151,38 @@ engine::Layout make_layout(const engine::Problem& problem, const engine::PackRes
   layout.container_mesh = relative_to_out(problem.container_source);
   int id = 0;
   double packed = 0.0;
-  for (const engine::ObjectState& o : result.state.objects) {
+  for (const engine::ObjectState& o : state.objects) {
     const engine::Shape& shape = problem.shapes[o.shape];
     layout.items.push_back({id++, relative_to_out(shape.source), o.pose.rigid(shape.centroid)});
     packed += shape.volume;
   }
   std::vector<int> unplaced_per_shape(problem.shapes.size(), 0);
-  for (int c : result.state.unplaced) ++unplaced_per_shape[problem.candidates[c]];
+  for (int c : state.unplaced) ++unplaced_per_shape[problem.candidates[c]];
   for (size_t s = 0; s < problem.shapes.size(); ++s)
     if (unplaced_per_shape[s] > 0) layout.unplaced.push_back({relative_to_out(problem.shapes[s].source), unplaced_per_shape[s]});
   layout.stats = {packed / problem.container_volume, problem.container_volume, packed, seconds, seed};
   return layout;
 }
 
+// What ended the stages: "signal", "time-limit", "work-limit", or null when they ran to their end.
+nlohmann::json stopped_by(const engine::PackResult& result) {
+  if (g_stop_signal != 0) return "signal";
+  switch (result.stop_reason) {
+    case engine::StopReason::kTimeLimit: return "time-limit";
+    case engine::StopReason::kWorkLimit: return "work-limit";
+    case engine::StopReason::kCancelled: return "signal";
+    case engine::StopReason::kNone: break;
+  }
+  return nullptr;
+}
+
+struct Budgets {
+  double time_limit = 0.0;
+  long long work_limit = 0;
+};
+
 nlohmann::json make_report(const engine::Problem& problem, const engine::PackResult& result, Params p,
-                           const engine::Layout& layout, int threads) {
+                           const engine::Layout& layout, int threads, const Budgets& budgets) {
   nlohmann::json params_json;
   for (const ParamField& f : param_fields(p)) std::visit([&](auto* field) { params_json[json_key(f)] = *field; }, f.field);
   nlohmann::json stages = nlohmann::json::array();
@@ -95,7 +196,13 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
       {"seconds", layout.stats.seconds},
       {"seed", p.seed},
       {"threads", threads},
-      {"stopped_early", result.stopped_early},
+      {"stopped_early", result.stopped_early || g_stop_signal != 0},
+      {"stopped", stopped_by(result)},
+      {"time_limit", budgets.time_limit},
+      {"work_limit", budgets.work_limit},
+      {"work", result.work},
+      {"checkpoints", result.checkpoints},
+      {"peak_rss_bytes", peak_rss_bytes()},
       {"counts",
        {{"candidates", problem.candidates.size()},
         {"selected", result.placement.selected},
@@ -128,6 +235,26 @@ geometry::Mesh merged(const std::vector<geometry::Mesh>& meshes) {
   return out;
 }
 
+// Progress on stderr, and a certified layout.json whenever the driver has a
+// new certified state: a run killed by a second signal leaves the last one.
+class PackObserver : public ProgressPrinter {
+ public:
+  PackObserver(bool quiet, bool verbose, fs::path out_dir, std::uint64_t seed)
+      : ProgressPrinter(quiet, verbose), out_dir_(std::move(out_dir)), seed_(seed) {}
+  void set_problem(const engine::Problem* problem) { problem_ = problem; }
+  bool wants_checkpoints() const override { return problem_ != nullptr; }
+  void on_checkpoint(const engine::State& certified) override {
+    const engine::Layout layout = make_layout(*problem_, certified, out_dir_, seconds(), seed_);
+    const Status written = engine::write_layout((out_dir_ / "layout.json").string(), layout);
+    if (!written) on_message("warning: checkpoint not written: " + written.error().message);
+  }
+
+ private:
+  fs::path out_dir_;
+  std::uint64_t seed_;
+  const engine::Problem* problem_ = nullptr;
+};
+
 }  // namespace
 
 int run_pack(int argc, char** argv) {
@@ -145,17 +272,33 @@ int run_pack(int argc, char** argv) {
       "     then unplaced objects go at full size into the largest empty spaces; each time every\n"
       "     object shifts and turns rigidly to minimize the overlap (signed distance grids, L-BFGS),\n"
       "     and the result is kept only if no overlap is left, checked exactly (--relax-attempts\n"
-      "     failures in a row end it; with --time-limit it takes --relax-time-share of the time left,\n"
-      "     and after hole filling whatever time that leaves)\n"
+      "     failures in a row end it; with --time-limit or --work-limit it takes --relax-time-share of\n"
+      "     the budget left, and after hole filling whatever that leaves)\n"
       "  5. hole filling: objects at full size settle downward (-z), then the largest empty spaces\n"
       "     left are scored by how large an unplaced object grows in each alone (3 per round with\n"
       "     --fill-batch 1); the best takes it and it grows there with its neighbourhood, kept only\n"
-      "     if it reaches full size (until --time-limit, or without one --fill-failures rounds in a\n"
-      "     row without gain)\n"
+      "     if it reaches full size (until the time or work limit, or without one --fill-failures\n"
+      "     rounds in a row without gain)\n"
       "  6. keep objects that reached full size, certify the layout exactly, write it\n\n"
       "Outputs in --out DIR: layout.json (ipack.layout/1), packed.ply (placed items merged),\n"
-      "packed.3mf (one object per item, for printers), report.json (coverage, counts, stage times),\n"
-      "grown.ply (every selected object at the scale growth reached, including those dropped; diagnostic).\n\n"
+      "packed.3mf (one object per item, for printers), report.json (coverage, counts, stage times,\n"
+      "what stopped the run, peak memory), grown.ply (every selected object at the scale growth\n"
+      "reached, including those dropped; diagnostic). Each is written to a temporary file and renamed\n"
+      "into place, never half-written. Before the run, pack removes these files from DIR, with the\n"
+      "temporary files of a killed run and certificate.json when it is an `ipack validate --json`\n"
+      "report (it described the layout being replaced); other files in DIR are left alone.\n"
+      "layout.json is also written whenever a stage ends with a new certified set of full-size\n"
+      "objects, so a killed run leaves its last certified layout.\n\n"
+      "Stopping: the first SIGINT (Ctrl-C) or SIGTERM stops the run at its next safe point (within\n"
+      "about a second, plus the final exact check); the best certified layout so far is written as\n"
+      "usual, report.json says \"stopped\": \"signal\", and pack exits 130 (SIGINT) or 143 (SIGTERM).\n"
+      "A second signal exits at once with the same code; the layout.json on disk is then the last\n"
+      "certified checkpoint (possibly none yet) and the other outputs may be missing.\n\n"
+      "Repeatable runs: the same inputs, options, --seed and --threads give the same layout bit for bit\n"
+      "(with the same library versions), but only without --time-limit: a time limit ends stages by\n"
+      "the clock. --work-limit is the reproducible budget.\n\n"
+      "Exit codes: 0 done (also when --time-limit or --work-limit ended it), 2 bad input,\n"
+      "3 internal error, 130 / 143 stopped by SIGINT / SIGTERM.\n\n"
       "Examples:\n"
       "  ipack pack --container data/scenes/box.off --object data/scenes/cube.off:40 --out out/cubes\n"
       "  ipack pack data/scenes/demo.json --out out/demo --time-limit 120\n",
@@ -165,6 +308,7 @@ int run_pack(int argc, char** argv) {
   std::vector<std::string> objects;
   std::string out_dir;
   double time_limit = 0.0;
+  long long work_limit = 0;
   int threads = 0;
   bool quiet = false;
   bool verbose = false;
@@ -173,11 +317,23 @@ int run_pack(int argc, char** argv) {
   app.add_option("--container,-c", container, "container mesh (OFF, OBJ, STL, PLY)");
   app.add_option("--object,-o", objects, "object mesh with optional copy count, MESH[:COUNT] (repeatable)");
   app.add_option("--out", out_dir, "output directory (created)")->required();
-  app.add_option("--seed", params.seed, "random seed; same seed and thread count give the same layout")
+  app.add_option("--seed", params.seed,
+                 "random seed; same seed and thread count give the same layout (unless --time-limit ends a stage)")
       ->capture_default_str();
-  app.add_option("--time-limit", time_limit, "stop at the next safe point after this many seconds (0 = none)")
+  app.add_option("--time-limit", time_limit,
+                 "stop at the next safe point after this many seconds (0 = none); stages share the time by the "
+                 "clock, so the layout then depends on the machine's speed and load")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--threads", threads, "worker threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  app.add_option("--work-limit", work_limit,
+                 "stop at the next safe point after this much work (0 = none): a budget that, unlike "
+                 "--time-limit, gives the same layout on every run. Units: " +
+                     std::to_string(engine::kWorkPerRelaxEvaluation) + " per energy evaluation of the relaxation, " +
+                     std::to_string(engine::kWorkPerGrowthStep) +
+                     " per growth step of any stage or search for holes (a unit is about 10 ms on 2 cores); "
+                     "report.json gives the work a run used. Stages share it as they share a time limit")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--threads", threads, "worker threads, bounding every parallel loop (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
   app.add_flag("--quiet,-q", quiet, "no progress on stderr");
   app.add_flag("--verbose,-v", verbose, "also print where each growth iteration's time went");
   add_param_flags(app, params);
@@ -204,12 +360,20 @@ int run_pack(int argc, char** argv) {
     scene = std::move(parsed.value());
   }
 
+  // The process-wide bound covers what runs outside the engine's own arena
+  // (mesh checks while loading, the writers); params.threads bounds pack().
   std::unique_ptr<tbb::global_control> thread_limit;
   if (threads > 0)
     thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);
+  params.threads = threads;
 
-  ProgressPrinter observer(quiet, verbose);
+  // Signals from here on: loading can take a while too.
+  g_stop_signal = 0;
+  const StopSignals stop_signals;
+  PackObserver observer(quiet, verbose, out_dir, params.seed);
   observer.set_time_limit(time_limit);
+  observer.set_work_limit(work_limit);
+  observer.watch_flag(&g_stop_signal);
   auto problem = load_problem(scene, params, quiet);
   if (!problem) {
     std::fprintf(stderr, "ipack pack: %s\n", problem.error().message.c_str());
@@ -221,20 +385,21 @@ int run_pack(int argc, char** argv) {
     std::fprintf(stderr, "ipack pack: cannot create output directory %s: %s\n", out_dir.c_str(), ec.message().c_str());
     return kExitBadInput;
   }
+  if (Status cleared = clear_outputs(out_dir, quiet); !cleared) {
+    std::fprintf(stderr, "ipack pack: %s\n", cleared.error().message.c_str());
+    return kExitBadInput;
+  }
 
-  g_interrupt_target = &observer;
-  std::signal(SIGINT, on_interrupt);
+  observer.set_problem(problem.value().get());
   const engine::PackResult result = engine::pack(*problem.value(), params, observer);
-  std::signal(SIGINT, SIG_DFL);
-  g_interrupt_target = nullptr;
 
   if (!result.certificate.certified) {  // pack() only returns certified states; this guards the guarantee
     std::fprintf(stderr, "ipack pack: internal error: final layout not certified; nothing written\n");
-    return kExitBadInput;
+    return kExitInternal;
   }
   const int used_threads = threads > 0 ? threads : int(tbb::global_control::active_value(
                                                        tbb::global_control::max_allowed_parallelism));
-  const engine::Layout layout = make_layout(*problem.value(), result, out_dir, observer.seconds(), params.seed);
+  const engine::Layout layout = make_layout(*problem.value(), result.state, out_dir, observer.seconds(), params.seed);
   const fs::path dir(out_dir);
   Status written = engine::write_layout((dir / "layout.json").string(), layout);
   const std::vector<geometry::Mesh> parts = placed_meshes(*problem.value(), result.state);
@@ -244,14 +409,19 @@ int run_pack(int argc, char** argv) {
   if (written && !grown.faces.empty()) written = geometry::write_mesh((dir / "grown.ply").string(), grown);
   if (written)
     written = engine::write_file_atomically(
-        (dir / "report.json").string(), make_report(*problem.value(), result, params, layout, used_threads).dump(2) + "\n");
+        (dir / "report.json").string(),
+        make_report(*problem.value(), result, params, layout, used_threads, {time_limit, work_limit}).dump(2) + "\n");
   if (!written) {
     std::fprintf(stderr, "ipack pack: %s\n", written.error().message.c_str());
     return kExitBadInput;
   }
+  const nlohmann::json stopped = stopped_by(result);
+  const std::string why = stopped.is_null() ? "" : " (stopped: " + stopped.get<std::string>() + ")";
   std::printf("%s: %zu of %zu candidates placed at full size, coverage %.2f %%, certified (exact), %.1f s%s\n",
               (dir / "layout.json").string().c_str(), result.state.objects.size(), problem.value()->candidates.size(),
-              100.0 * layout.stats.coverage, observer.seconds(), result.stopped_early ? " (stopped early)" : "");
+              100.0 * layout.stats.coverage, observer.seconds(), why.c_str());
+  // A stopped run is told apart from a finished one by the shell's 128 + signal convention.
+  if (g_stop_signal != 0) return 128 + g_stop_signal;
   return kExitOk;
 }
 

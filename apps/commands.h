@@ -16,5 +16,6 @@ int run_render(int argc, char** argv);
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitViolations = 1;
 inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitInternal = 3;
 
 }  // namespace ipack::apps

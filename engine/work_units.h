@@ -13,7 +13,9 @@ inline constexpr long long kWorkPerRelaxEvaluation = 1;
 /// trials, compaction, hole filling), and one search for holes. Measured on
 /// fig12 (64 cubes, 2 cores): a growth step of 19 objects takes 0.4-0.5 s, a
 /// relaxation attempt (~30 evaluations, a search for holes and the exact
-/// test) about 0.5 s, so a unit is about 10 ms in either stage.
+/// test) about 0.5 s, so a unit is about 10 ms in either stage. Work not
+/// counted (loading, the relaxation's grids, the finish) makes a unit cost
+/// more on other scenes: 30 cubes of 0.2 in a unit box, 417 units took 9 s.
 inline constexpr long long kWorkPerGrowthStep = 40;
 
 }  // namespace ipack::engine
