@@ -342,14 +342,10 @@ ValidationReport validate_items(const Mesh& container, const std::vector<Validat
   return run_validation(container, items, options);
 }
 
-Result<ValidationReport> validate_layout_file(const std::string& layout_path, const ValidateOptions& options) {
-  Result<Layout> layout = read_layout(layout_path);
-  if (!layout) return layout.error();
-  return validate_layout(*layout, layout_path, options);
-}
+namespace {
 
-Result<ValidationReport> validate_layout(const Layout& layout, const std::string& layout_path,
-                                         const ValidateOptions& options) {
+Result<ValidationReport> load_and_validate(const Layout& layout, const std::string& layout_path,
+                                           const ValidateOptions& options) {
   const auto start = std::chrono::steady_clock::now();
 
   auto load = [&](const std::string& relative, const std::string& field) -> Result<Mesh> {
@@ -380,6 +376,23 @@ Result<ValidationReport> validate_layout(const Layout& layout, const std::string
   ValidationReport report = validate_items(*container, items, options);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return report;
+}
+
+}  // namespace
+
+Result<ValidationReport> validate_layout_file(const std::string& layout_path, const ValidateOptions& options) {
+  Result<Layout> layout = read_layout(layout_path);
+  if (!layout) return layout.error();
+  return validate_layout(*layout, layout_path, options);
+}
+
+Result<ValidationReport> validate_layout(const Layout& layout, const std::string& layout_path,
+                                         const ValidateOptions& options) {
+  // The mesh checks while loading run parallel loops too (CGAL's
+  // self-intersection test): the thread bound covers them as well.
+  if (options.threads <= 0) return load_and_validate(layout, layout_path, options);
+  tbb::task_arena arena(options.threads);
+  return arena.execute([&] { return load_and_validate(layout, layout_path, options); });
 }
 
 }  // namespace ipack::engine

@@ -1,14 +1,16 @@
 #include "engine/validate.h"
 #include "geometry/mesh_io.h"
+#include "geometry/random.h"
 #include "geometry/shapes.h"
 #include "support/exact_check.h"
+#include "support/arena_workers.h"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <random>
+#include <thread>
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -24,9 +26,9 @@ ValidateItem item(const Mesh& m, const Vec3& t, const Mat3& r = Mat3::Identity()
 
 Mat3 rot_z(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
 
-Mat3 random_rotation(std::mt19937& rng) {
-  std::normal_distribution<double> g;
-  Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+Mat3 random_rotation(geometry::Rng& rng) {
+  auto g = [&] { return geometry::standard_normal(rng); };
+  Eigen::Quaterniond q(g(), g(), g(), g());
   return q.normalized().toRotationMatrix();
 }
 
@@ -116,7 +118,7 @@ TEST_CASE("validate: clean grid of 64 randomly rotated cubes and spheres", "[val
   const Mesh cube = geometry::make_cube(0.5);
   const Mesh ball = geometry::make_sphere(0.45, 16, 8);
   const Mesh container = geometry::make_box(Vec3(-1, -1, -1), Vec3(4, 4, 4));
-  std::mt19937 rng(7);
+  geometry::Rng rng(7);
   std::vector<ValidateItem> items;
   for (int i = 0; i < 64; ++i)
     items.push_back(item(i % 2 ? cube : ball, Vec3(i % 4, (i / 4) % 4, i / 16), random_rotation(rng)));
@@ -302,9 +304,9 @@ TEST_CASE("validate agrees with a brute-force exact check on ground-truth scenes
   }
 
   // Random close pairs of a turned cube and a ball, on both sides of contact.
-  std::mt19937 pair_rng(11);
+  geometry::Rng pair_rng(11);
   // Centres 0.85 to 1.3 apart: the cube's surface is 0.5 to 0.87 from its centre.
-  std::uniform_real_distribution<double> distance(0.85, 1.3);
+  auto distance = [](geometry::Rng& rng) { return geometry::uniform(rng, 0.85, 1.3); };
   const Mesh pair_ball = geometry::make_sphere(0.4, 16, 8);
   int clean = 0, defective = 0;
   for (int k = 0; k < 100; ++k) {
@@ -322,7 +324,7 @@ TEST_CASE("validate agrees with a brute-force exact check on ground-truth scenes
   const Mesh grid_cube = geometry::make_cube(0.5);
   const Mesh grid_ball = geometry::make_sphere(0.45, 16, 8);
   const Mesh grid_box = geometry::make_box(Vec3(-1, -1, -1), Vec3(4, 4, 4));
-  std::mt19937 rng(7);
+  geometry::Rng rng(7);
   std::vector<ValidateItem> items;
   for (int i = 0; i < 64; ++i)
     items.push_back(item(i % 2 ? grid_cube : grid_ball, Vec3(i % 4, (i / 4) % 4, i / 16), random_rotation(rng)));
@@ -330,8 +332,13 @@ TEST_CASE("validate agrees with a brute-force exact check on ground-truth scenes
   CHECK(validate_items(grid_box, items, {}).certified);
   items[21].pose.translation = items[20].pose.translation + Vec3(0.6, 0, 0);
   const test::ExactVerdict planted = exact_check_of(grid_box, items);
-  REQUIRE(planted.defects.size() == 1);
-  CHECK(planted.defects[0].find("items 20 and 21") == 0);
+  // Only the planted pair is found (a crossing, and maybe a vertex of one inside the other).
+  REQUIRE_FALSE(planted.clean());
+  for (const std::string& d : planted.defects) {
+    INFO(d);
+    CHECK(d.find("20") != std::string::npos);
+    CHECK(d.find("21") != std::string::npos);
+  }
   CHECK_FALSE(validate_items(grid_box, items, {}).certified);
 }
 
@@ -362,4 +369,33 @@ TEST_CASE("validate agrees with the brute-force check on obstacle shells and mul
     CHECK(exact_check_of(room, c.items).clean() == c.clean);
     CHECK(validate_items(room, c.items, {}).certified == c.clean);
   }
+}
+
+TEST_CASE("validate_layout_file: --threads bounds the mesh checks while loading too", "[validate]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("ipack_validate_threads_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  // Fine spheres: CGAL's self-intersection test of each has enough pairs to run in parallel.
+  REQUIRE(geometry::write_mesh((dir / "box.off").string(), geometry::make_box(Vec3(0, 0, 0), Vec3(4, 4, 4))).ok());
+  REQUIRE(geometry::write_mesh((dir / "ball.off").string(), geometry::make_sphere(0.4, 96, 48)).ok());
+  Layout layout;
+  layout.container_mesh = "box.off";
+  for (int i = 0; i < 4; ++i) layout.items.push_back({i, "ball.off", {Mat3::Identity(), Vec3(1 + 2 * (i % 2), 1 + 2 * (i / 2), 2)}});
+  const std::string path = (dir / "layout.json").string();
+  REQUIRE(write_layout(path, layout).ok());
+  if (std::thread::hardware_concurrency() > 1) {  // the control: unbounded, workers join in
+    // (On a loaded machine the calling thread may finish a loop before a
+    // sleeping worker wakes: a few tries.)
+    test::DefaultArenaWorkers workers;
+    for (int k = 0; k < 5 && workers.entries() == 0; ++k) REQUIRE(validate_layout_file(path, {}).ok());
+    CHECK(workers.entries() > 0);
+  }
+  ValidateOptions one;
+  one.threads = 1;
+  test::DefaultArenaWorkers workers;
+  auto report = validate_layout_file(path, one);
+  REQUIRE(report.ok());
+  CHECK(report->certified);
+  CHECK(workers.entries() == 0);
+  fs::remove_all(dir);
 }

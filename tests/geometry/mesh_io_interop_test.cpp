@@ -4,6 +4,7 @@
 
 #include "geometry/mesh_io.h"
 
+#include "geometry/random.h"
 #include "geometry/shapes.h"
 #include "support/fixtures.h"
 
@@ -29,8 +30,8 @@ Vec3 to_vec(const OpenMesh::Vec3d& p) { return Vec3(p[0], p[1], p[2]); }
 // A closed torus with coordinates that use all 53 bits, off the origin.
 Mesh awkward_torus() {
   Mesh m = make_torus(1.0 / 3.0, 0.1, 16, 8);
-  std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> d(-1e-4, 1e-4);
+  ipack::geometry::Rng rng(3);
+  auto d = [](ipack::geometry::Rng& r) { return ipack::geometry::uniform(r, -1e-4, 1e-4); };
   for (Vec3& v : m.vertices) v += Vec3(d(rng), d(rng), d(rng)) + Vec3(1e3 / 7.0, -std::acos(-1.0), 0.1);
   return m;
 }
