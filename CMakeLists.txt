@@ -16,6 +16,11 @@ if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
 endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 option(IPACK_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(IPACK_FUZZ "Build only the libFuzzer harnesses of the file readers (clang; scripts/fuzz.sh)" OFF)
+if(IPACK_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 
 # Order matters (see ../shared/PLATFORM.md): TBB before OpenVDB, CONFIG mode
 # for everything found after CGAL so CGAL's Find modules do not win.
