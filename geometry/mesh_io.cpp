@@ -504,6 +504,7 @@ Result<Mesh> read_ply(const std::string& path, std::string_view data) {
       declared_vertices = e.count;
     }
     if (is_face && iface < 0) return err(ErrorKind::kParse, path, "face element lacks a vertex_indices list");
+    if (e.props.empty()) continue;  // rows without properties hold no bytes: nothing to read, however many
     for (long long r = 0; r < e.count; ++r) {
       Vec3 p = Vec3::Zero();
       poly.clear();
