@@ -72,11 +72,20 @@ Result<Scene> read_scene(const std::string& path, engine::Params& params, double
     for (const auto& o : j["objects"]) {
       if (!o.is_object() || !o.contains("mesh") || !o["mesh"].is_string())
         return scene_error(path, "every entry of \"objects\" needs \"mesh\"");
-      SceneObject so{resolve(o["mesh"].get<std::string>()), o.value("count", 1)};
-      if (so.count < 1) return scene_error(path, "\"count\" of " + so.mesh + " must be at least 1");
+      SceneObject so{resolve(o["mesh"].get<std::string>())};
+      // Checked as a JSON integer before any conversion: 1e30 cast to int is undefined, 1.5 would become 1.
+      const nlohmann::json count = o.value("count", nlohmann::json(1));
+      if (!count.is_number_integer() || count.get<std::int64_t>() < 1 || count.get<std::int64_t>() > 1000000)
+        return scene_error(path, "\"count\" of " + so.mesh + " must be a whole number from 1 to 1000000");
+      so.count = int(count.get<std::int64_t>());
       scene.objects.push_back(so);
     }
-    if (j.contains("seed") && !given("--seed")) params.seed = j["seed"].get<std::uint64_t>();
+    if (j.contains("seed") && !given("--seed")) {
+      // Non-negative JSON integers parse as unsigned; anything else (-1, 1.5, 1e30) would wrap or be undefined.
+      if (!j["seed"].is_number_unsigned())
+        return scene_error(path, "\"seed\" must be a whole number from 0 to 18446744073709551615");
+      params.seed = j["seed"].get<std::uint64_t>();
+    }
     if (j.contains("time_limit") && !given("--time-limit")) *time_limit = j["time_limit"].get<double>();
     if (j.contains("params")) {
       const auto& p = j["params"];
