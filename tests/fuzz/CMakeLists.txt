@@ -15,12 +15,20 @@ pkg_check_modules(LIBZIP REQUIRED IMPORTED_TARGET libzip)  # fuzz_3mf packs its 
 
 # UBSan findings abort (a report alone would not stop the fuzzer).
 set(IPACK_FUZZ_SANITIZERS -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+# libstdc++ bounds checks: a string_view or vector index past its end inside
+# one allocation is invisible to ASan.
+add_compile_definitions(_GLIBCXX_ASSERTIONS)
 
+# The readers and the light files they call, by pattern so that a reader
+# split into more files (mesh_io_3mf.cpp, file_io.cpp, cli_parse.cpp) needs no
+# edit here; a pattern that matches nothing is fine.
 set(root ${CMAKE_SOURCE_DIR})
-add_library(ipack_fuzz_readers STATIC
-  ${root}/geometry/mesh_io.cpp ${root}/geometry/mesh.cpp ${root}/geometry/result.cpp ${root}/geometry/transform.cpp
+file(GLOB IPACK_FUZZ_READER_SOURCES CONFIGURE_DEPENDS
+  ${root}/geometry/mesh_io*.cpp ${root}/geometry/file_io*.cpp ${root}/geometry/mesh.cpp
+  ${root}/geometry/result.cpp ${root}/geometry/transform.cpp
   ${root}/engine/layout_io.cpp
-  ${root}/apps/scene_file.cpp ${root}/apps/param_table.cpp)
+  ${root}/apps/scene_file.cpp ${root}/apps/param_table.cpp ${root}/apps/cli_parse.cpp)
+add_library(ipack_fuzz_readers STATIC ${IPACK_FUZZ_READER_SOURCES})
 target_include_directories(ipack_fuzz_readers PUBLIC ${root} ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(ipack_fuzz_readers PUBLIC ${IPACK_FUZZ_SANITIZERS} PRIVATE -fsanitize=fuzzer-no-link)
 target_link_options(ipack_fuzz_readers PUBLIC ${IPACK_FUZZ_SANITIZERS})
