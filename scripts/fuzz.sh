@@ -73,8 +73,11 @@ for h in "${harnesses[@]}"; do
     grep -E "ERROR|SUMMARY|runtime error|Test unit written|abort" "$log" | head -20 >&2 || true
   fi
 done
+# The last line is the plain "N passed, N failed" summary that CI reads.
 if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz: FAILED: ${failed[*]} (inputs in build-fuzz/artifacts/, logs in build-fuzz/logs/)" >&2
+  echo "fuzz: $(( ${#harnesses[@]} - ${#failed[@]} )) passed, ${#failed[@]} failed"
   exit 1
 fi
 echo "fuzz: ${#harnesses[@]} harnesses, ${seconds} s each, no crash, leak or timeout"
+echo "fuzz: ${#harnesses[@]} passed, 0 failed"
