@@ -228,16 +228,6 @@ std::vector<geometry::Mesh> placed_meshes(const engine::Problem& problem, const 
   return meshes;
 }
 
-geometry::Mesh merged(const std::vector<geometry::Mesh>& meshes) {
-  geometry::Mesh out;
-  for (const geometry::Mesh& m : meshes) {
-    const int base = int(out.vertices.size());
-    out.vertices.insert(out.vertices.end(), m.vertices.begin(), m.vertices.end());
-    for (const geometry::Face& f : m.faces) out.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
-  }
-  return out;
-}
-
 // Progress on stderr, and a certified layout.json whenever the driver has a
 // new certified state: a run killed by a second signal leaves the last one.
 class PackObserver : public ProgressPrinter {
@@ -407,9 +397,9 @@ int run_pack(int argc, char** argv) {
   const fs::path dir(out_dir);
   Status written = engine::write_layout((dir / "layout.json").string(), layout);
   const std::vector<geometry::Mesh> parts = placed_meshes(*problem.value(), result.state);
-  if (written && !parts.empty()) written = geometry::write_mesh((dir / "packed.ply").string(), merged(parts));
+  if (written && !parts.empty()) written = geometry::write_mesh((dir / "packed.ply").string(), geometry::merge_meshes(parts));
   if (written && !parts.empty()) written = geometry::write_3mf((dir / "packed.3mf").string(), parts);
-  const geometry::Mesh grown = merged(placed_meshes(*problem.value(), result.grown));
+  const geometry::Mesh grown = geometry::merge_meshes(placed_meshes(*problem.value(), result.grown));
   if (written && !grown.faces.empty()) written = geometry::write_mesh((dir / "grown.ply").string(), grown);
   if (written)
     written = engine::write_file_atomically(

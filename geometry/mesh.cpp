@@ -76,6 +76,16 @@ void flip_orientation(Mesh& mesh) {
   for (Face& f : mesh.faces) std::swap(f[1], f[2]);
 }
 
+Mesh merge_meshes(const std::vector<Mesh>& parts) {
+  Mesh out;
+  for (const Mesh& m : parts) {
+    const int base = int(out.vertices.size());
+    out.vertices.insert(out.vertices.end(), m.vertices.begin(), m.vertices.end());
+    for (const Face& f : m.faces) out.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+  }
+  return out;
+}
+
 std::vector<int> component_representatives(const Mesh& mesh) {
   const int n = int(mesh.vertices.size());
   std::vector<int> parent(n);

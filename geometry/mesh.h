@@ -55,6 +55,9 @@ double surface_area(const Mesh& mesh);
 /// Reverses every face (turns an inverted mesh outward).
 void flip_orientation(Mesh& mesh);
 
+/// The meshes' vertices and faces in one mesh, in order (several shells or parts).
+Mesh merge_meshes(const std::vector<Mesh>& parts);
+
 /// One vertex per connected component of the faces (edge- or vertex-connected),
 /// the smallest index of each, ascending. A closed component that no other
 /// surface meets lies inside that surface or outside it as a whole, so one

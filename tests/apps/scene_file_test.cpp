@@ -17,11 +17,11 @@ TEST_CASE("scene counts and seeds must be whole numbers in range", "[scene_file]
   const TempDir dir("scene_values");
   // The scene names meshes that do not exist: an accepted value would fail later, at the container, instead.
   const fs::path regressions = fs::path(IPACK_SOURCE_DIR) / "tests/fuzz/regressions/scene";
-  const std::pair<const char*, const char*> cases[] = {{"count_1e30.json", "\"count\""},
-                                                       {"count_fraction.json", "\"count\""},
-                                                       {"count_2e9.json", "\"count\""},
-                                                       {"seed_1e30.json", "\"seed\""},
-                                                       {"seed_negative.json", "\"seed\""}};
+  const std::pair<const char*, const char*> cases[] = {{"count_1e30.json", "count"},
+                                                       {"count_fraction.json", "count"},
+                                                       {"count_2e9.json", "count"},
+                                                       {"seed_1e30.json", "seed"},
+                                                       {"seed_negative.json", "seed"}};
   for (const auto& [file, key] : cases) {
     const std::string scene = dir.write(file, ipack::test::read_text(regressions / file));
     const auto run = run_ipack("pack " + scene + " --out " + dir.file("out"));

@@ -44,7 +44,7 @@ TEST_CASE("guard: an object wrapping an obstacle of the container is not inside 
 }
 
 TEST_CASE("guard: every part of a two-part object is checked", "[guard]") {
-  Mesh pair = test::merged_meshes({geometry::make_cube(0.2), geometry::make_cube(0.2)});
+  Mesh pair = geometry::merge_meshes({geometry::make_cube(0.2), geometry::make_cube(0.2)});
   for (std::size_t v = pair.vertices.size() / 2; v < pair.vertices.size(); ++v) pair.vertices[v] += Vec3(0.8, 0, 0);
   auto problem = problem_of(test::box_with_obstacle(0.3), {{"pair.off", pair, 1}, {"big.off", geometry::make_cube(0.6), 1}});
   // The pair's centroid is halfway between its parts: here the first is in

@@ -12,7 +12,6 @@ using namespace ipack::engine;
 using geometry::Mesh;
 using geometry::Vec3;
 using test::box_with_obstacle;
-using test::merged_meshes;
 using test::reversed;
 
 namespace {
@@ -59,7 +58,7 @@ TEST_CASE("validate shells: items beside the obstacle are clean", "[validate]") 
 
 TEST_CASE("validate shells: a two-part item whose second part lies outside is refused", "[validate]") {
   const Mesh box = geometry::make_box(Vec3::Constant(-1.0), Vec3::Constant(1.0));
-  const Mesh two = merged_meshes({geometry::make_cube(0.2), geometry::make_cube(0.2)});
+  const Mesh two = geometry::merge_meshes({geometry::make_cube(0.2), geometry::make_cube(0.2)});
   Mesh apart = two;
   for (std::size_t v = two.vertices.size() / 2; v < two.vertices.size(); ++v) apart.vertices[v] += Vec3(3, 0, 0);
   CHECK(only_kind(validate_items(box, {at(apart, Vec3::Zero())}, {})) == ViolationKind::kOutsideContainer);
@@ -75,7 +74,7 @@ TEST_CASE("validate shells: a two-part item whose second part lies outside is re
 
 TEST_CASE("validate shells: a ball in the cavity of a hollow item is clean", "[validate]") {
   const Mesh box = geometry::make_box(Vec3::Constant(-1.0), Vec3::Constant(1.0));
-  const Mesh hollow = merged_meshes({geometry::make_cube(1.0), reversed(geometry::make_cube(0.6))});
+  const Mesh hollow = geometry::merge_meshes({geometry::make_cube(1.0), reversed(geometry::make_cube(0.6))});
   const Mesh ball = geometry::make_sphere(0.2);
   CHECK(validate_items(box, {at(hollow, Vec3::Zero()), at(ball, Vec3::Zero())}, {}).certified);
   CHECK(validate_items(box, {at(ball, Vec3::Zero()), at(hollow, Vec3::Zero())}, {}).certified);

@@ -240,15 +240,9 @@ TEST_CASE("validate_layout_file: items sharing a mesh file, an overlap, a missin
 namespace {
 
 // `a` and `b` merged into one mesh with two components (faces of `b` reversed when `flip_b`).
-Mesh two_shells(const Mesh& a, const Mesh& b, bool flip_b) {
-  Mesh out = a;
-  const int base = int(out.vertices.size());
-  out.vertices.insert(out.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (geometry::Face f : b.faces) {
-    if (flip_b) std::swap(f[1], f[2]);
-    out.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
-  }
-  return out;
+Mesh two_shells(const Mesh& a, Mesh b, bool flip_b) {
+  if (flip_b) geometry::flip_orientation(b);
+  return geometry::merge_meshes({a, b});
 }
 
 test::ExactVerdict exact_check_of(const Mesh& container, const std::vector<ValidateItem>& items) {

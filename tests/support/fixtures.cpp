@@ -68,23 +68,13 @@ std::unique_ptr<engine::Problem> cubes_in_unit_box(double side, int count) {
   return std::move(pr.value());
 }
 
-geometry::Mesh merged_meshes(const std::vector<geometry::Mesh>& parts) {
-  geometry::Mesh out;
-  for (const geometry::Mesh& m : parts) {
-    const int base = int(out.vertices.size());
-    out.vertices.insert(out.vertices.end(), m.vertices.begin(), m.vertices.end());
-    for (const geometry::Face& f : m.faces) out.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
-  }
-  return out;
-}
-
 geometry::Mesh reversed(geometry::Mesh mesh) {
   geometry::flip_orientation(mesh);
   return mesh;
 }
 
 geometry::Mesh box_with_obstacle(double obstacle_side) {
-  return merged_meshes({geometry::make_box(geometry::Vec3::Constant(-1.0), geometry::Vec3::Constant(1.0)),
+  return geometry::merge_meshes({geometry::make_box(geometry::Vec3::Constant(-1.0), geometry::Vec3::Constant(1.0)),
                         reversed(geometry::make_cube(obstacle_side))});
 }
 

@@ -62,9 +62,6 @@ CliRun run_ipack(const std::string& args);
 ///         bits 0, 1, 2 of k; outward faces, two triangles per side
 geometry::Mesh unit_cube();
 
-/// @return the meshes' vertices and faces in one mesh (several shells or parts)
-geometry::Mesh merged_meshes(const std::vector<geometry::Mesh>& parts);
-
 /// @return `mesh` with every face reversed: as an inner shell of another
 ///         mesh it bounds a cavity or an obstacle
 geometry::Mesh reversed(geometry::Mesh mesh);
