@@ -5,6 +5,7 @@
 // against the container and its neighbours, and conflicting steps are halved
 // and finally undone.
 
+#include "engine/observer.h"
 #include "engine/problem.h"
 #include "engine/state.h"
 
@@ -24,15 +25,19 @@ struct GuardStats {
 /// position linear, rotation by quaternion slerp.
 geometry::ScaledPose interpolate_pose(const geometry::ScaledPose& from, const geometry::ScaledPose& to, double lambda);
 
-/// True when the placed object's surface does not meet the container's and
-/// the object lies inside it (exact).
+/// True when the placed object's surface does not meet the container's, every
+/// component of the object lies inside the container, no shell of the
+/// container (an obstacle) lies inside the object (exact), and the object
+/// keeps problem.solver_clearance() from the wall (double precision).
 bool inside_container(const Problem& problem, const geometry::PlacedMesh& object);
 
-/// True when two placed objects neither touch nor nest (exact).
-bool objects_disjoint(const geometry::PlacedMesh& a, const geometry::PlacedMesh& b);
+/// True when two placed objects neither touch nor nest, component by
+/// component (exact), and are at least `clearance` apart (double precision).
+bool objects_disjoint(const geometry::PlacedMesh& a, const geometry::PlacedMesh& b, double clearance = 0.0);
 
 /// True when `object` lies inside the container and is disjoint from the
-/// first `count` objects of `others` (exact): a start pose that needs no guard.
+/// first `count` objects of `others`, keeping problem.solver_clearance(): a
+/// start pose that needs no guard.
 bool pose_is_free(const Problem& problem, const ObjectState& object, const std::vector<ObjectState>& others,
                   std::size_t count);
 
@@ -58,8 +63,9 @@ std::vector<int> conflicting_objects(const Problem& problem, const State& state,
 /// @param proposed the same objects after the step
 /// @param backoff_halvings halvings before a step is undone
 /// @param stats optional: what the guard did
+/// @param observer optional: at observer->interrupted() between check rounds the guard gives up and returns `old`
 /// @return the guarded state (same objects, same order)
 State guard_step(const Problem& problem, const State& old, const State& proposed, int backoff_halvings,
-                 GuardStats* stats = nullptr);
+                 GuardStats* stats = nullptr, const Observer* observer = nullptr);
 
 }  // namespace ipack::engine

@@ -29,6 +29,11 @@ TEST_CASE("ipack pack writes a certified layout, meshes and a report", "[pack_cl
   const auto validate = run_ipack("validate " + out + "/layout.json");
   INFO(validate.output);
   CHECK(validate.exit_code == 0);
+  // What gets printed is what was certified: the 3MF certifies as written.
+  const auto printed = run_ipack("validate " + out + "/packed.3mf --container " + kScenes + "box.off");
+  INFO(printed.output);
+  CHECK(printed.exit_code == 0);
+  CHECK(report["clearance"].get<double>() > 0.0);
 }
 
 TEST_CASE("ipack pack rejects bad input with exit code 2 and names the problem", "[pack_cli]") {

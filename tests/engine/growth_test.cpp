@@ -2,13 +2,14 @@
 #include "engine/continuous/overlap_guard.h"
 #include "engine/continuous/regrow.h"
 #include "engine/object_geometry.h"
+#include "engine/work_units.h"
+#include "geometry/random.h"
 #include "geometry/shapes.h"
 #include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
-#include <random>
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -90,13 +91,14 @@ TEST_CASE("growth: eight shrunk, randomly turned cubes in a box of side 1.04 all
   params.growth.sample_spacing = Params().growth.sample_spacing;
   auto problem = box_problem(1.04, geometry::make_cube(0.5), 8, params);
   const int seed = GENERATE(7, 8, 9, 10, 11);
-  std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> angle(-M_PI, M_PI), coord(-1.0, 1.0);
+  geometry::Rng rng(seed);
+  auto angle = [&] { return geometry::uniform(rng, -M_PI, M_PI); };
+  auto coord = [&] { return geometry::uniform(rng, -1.0, 1.0); };
   State state;
   for (int k = 0; k < 8; ++k) {
     const Vec3 centre(k & 1 ? 0.26 : -0.26, k & 2 ? 0.26 : -0.26, k & 4 ? 0.26 : -0.26);
-    const Vec3 axis(coord(rng), coord(rng), coord(rng));
-    state.objects.push_back({k, 0, {0.1, axis_rotation(axis, angle(rng)), centre}});
+    const Vec3 axis(coord(), coord(), coord());
+    state.objects.push_back({k, 0, {0.1, axis_rotation(axis, angle()), centre}});
   }
   REQUIRE(intersection_free(*problem, state));
   Observer observer;
@@ -185,4 +187,31 @@ TEST_CASE("growth: a local step solves only the active objects and leaves far on
   const State grown = continuous_growth(problem, state, params, observer, -1.0, first.active);
   CHECK(grown.objects[0].pose.scale == 1.0);
   for (int k = 1; k < 4; ++k) CHECK(grown.objects[k].pose.scale == state.objects[k].pose.scale);
+}
+
+TEST_CASE("growth: a step that is stopped or interrupted leaves the state as it was and counts its work", "[growth]") {
+  const Params params = fast_params();
+  auto problem = box_problem(2.0, geometry::make_cube(1.0), 1, params);
+  State state;
+  state.objects.push_back({0, 0, {0.5, Mat3::Identity(), Vec3::Zero()}});
+  GrowthStepOptions options;
+  options.barrier = 1.0;
+
+  Observer free_run;
+  const State grown = grow_step(*problem, state, options, params, free_run);
+  CHECK(grown.objects[0].pose.scale > 0.5);  // the control: an unhindered step grows
+  CHECK(free_run.work() == kWorkPerGrowthStep);
+
+  Observer cancelled;
+  cancelled.cancel();
+  const State kept = grow_step(*problem, state, options, params, cancelled);
+  CHECK(kept.objects[0].pose.scale == 0.5);
+  CHECK(kept.objects[0].pose.position == state.objects[0].pose.position);
+  CHECK(cancelled.work() == 0);
+
+  Observer at_limit;
+  at_limit.set_work_limit(kWorkPerGrowthStep);
+  at_limit.add_work(kWorkPerGrowthStep);
+  CHECK(grow_step(*problem, state, options, params, at_limit).objects[0].pose.scale == 0.5);
+  CHECK(at_limit.work() == kWorkPerGrowthStep);
 }

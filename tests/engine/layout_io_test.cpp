@@ -1,12 +1,16 @@
 #include "engine/layout_io.h"
+#include "geometry/random.h"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sys/stat.h>
+#include <unistd.h>
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -39,17 +43,17 @@ std::string layout_with_item(const std::string& item) {
 
 TEST_CASE("layout round trip is bit-identical", "[layout_io]") {
   TempDir dir;
-  std::mt19937_64 rng(42);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  geometry::Rng rng(42);
+  auto u = [&] { return geometry::uniform(rng, -1.0, 1.0); };
   Layout layout;
   layout.container_mesh = "container dir/box \"quoted\".off";
   for (int i = 0; i < 50; ++i) {
     LayoutItem it;
     it.id = i * 7 - 3;
     it.mesh = i % 2 ? "a.off" : "sub/b.stl";
-    Eigen::Quaterniond q(u(rng), u(rng), u(rng), u(rng));
+    Eigen::Quaterniond q(u(), u(), u(), u());
     it.pose.rotation = q.normalized().toRotationMatrix();
-    it.pose.translation = geometry::Vec3(u(rng) * 1e-300, u(rng) * 1e300, std::nextafter(0.1, 1.0));
+    it.pose.translation = geometry::Vec3(u() * 1e-300, u() * 1e300, std::nextafter(0.1, 1.0));
     if (i == 3) it.pose.translation.x() = 5e-324;  // smallest subnormal
     layout.items.push_back(it);
   }
@@ -81,6 +85,11 @@ TEST_CASE("layout round trip is bit-identical", "[layout_io]") {
   std::ifstream in(path);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CHECK(text.find("\"format\": \"ipack.layout/1\"") != std::string::npos);
+  const nlohmann::json j = nlohmann::json::parse(text);
+  const geometry::Mat3& r = layout.items[0].pose.rotation;
+  REQUIRE(r(0, 1) != r(1, 0));
+  CHECK(same_bits(j["items"][0]["rotation"][0][1].get<double>(), r(0, 1)));
+  CHECK(same_bits(j["items"][0]["rotation"][1][0].get<double>(), r(1, 0)));
 }
 
 TEST_CASE("layout reader: rows of the rotation and optional sections", "[layout_io]") {
@@ -111,9 +120,10 @@ TEST_CASE("layout reader: malformed files are errors naming file and field", "[l
       {R"({"format": "ipack.layout/1", "items": []})", ErrorKind::kParse, "container"},
       {R"({"format": "ipack.layout/1", "container": {}, "items": []})", ErrorKind::kParse, "container.mesh"},
       {R"({"format": "ipack.layout/1", "container": {"mesh": "b.off"}})", ErrorKind::kParse, "items"},
-      {layout_with_item(R"({"id": 0, "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,0,0]})"), ErrorKind::kParse,
-       "items[0].mesh"},
-      {layout_with_item(R"({"id": 0, "mesh": "m.off", "translation": [0,0,0]})"), ErrorKind::kParse, "items[0].rotation"},
+      {layout_with_item(R"({"id": 0, "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,0,0]})"),
+       ErrorKind::kParse, "items[0].mesh"},
+      {layout_with_item(R"({"id": 0, "mesh": "m.off", "translation": [0,0,0]})"), ErrorKind::kParse,
+       "items[0].rotation"},
       {layout_with_item(R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]]})"), ErrorKind::kParse,
        "items[0].translation"},
       {layout_with_item(R"({"mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,0,0]})"),
@@ -122,16 +132,46 @@ TEST_CASE("layout reader: malformed files are errors naming file and field", "[l
        ErrorKind::kParse, "items[0].rotation"},
       {layout_with_item(R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1],[0,0,1]], "translation": [0,0,0]})"),
        ErrorKind::kParse, "items[0].rotation[1]"},
-      {layout_with_item(R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,"x"],[0,0,1]], "translation": [0,0,0]})"),
+      {layout_with_item(
+           R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,"x"],[0,0,1]], "translation": [0,0,0]})"),
        ErrorKind::kParse, "items[0].rotation[1][2]"},
       {layout_with_item(R"({"id": 0, "mesh": "m.off", "rotation": [1,0,0,0,1,0,0,0,1], "translation": [0,0,0]})"),
        ErrorKind::kParse, "items[0].rotation"},
-      {layout_with_item(R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,1e999,0]})"),
+      {layout_with_item(
+           R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,1e999,0]})"),
        ErrorKind::kNonFinite, "1e999"},
-      {layout_with_item(R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,NaN,0]})"),
+      {layout_with_item(
+           R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,NaN,0]})"),
        ErrorKind::kParse, "JSON"},
       {layout_with_item(std::string(kItem) + ", " + kItem).substr(0, 120), ErrorKind::kParse, "JSON"},
       {"[1, 2]", ErrorKind::kParse, "(root)"},
+      // Misspelt keys are named, at every level, rather than ignored or reported as a missing key.
+      {R"({"format": "ipack.layout/1", "container": {"mesh": "b.off"}, "items": [], "stat": {}})", ErrorKind::kParse,
+       "field stat is not a known key"},
+      {R"({"format": "ipack.layout/1", "container": {"mesh": "b.off", "colour": 1}, "items": []})", ErrorKind::kParse,
+       "container.colour"},
+      {layout_with_item(R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translaton": [0,0,0]})"),
+       ErrorKind::kParse, "items[0].translaton is not a known key"},
+      {R"({"format": "ipack.layout/1", "container": {"mesh": "b.off"}, "items": [], "unplaced": [{"mesh": "a", "cnt": 1}]})",
+       ErrorKind::kParse, "unplaced[0].cnt"},
+      {R"({"format": "ipack.layout/1", "container": {"mesh": "b.off"}, "items": [], "stats": {"seeed": 1}})",
+       ErrorKind::kParse, "stats.seeed"},
+      // Integers out of range are refused, not wrapped (2^64 - 1 once read as id -1).
+      {layout_with_item(
+           R"({"id": 18446744073709551615, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,0,0]})"),
+       ErrorKind::kParse, "items[0].id is out of range"},
+      {layout_with_item(
+           R"({"id": 1.5, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,0,0]})"),
+       ErrorKind::kParse, "items[0].id is not an integer"},
+      {R"({"format": "ipack.layout/1", "container": {"mesh": "b.off"}, "items": [], "unplaced": [{"mesh": "a", "count": -2}]})",
+       ErrorKind::kParse, "unplaced[0].count is out of range"},
+      {R"({"format": "ipack.layout/1", "container": {"mesh": "b.off"}, "items": [], "stats": {"seconds": -1}})",
+       ErrorKind::kParse, "stats.seconds is negative"},
+      {layout_with_item(R"({"id": 0, "mesh": 3, "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,0,0]})"),
+       ErrorKind::kParse, "items[0].mesh is not a string"},
+      {layout_with_item(
+           R"({"id": 0, "mesh": "m.off", "rotation": [[1,0,0],[0,1,0],[0,0,1]], "translation": [0,"1",0]})"),
+       ErrorKind::kParse, "items[0].translation[1] is not a number"},
   };
   for (const Case& c : cases) {
     INFO(c.text);
@@ -168,4 +208,18 @@ TEST_CASE("mesh paths resolve against the layout's directory", "[layout_io]") {
   CHECK(resolve_relative("out/run/layout.json", "../b.off") == "out/b.off");
   CHECK(resolve_relative("layout.json", "a.off") == "a.off");
   CHECK(resolve_relative("out/layout.json", "/abs/a.off") == "/abs/a.off");
+}
+
+TEST_CASE("layout reader: a named pipe or a directory is refused at once, naming the file", "[layout_io]") {
+  TempDir dir;
+  const std::string fifo = dir.file("pipe.json");
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  auto piped = read_layout(fifo);  // an ifstream would block here until a writer opened the pipe
+  REQUIRE_FALSE(piped.ok());
+  CHECK(piped.error().kind == ErrorKind::kIo);
+  CHECK(piped.error().message.find(fifo) == 0);
+  CHECK(piped.error().message.find("named pipe") != std::string::npos);
+  auto directory = read_layout(dir.path.string());
+  REQUIRE_FALSE(directory.ok());
+  CHECK(directory.error().message.find("directory") != std::string::npos);
 }

@@ -1,13 +1,16 @@
 #include "engine/validate.h"
 #include "geometry/mesh_io.h"
+#include "geometry/random.h"
 #include "geometry/shapes.h"
+#include "support/exact_check.h"
+#include "support/arena_workers.h"
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <random>
+#include <thread>
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -23,9 +26,9 @@ ValidateItem item(const Mesh& m, const Vec3& t, const Mat3& r = Mat3::Identity()
 
 Mat3 rot_z(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
 
-Mat3 random_rotation(std::mt19937& rng) {
-  std::normal_distribution<double> g;
-  Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+Mat3 random_rotation(geometry::Rng& rng) {
+  auto g = [&] { return geometry::standard_normal(rng); };
+  Eigen::Quaterniond q(g(), g(), g(), g());
   return q.normalized().toRotationMatrix();
 }
 
@@ -115,7 +118,7 @@ TEST_CASE("validate: clean grid of 64 randomly rotated cubes and spheres", "[val
   const Mesh cube = geometry::make_cube(0.5);
   const Mesh ball = geometry::make_sphere(0.45, 16, 8);
   const Mesh container = geometry::make_box(Vec3(-1, -1, -1), Vec3(4, 4, 4));
-  std::mt19937 rng(7);
+  geometry::Rng rng(7);
   std::vector<ValidateItem> items;
   for (int i = 0; i < 64; ++i)
     items.push_back(item(i % 2 ? cube : ball, Vec3(i % 4, (i / 4) % 4, i / 16), random_rotation(rng)));
@@ -188,7 +191,9 @@ TEST_CASE("validate: improper rotations are flagged", "[validate]") {
   CHECK(validate_items(big_box(), {item(cube, Vec3::Zero(), rot_z(0.3))}, {}).certified);
 }
 
-TEST_CASE("validate_layout_file: meshes loaded once, bad input is an error", "[validate]") {
+// Eight items share one mesh file. (Whether it is read once is not observable
+// here; the test checks what the certificate and the errors say.)
+TEST_CASE("validate_layout_file: items sharing a mesh file, an overlap, a missing and an open mesh", "[validate]") {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / ("ipack_validate_test_" + std::to_string(::getpid()));
   fs::create_directories(dir / "meshes");
@@ -229,5 +234,168 @@ TEST_CASE("validate_layout_file: meshes loaded once, bad input is an error", "[v
   REQUIRE_FALSE(defective.ok());
   CHECK(defective.error().kind == ErrorKind::kOpenBoundary);
   CHECK(defective.error().message.find("open.off") != std::string::npos);
+  fs::remove_all(dir);
+}
+
+namespace {
+
+// `a` and `b` merged into one mesh with two components (faces of `b` reversed when `flip_b`).
+Mesh two_shells(const Mesh& a, const Mesh& b, bool flip_b) {
+  Mesh out = a;
+  const int base = int(out.vertices.size());
+  out.vertices.insert(out.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (geometry::Face f : b.faces) {
+    if (flip_b) std::swap(f[1], f[2]);
+    out.faces.push_back({f[0] + base, f[1] + base, f[2] + base});
+  }
+  return out;
+}
+
+test::ExactVerdict exact_check_of(const Mesh& container, const std::vector<ValidateItem>& items) {
+  std::vector<test::ExactItem> exact;
+  for (const ValidateItem& it : items) exact.push_back({it.mesh, it.pose});
+  return test::exact_check(container, exact);
+}
+
+}  // namespace
+
+TEST_CASE("validate agrees with a brute-force exact check on ground-truth scenes", "[validate]") {
+  const Mesh unit = geometry::make_box(Vec3(0, 0, 0), Vec3(1, 1, 1));
+  const Mesh cube = geometry::make_cube(1.0);
+  const Mesh small = geometry::make_cube(0.5);
+  const Mesh slab = geometry::make_box(Vec3(0, -1, -1), Vec3(1, 1, 1));
+  const Mesh ball = geometry::make_sphere(0.5);
+  const Mesh speck = geometry::make_cube(0.2);
+  const Mesh big = geometry::make_cube(4.0);
+  const Mesh huge = geometry::make_cube(40.0);
+  const Mesh box10 = geometry::make_box(Vec3(0, 0, 0), Vec3(10, 10, 10));
+  const Mesh torus = geometry::make_torus(2.0, 1.0);
+  const Mat3 turn = rot_z(M_PI / 4);
+  const double edge_x = (turn * Vec3(0.5, -0.5, 0.5)).x();
+  struct Scene {
+    const char* name;
+    const Mesh* container;
+    std::vector<ValidateItem> items;
+    bool clean;
+  };
+  const std::vector<Scene> scenes = {
+      {"cubes 1e-9 apart", &big_box(), {item(unit, Vec3::Zero()), item(unit, Vec3(1 + 1e-9, 0, 0))}, true},
+      {"cubes 1e-9 into each other", &big_box(), {item(unit, Vec3::Zero()), item(unit, Vec3(1 - 1e-9, 0, 0))}, false},
+      {"cubes sharing a face", &big_box(), {item(unit, Vec3::Zero()), item(unit, Vec3(1, 0, 0))}, false},
+      {"cubes sharing a corner", &big_box(), {item(unit, Vec3::Zero()), item(unit, Vec3(1, 1, 1))}, false},
+      {"ball nested in a cube", &big_box(), {item(big, Vec3::Zero()), item(ball, Vec3(0.4, -0.3, 0.2))}, false},
+      {"cube nested in a ball", &big_box(), {item(ball, Vec3::Zero()), item(speck, Vec3(0.1, 0, 0))}, false},
+      {"cube 1e-6 through the wall", &box10, {item(cube, Vec3(10 - 0.5 + 1e-6, 5, 5))}, false},
+      {"cube 1e-6 inside the wall", &box10, {item(cube, Vec3(10 - 0.5 - 1e-6, 5, 5))}, true},
+      {"cube touching the wall", &box10, {item(cube, Vec3(10 - 0.5, 5, 5))}, false},
+      {"cube outside the container", &box10, {item(cube, Vec3(20, 5, 5))}, false},
+      {"container inside an item", &box10, {item(huge, Vec3(5, 5, 5))}, false},
+      {"45-degree edge 1e-4 into a slab", &big_box(), {item(cube, Vec3::Zero(), turn), item(slab, Vec3(edge_x - 1e-4, 0, 0))}, false},
+      {"45-degree edge 1e-4 from a slab", &big_box(), {item(cube, Vec3::Zero(), turn), item(slab, Vec3(edge_x + 1e-4, 0, 0))}, true},
+      {"cube in the tube of a torus", &torus, {item(small, Vec3(2, 0, 0)), item(small, Vec3(-2, 0, 0))}, true},
+      {"cube in the hole of a torus", &torus, {item(small, Vec3(2, 0, 0)), item(small, Vec3::Zero())}, false},
+  };
+  for (const Scene& s : scenes) {
+    INFO(s.name);
+    const test::ExactVerdict exact = exact_check_of(*s.container, s.items);
+    INFO((exact.defects.empty() ? std::string("no defect") : exact.defects.front()));
+    CHECK(exact.clean() == s.clean);
+    CHECK(validate_items(*s.container, s.items, {}).certified == s.clean);
+  }
+
+  // Random close pairs of a turned cube and a ball, on both sides of contact.
+  geometry::Rng pair_rng(11);
+  // Centres 0.85 to 1.3 apart: the cube's surface is 0.5 to 0.87 from its centre.
+  auto distance = [](geometry::Rng& rng) { return geometry::uniform(rng, 0.85, 1.3); };
+  const Mesh pair_ball = geometry::make_sphere(0.4, 16, 8);
+  int clean = 0, defective = 0;
+  for (int k = 0; k < 100; ++k) {
+    const Mat3 r = random_rotation(pair_rng);
+    const Vec3 dir = random_rotation(pair_rng).col(0);
+    const std::vector<ValidateItem> pair = {item(cube, Vec3::Zero(), r), item(pair_ball, distance(pair_rng) * dir)};
+    const bool exact_clean = exact_check_of(big_box(), pair).clean();
+    CHECK(exact_clean == validate_items(big_box(), pair, {}).certified);
+    (exact_clean ? clean : defective)++;
+  }
+  CHECK(clean > 10);
+  CHECK(defective > 10);
+
+  // 64 randomly turned cubes and spheres on a grid, then one planted overlap.
+  const Mesh grid_cube = geometry::make_cube(0.5);
+  const Mesh grid_ball = geometry::make_sphere(0.45, 16, 8);
+  const Mesh grid_box = geometry::make_box(Vec3(-1, -1, -1), Vec3(4, 4, 4));
+  geometry::Rng rng(7);
+  std::vector<ValidateItem> items;
+  for (int i = 0; i < 64; ++i)
+    items.push_back(item(i % 2 ? grid_cube : grid_ball, Vec3(i % 4, (i / 4) % 4, i / 16), random_rotation(rng)));
+  CHECK(exact_check_of(grid_box, items).clean());
+  CHECK(validate_items(grid_box, items, {}).certified);
+  items[21].pose.translation = items[20].pose.translation + Vec3(0.6, 0, 0);
+  const test::ExactVerdict planted = exact_check_of(grid_box, items);
+  // Only the planted pair is found (a crossing, and maybe a vertex of one inside the other).
+  REQUIRE_FALSE(planted.clean());
+  for (const std::string& d : planted.defects) {
+    INFO(d);
+    CHECK(d.find("20") != std::string::npos);
+    CHECK(d.find("21") != std::string::npos);
+  }
+  CHECK_FALSE(validate_items(grid_box, items, {}).certified);
+}
+
+// The multi-shell and multi-part cases of issue 10 §1: validate_items and the
+// brute-force check agree with the ground truth.
+TEST_CASE("validate agrees with the brute-force check on obstacle shells and multi-part items", "[validate]") {
+  const Mesh room = two_shells(geometry::make_box(Vec3(0, 0, 0), Vec3(4, 4, 4)),
+                               geometry::make_box(Vec3(1.5, 1.5, 1.5), Vec3(2.5, 2.5, 2.5)), true);
+  const Mesh wrap = geometry::make_cube(2.0), tiny = geometry::make_cube(0.2), side = geometry::make_cube(0.8);
+  const Mesh pair = two_shells(geometry::make_cube(0.5), geometry::make_box(Vec3(9, 0, 0), Vec3(9.5, 0.5, 0.5)), false);
+  const Mesh hollow = two_shells(geometry::make_cube(1.2), geometry::make_cube(0.8), true);
+  const Mesh ball = geometry::make_sphere(0.3, 12, 6);
+  struct Case {
+    const char* name;
+    std::vector<ValidateItem> items;
+    bool clean;
+  };
+  const std::vector<Case> cases = {
+      {"wraps the obstacle", {item(wrap, Vec3(2, 2, 2))}, false},
+      {"inside the obstacle", {item(tiny, Vec3(2, 2, 2))}, false},
+      {"beside the obstacle", {item(side, Vec3(0.7, 2, 2)), item(side, Vec3(3.3, 2, 2))}, true},
+      {"second part wholly outside", {item(pair, Vec3(0.7, 2, 2))}, false},
+      {"ball in the cavity of a hollow item", {item(hollow, Vec3(0.7, 0.7, 0.7)), item(ball, Vec3(0.7, 0.7, 0.7))}, true},
+      {"ball in the hollow item's wall", {item(hollow, Vec3(0.7, 0.7, 0.7)), item(ball, Vec3(0.7, 0.7, 1.2))}, false},
+  };
+  for (const Case& c : cases) {
+    INFO(c.name);
+    CHECK(exact_check_of(room, c.items).clean() == c.clean);
+    CHECK(validate_items(room, c.items, {}).certified == c.clean);
+  }
+}
+
+TEST_CASE("validate_layout_file: --threads bounds the mesh checks while loading too", "[validate]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("ipack_validate_threads_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  // Fine spheres: CGAL's self-intersection test of each has enough pairs to run in parallel.
+  REQUIRE(geometry::write_mesh((dir / "box.off").string(), geometry::make_box(Vec3(0, 0, 0), Vec3(4, 4, 4))).ok());
+  REQUIRE(geometry::write_mesh((dir / "ball.off").string(), geometry::make_sphere(0.4, 96, 48)).ok());
+  Layout layout;
+  layout.container_mesh = "box.off";
+  for (int i = 0; i < 4; ++i) layout.items.push_back({i, "ball.off", {Mat3::Identity(), Vec3(1 + 2 * (i % 2), 1 + 2 * (i / 2), 2)}});
+  const std::string path = (dir / "layout.json").string();
+  REQUIRE(write_layout(path, layout).ok());
+  if (std::thread::hardware_concurrency() > 1) {  // the control: unbounded, workers join in
+    // (On a loaded machine the calling thread may finish a loop before a
+    // sleeping worker wakes: a few tries.)
+    test::DefaultArenaWorkers workers;
+    for (int k = 0; k < 5 && workers.entries() == 0; ++k) REQUIRE(validate_layout_file(path, {}).ok());
+    CHECK(workers.entries() > 0);
+  }
+  ValidateOptions one;
+  one.threads = 1;
+  test::DefaultArenaWorkers workers;
+  auto report = validate_layout_file(path, one);
+  REQUIRE(report.ok());
+  CHECK(report->certified);
+  CHECK(workers.entries() == 0);
   fs::remove_all(dir);
 }
