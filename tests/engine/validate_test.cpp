@@ -32,6 +32,15 @@ Mat3 random_rotation(geometry::Rng& rng) {
   return q.normalized().toRotationMatrix();
 }
 
+// 64 randomly turned cubes and balls (alternating) on the unit grid 4 x 4 x 4 (seed 7).
+std::vector<ValidateItem> grid_items(const Mesh& cube, const Mesh& ball) {
+  geometry::Rng rng(7);
+  std::vector<ValidateItem> items;
+  for (int i = 0; i < 64; ++i)
+    items.push_back(item(i % 2 ? cube : ball, Vec3(i % 4, (i / 4) % 4, i / 16), random_rotation(rng)));
+  return items;
+}
+
 bool has(const ValidationReport& r, ViolationKind kind, int a, int b) {
   for (const Violation& v : r.violations)
     if (v.kind == kind && v.item_a == a && v.item_b == b) return true;
@@ -118,10 +127,7 @@ TEST_CASE("validate: clean grid of 64 randomly rotated cubes and spheres", "[val
   const Mesh cube = geometry::make_cube(0.5);
   const Mesh ball = geometry::make_sphere(0.45, 16, 8);
   const Mesh container = geometry::make_box(Vec3(-1, -1, -1), Vec3(4, 4, 4));
-  geometry::Rng rng(7);
-  std::vector<ValidateItem> items;
-  for (int i = 0; i < 64; ++i)
-    items.push_back(item(i % 2 ? cube : ball, Vec3(i % 4, (i / 4) % 4, i / 16), random_rotation(rng)));
+  std::vector<ValidateItem> items = grid_items(cube, ball);
   const ValidationReport r = validate_items(container, items, {});
   CHECK(r.certified);
   CHECK(r.violations.empty());
@@ -318,10 +324,7 @@ TEST_CASE("validate agrees with a brute-force exact check on ground-truth scenes
   const Mesh grid_cube = geometry::make_cube(0.5);
   const Mesh grid_ball = geometry::make_sphere(0.45, 16, 8);
   const Mesh grid_box = geometry::make_box(Vec3(-1, -1, -1), Vec3(4, 4, 4));
-  geometry::Rng rng(7);
-  std::vector<ValidateItem> items;
-  for (int i = 0; i < 64; ++i)
-    items.push_back(item(i % 2 ? grid_cube : grid_ball, Vec3(i % 4, (i / 4) % 4, i / 16), random_rotation(rng)));
+  std::vector<ValidateItem> items = grid_items(grid_cube, grid_ball);
   CHECK(exact_check_of(grid_box, items).clean());
   CHECK(validate_items(grid_box, items, {}).certified);
   items[21].pose.translation = items[20].pose.translation + Vec3(0.6, 0, 0);
