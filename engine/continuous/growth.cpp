@@ -107,6 +107,13 @@ struct SampleContext {
   double wall_reach = 0.0;
   double neighbour_reach = 0.0;
   double gap_share = 0.5;     ///< how far toward a neighbour's surface its plane lies (CAT: halfway)
+  /// Planes are moved this far toward the sample, so that what the program
+  /// allows keeps the guard's clearance: the full gap from the wall, half
+  /// of it from a neighbour that moves too (it keeps the other half).
+  /// Without it two objects pressed against one shared plane are closer
+  /// than the clearance, and the guard backs off every such step.
+  double wall_gap = 0.0;
+  double neighbour_gap = 0.0;
   std::vector<int> near;      ///< labels whose CAT facets the exact planes replaced
   std::vector<Vec3> nearby;   ///< scratch of nearby_points
 };
@@ -123,7 +130,10 @@ void add_sample_constraints(SampleContext& ctx, int p, int i, const Vec3& x, con
   // which would stop the sample halfway and miss the wall between sites.
   ctx.problem.container_query->nearby_points(x, ctx.wall_reach, kSameDirectionCos, ctx.nearby);
   const bool near_wall = !ctx.nearby.empty();
-  for (const Vec3& c : ctx.nearby) out.push_back({i, c, (x - c).normalized()});
+  for (const Vec3& c : ctx.nearby) {
+    const Vec3 n = (x - c).normalized();
+    out.push_back({i, c + ctx.wall_gap * n, n});
+  }
   // A recent contact: the point may not advance toward what it touched (a
   // tiny slack keeps the identity step strictly feasible).
   if (contact) out.push_back({i, x - 1e-6 * length_scale * contact->normal, contact->normal});
@@ -144,7 +154,8 @@ void add_sample_constraints(SampleContext& ctx, int p, int i, const Vec3& x, con
       // Halfway exactly as 0.5·(x + cp): the packing's trajectory is chaotic, and
       // this keeps the CAT-cell growth bit-for-bit what it was before CDT cells.
       const Vec3 q = ctx.gap_share == 0.5 ? Vec3(0.5 * (x + cp)) : Vec3(x + ctx.gap_share * (cp - x));
-      out.push_back({i, q, (x - cp).normalized()});
+      const Vec3 n = (x - cp).normalized();
+      out.push_back({i, q + ctx.neighbour_gap * n, n});
     }
   }
   for (int c = cat.offsets[p]; c < cat.offsets[p + 1]; ++c) {
@@ -152,7 +163,7 @@ void add_sample_constraints(SampleContext& ctx, int p, int i, const Vec3& x, con
     if (h.other == 0 ? near_wall : std::find(ctx.near.begin(), ctx.near.end(), h.other) != ctx.near.end()) continue;
     const Vec3 d = x - h.q;
     if (d.dot(h.n) < kMinFacingCos * d.norm()) continue;
-    out.push_back({i, h.q, h.n});
+    out.push_back({i, h.q + (h.other == 0 ? ctx.wall_gap : ctx.neighbour_gap) * h.n, h.n});
   }
 }
 
@@ -325,7 +336,10 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
         pr.constraints.reserve(pc.offsets[hi] - pc.offsets[lo]);
         const double reach = options.cdt_cells ? kCdtNeighbourReach : kNeighbourReach;
         SampleContext ctx{problem, pc, placed, surface, kWallReach * shape.radius * o.pose.scale,
-                          reach * shape.radius * o.pose.scale, options.cdt_cells ? kCdtGapShare : 0.5, {}, {}};
+                          reach * shape.radius * o.pose.scale, options.cdt_cells ? kCdtGapShare : 0.5,
+                          problem.solver_clearance(),
+                          // In CDT cells the neighbour holds still and keeps no share.
+                          (options.cdt_cells ? 1.0 : 0.5) * problem.solver_clearance(), {}, {}};
         for (int p = lo; p < hi; ++p) {
           const int i = p - lo;
           const int contact_index = i - lod_count[j];
