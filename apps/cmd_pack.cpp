@@ -188,7 +188,13 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
   nlohmann::json params_json;
   for (const ParamField& f : param_fields(p)) std::visit([&](auto* field) { params_json[json_key(f)] = *field; }, f.field);
   nlohmann::json stages = nlohmann::json::array();
-  for (const engine::StageTime& s : result.stages) stages.push_back({{"stage", s.name}, {"seconds", s.seconds}});
+  for (const engine::StageRecord& s : result.stages)
+    stages.push_back({{"stage", s.name},
+                      {"seconds", s.seconds},
+                      {"work", s.work},
+                      {"full_size", {s.full_size_before, s.full_size_after}},
+                      {"full_size_coverage", {s.full_size_coverage_before, s.full_size_coverage_after}},
+                      {"coverage", {s.coverage_before, s.coverage_after}}});
   return {
       {"format", "ipack.report/1"},
       {"certified", result.certificate.certified},

@@ -29,6 +29,13 @@ double coverage(const Problem& problem, const State& state) {
   return packed / problem.container_volume;
 }
 
+double full_size_coverage(const Problem& problem, const State& state) {
+  double packed = 0.0;
+  for (const ObjectState& o : state.objects)
+    if (o.pose.scale >= 1.0) packed += problem.shapes[o.shape].volume;
+  return packed / problem.container_volume;
+}
+
 int count_full_size(const State& state) {
   int n = 0;
   for (const ObjectState& o : state.objects) n += o.pose.scale >= 1.0;

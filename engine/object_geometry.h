@@ -24,6 +24,10 @@ Vec3 rest_point(const Problem& problem, const ObjectState& object, const Vec3& w
 /// Σ s³·V(shape) / V(container).
 double coverage(const Problem& problem, const State& state);
 
+/// Σ V(shape) / V(container) over the objects at full size: the coverage
+/// the finish would keep.
+double full_size_coverage(const Problem& problem, const State& state);
+
 /// Number of objects at full size (scale 1).
 int count_full_size(const State& state);
 

@@ -11,19 +11,41 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <set>
 
 namespace ipack::engine {
 
 namespace {
 
-// Runs one stage, times it and records the time.
+// Runs one stage on `before` and records its time, its work and what it added.
 template <class F>
-auto timed(std::vector<StageTime>& stages, const char* name, Observer& observer, F&& stage) {
+State run_stage(const Problem& problem, std::vector<StageRecord>& records, const char* name, const State& before,
+                Observer& observer, F&& stage) {
+  StageRecord r;
+  r.name = name;
+  r.full_size_before = count_full_size(before);
+  r.full_size_coverage_before = full_size_coverage(problem, before);
+  r.coverage_before = coverage(problem, before);
   const double start = observer.seconds();
-  auto out = stage();
-  stages.push_back({name, observer.seconds() - start});
-  return out;
+  const long long work_start = observer.work();
+  State after = stage();
+  r.seconds = observer.seconds() - start;
+  r.work = observer.work() - work_start;
+  r.full_size_after = count_full_size(after);
+  r.full_size_coverage_after = full_size_coverage(problem, after);
+  r.coverage_after = coverage(problem, after);
+  records.push_back(std::move(r));
+  return after;
+}
+
+// "regrow: +12 at full size (18 -> 30), full-size coverage +3.10 %, 45.2 s"
+std::string describe(const StageRecord& r) {
+  char line[256];
+  std::snprintf(line, sizeof line, "%s: %+d at full size (%d -> %d), full-size coverage %+.2f %%, %.1f s",
+                r.name.c_str(), r.full_size_after - r.full_size_before, r.full_size_before, r.full_size_after,
+                100.0 * (r.full_size_coverage_after - r.full_size_coverage_before), r.seconds);
+  return line;
 }
 
 // Same objects (candidate and pose, bit for bit) and the same unplaced candidates.
@@ -117,44 +139,35 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
     observer.on_checkpoint(checkpoint);
   };
 
-  State state = timed(result.stages, "initial placement", observer,
-                      [&] { return initial_placement(problem, params, observer, &result.placement); });
+  State state = run_stage(problem, result.stages, "initial placement", State{}, observer,
+                          [&] { return initial_placement(problem, params, observer, &result.placement); });
   observer.on_message("initial placement: " + std::to_string(state.objects.size()) + " objects selected, " +
                       std::to_string(result.placement.shrunk) + " shrunk below the start scale");
 
-  state = timed(result.stages, "continuous growth", observer,
-                [&] { return continuous_growth(problem, state, params, observer); });
-  make_checkpoint(state);
-
+  // A stage of the combinatorial phase: run, record, checkpoint.
+  auto stage = [&](const char* name, auto&& run) {
+    state = run_stage(problem, result.stages, name, state, observer, run);
+    observer.on_message(describe(result.stages.back()));
+    make_checkpoint(state);
+  };
+  stage("continuous growth", [&] { return continuous_growth(problem, state, params, observer); });
   // Shrink-and-regrow rounds while some object is stalled below full size.
-  state = timed(result.stages, "regrow", observer, [&] { return regrow_stalled(problem, state, params, observer); });
-  make_checkpoint(state);
-
+  stage("regrow", [&] { return regrow_stalled(problem, state, params, observer); });
   // Objects still stalled grow into the room their neighbours leave (§4.4).
-  state = timed(result.stages, "enlargement", observer, [&] { return enlarge_stalled(problem, state, params, observer); });
-  make_checkpoint(state);
-
+  stage("enlargement", [&] { return enlarge_stalled(problem, state, params, observer); });
   // Objects still stalled make way for better-suited unplaced ones or leave (§4.5).
-  state = timed(result.stages, "replacement", observer, [&] { return replace_stalled(problem, state, params, observer); });
-  make_checkpoint(state);
-
+  stage("replacement", [&] { return replace_stalled(problem, state, params, observer); });
   // Objects still below full size set to it, then unplaced objects at full
   // size into the largest holes, everyone shifting to make room (our addition).
-  state = timed(result.stages, "relaxation", observer,
-                [&] { return insert_by_relaxation(problem, state, params, observer); });
-  make_checkpoint(state);
-
+  stage("relaxation", [&] { return insert_by_relaxation(problem, state, params, observer); });
   // Unplaced objects into the largest holes left, while budget remains.
-  state = timed(result.stages, "hole filling", observer, [&] { return fill_holes(problem, state, params, observer); });
-  make_checkpoint(state);
-
+  stage("hole filling", [&] { return fill_holes(problem, state, params, observer); });
   // Hole filling stops when no hole is large enough for an unplaced object;
   // relaxation, which makes its own room, takes the budget still left.
   if (observer.has_budget() && !observer.should_stop()) {
     Params rest = params;
     rest.relax.time_share = 1.0;
-    state = timed(result.stages, "relaxation again", observer,
-                  [&] { return insert_by_relaxation(problem, state, rest, observer); });
+    stage("relaxation again", [&] { return insert_by_relaxation(problem, state, rest, observer); });
   }
   result.stop_reason = observer.stop_reason();
   result.stopped_early = result.stop_reason != StopReason::kNone;
@@ -162,7 +175,7 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
   result.grown = state;
 
   // The finish is not interrupted: it is what makes the result certified.
-  state = timed(result.stages, "finish", observer, [&] {
+  state = run_stage(problem, result.stages, "finish", state, observer, [&] {
     State kept = keep_full_size(state, &result.below_full_size);
     if (have_checkpoint && same_objects(kept, checkpoint_input)) {
       result.certificate = checkpoint_report;

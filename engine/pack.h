@@ -14,16 +14,23 @@
 
 namespace ipack::engine {
 
-struct StageTime {
+/// What one stage cost and what it added. "Full size" counts objects at
+/// scale 1 (what the finish keeps); coverage is Σ s³·V / V(container) of
+/// every selected object at its current scale.
+struct StageRecord {
   std::string name;
   double seconds = 0.0;
+  long long work = 0;             ///< work units the stage counted
+  int full_size_before = 0, full_size_after = 0;
+  double full_size_coverage_before = 0.0, full_size_coverage_after = 0.0;  ///< of the objects at full size
+  double coverage_before = 0.0, coverage_after = 0.0;
 };
 
 struct PackResult {
   State state;                      ///< certified: full-size objects only, the rest unplaced
   State grown;                      ///< every selected object at the scale growth reached (diagnostics)
   ValidationReport certificate;     ///< the exact check of `state` as the layout will define it
-  std::vector<StageTime> stages;
+  std::vector<StageRecord> stages;
   PlacementStats placement;
   int below_full_size = 0;          ///< objects dropped because they did not reach scale 1
   int dropped_by_certificate = 0;   ///< objects dropped because the exact check rejected them

@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+
 using ipack::test::run_ipack;
 using ipack::test::TempDir;
 
@@ -34,6 +36,21 @@ TEST_CASE("ipack pack writes a certified layout, meshes and a report", "[pack_cl
   INFO(printed.output);
   CHECK(printed.exit_code == 0);
   CHECK(report["clearance"].get<double>() > 0.0);
+  // Every stage says what it cost and added; the finish ends with what was placed.
+  const auto& stages = report["stages"];
+  REQUIRE(stages.size() >= 8);
+  for (const auto& stage : stages) {
+    INFO(stage.dump());
+    CHECK(stage["seconds"].get<double>() >= 0.0);
+    if (stage["stage"] == "checkpoints") continue;
+    CHECK(stage["full_size"].size() == 2);
+    CHECK(stage["full_size_coverage"].size() == 2);
+    CHECK(stage["coverage"].size() == 2);
+    CHECK(stage["work"].get<long long>() >= 0);
+  }
+  const auto& finish = *std::find_if(stages.begin(), stages.end(), [](const auto& s) { return s["stage"] == "finish"; });
+  CHECK(finish["full_size"][1] == report["counts"]["placed"]);
+  CHECK(finish["full_size_coverage"][1].get<double>() == Approx(report["coverage"].get<double>()));
 }
 
 TEST_CASE("ipack pack rejects bad input with exit code 2 and names the problem", "[pack_cli]") {

@@ -142,6 +142,18 @@ TEST_CASE("pack returns a certified layout of full-size objects", "[pack]") {
   const std::vector<std::string> names = {"initial placement", "continuous growth", "regrow", "enlargement", "replacement", "relaxation", "hole filling", "finish"};
   REQUIRE(result.stages.size() == names.size());
   for (size_t i = 0; i < names.size(); ++i) CHECK(result.stages[i].name == names[i]);
+  // Each stage starts where the one before ended, and the finish ends with
+  // what was certified.
+  CHECK(result.stages.front().full_size_before == 0);
+  for (size_t i = 1; i < result.stages.size(); ++i) {
+    INFO(result.stages[i].name);
+    CHECK(result.stages[i].full_size_before == result.stages[i - 1].full_size_after);
+    CHECK(result.stages[i].full_size_coverage_before == result.stages[i - 1].full_size_coverage_after);
+    CHECK(result.stages[i].coverage_before == result.stages[i - 1].coverage_after);
+  }
+  CHECK(result.stages.back().full_size_after == int(result.state.objects.size()));
+  CHECK(result.stages.back().full_size_coverage_after == Approx(result.certificate.coverage));
+  CHECK(result.stages[1].full_size_after > 0);  // growth brought objects to full size
 }
 
 TEST_CASE("pack is deterministic for a seed", "[pack]") {
