@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Issue-3 paper scenes through `ipack pack`, each result re-checked by `ipack validate`.
-#   bench/pack_bench.sh [IPACK_OR_BUILD_DIR] [fig12|fig10a|fig10a-r45|fig14 ...]   (default build/bin/ipack, all scenes)
+#   bench/pack_bench.sh [IPACK_OR_BUILD_DIR] [fig12|fig10a|fig10a-r45|fig14|mixed-torus|mixed-box ...]   (default build/bin/ipack, all scenes)
 # Environment: RUNS=N repeats per scene with seeds SEED..SEED+N-1 (default 1; the table shows
 # medians), SEED (default 1), TIME_LIMIT seconds per run (default 300), OUT (default out/bench/pack),
 # EXTRA_ARGS further `ipack pack` flags appended to every scene (e.g. "--initial-coverage 0.45").
@@ -34,6 +34,17 @@ bunny_box() {
   echo "bunny volume $v, box side $side" > "$out/fig10a_container.txt"
 }
 
+# Issue-11 mixed scenes: 7 real CGAL meshes x 25, one bounding-box diagonal
+# (bench/make_mixed_scene.py), in the torus container and in a box.
+mixed_scenes() {
+  [ -f "$out/mixed/mixed_torus.json" ] && return
+  local m
+  for m in anchor cactus dino eight knot1 rotor spool; do
+    [ -f "$root/data/cgal/$m.off" ] || { "$root/data/fetch_cgal_meshes.sh" "$ipack" >&2; break; }
+  done
+  python3 "$root/bench/make_mixed_scene.py" "$out/mixed" > "$out/mixed.txt"
+}
+
 # Arguments of `ipack pack` for a scene, one per line.
 scene_args() {
   case $1 in
@@ -46,13 +57,18 @@ scene_args() {
              --initial-coverage 0.45 ;;
     fig14) printf '%s\n' --container "$scenes_dir/fig14_container.off" --object "$scenes_dir/l_piece_0.off:4" \
              --object "$scenes_dir/l_piece_1.off:4" --initial-coverage 1.0 --initial-rotation 0.3 ;;
-    *) echo "pack_bench: unknown scene '$1' (fig12, fig10a, fig10a-r45, fig14)" >&2; exit 2 ;;
+    # Default flags: a user's scene file and nothing else.
+    mixed-torus) printf '%s\n' "$out/mixed/mixed_torus.json" ;;
+    mixed-box) printf '%s\n' "$out/mixed/mixed_box.json" ;;
+    *) echo "pack_bench: unknown scene '$1' (fig12, fig10a, fig10a-r45, fig14, mixed-torus, mixed-box)" >&2; exit 2 ;;
   esac
 }
 paper() {
   case $1 in
     fig12) echo "64/64 in 50 min; target ≥ 60/64 in ≤ 5 min" ;;
     fig10a | fig10a-r45) echo "45 % in 28 min; target ≥ 38 % in ≤ 5 min" ;;
+    mixed-torus) echo "target ≥ 30 % in 300 s" ;;
+    mixed-box) echo "target ≥ 35 % in 300 s" ;;
     fig14) echo "69.9 % in 21 min" ;;
   esac
 }
@@ -61,7 +77,7 @@ failed=0
 rows=()
 for scene in "${scenes[@]}"; do
   scene_args "$scene" > /dev/null
-  case $scene in fig10a*) bunny_box ;; esac
+  case $scene in fig10a*) bunny_box ;; mixed*) mixed_scenes ;; esac
   mapfile -t args < <(scene_args "$scene")
   cov=() placed=() wall=() grown=() certified=0 early=0 selected="" candidates="" notes=""
   for ((i = 0; i < runs; ++i)); do
