@@ -221,6 +221,10 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
       {"clearance", problem.clearance},  // certified gap between items and to the wall
       {"min_clearance", std::isfinite(result.certificate.min_clearance) ? nlohmann::json(result.certificate.min_clearance)
                                                                        : nlohmann::json(nullptr)},
+      {"selection",
+       {{"initial_coverage", result.placement.coverage_target},
+        {"measure", result.placement.hull_measure ? "convex hull volume" : "volume"},
+        {"chosen_by", p.placement.initial_coverage > 0.0 ? "--initial-coverage" : "scene"}}},
       {"stages", stages},
       {"params", params_json},
   };

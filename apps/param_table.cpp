@@ -35,8 +35,10 @@ std::string ValueRange::text() const {
 
 std::vector<ParamField> param_fields(engine::Params& p) {
   return {
-      {"initial-coverage", "r: objects are selected until their volume would pass r * V(container) (paper: 0.3)",
-       &p.placement.initial_coverage, 0.001, 1.0},
+      {"initial-coverage", "r: objects are selected until their volume would pass r * V(container) (paper: 0.3); "
+       "0 = from the scene: 0.3 counted on the objects' convex hull volumes, which starts fewer spindly or "
+       "branching objects (report.json 'selection' says what was used)",
+       &p.placement.initial_coverage, 0.0, 1.0},
       {"initial-scale", "start scale of every object (paper: 0.1)", &p.placement.initial_scale, 1e-4, 1.0},
       {"samples-per-object", "interior points per object of the discrete power diagram",
        &p.placement.samples_per_object, 8, 100000},
@@ -59,6 +61,9 @@ std::vector<ParamField> param_fields(engine::Params& p) {
        "--time-limit, rounds go on until the limit or this many rounds in a row without improvement",
        &p.growth.regrow_rounds, 0, 1000},
       {"regrow-shrink", "scale factor of a regrow round (paper: 0.9)", &p.growth.regrow_shrink, 0.1, 0.999},
+      {"regrow-time-share", "with --time-limit or --work-limit: share of the budget left at their start the regrow "
+       "rounds may use; past it they go on only while each round brings more objects to full size",
+       &p.growth.regrow_time_share, 0.0, 1.0},
       {"contact-life", "iterations a contact found by the exact overlap guard keeps its separating plane (0 = off)",
        &p.growth.contact_life, 0, 1000},
       {"replace-trials", "replacement (paper 4.5): random orientations per suitability score of an unplaced object "

@@ -8,7 +8,9 @@
 namespace ipack::engine {
 
 struct PlacementParams {
-  double initial_coverage = 0.3;    ///< r: select objects until Σ V(B) would pass r·V(C) (§4.1)
+  /// r: select objects until Σ V(B) would pass r·V(C) (§4.1). 0: chosen
+  /// from the scene (select_for_growth in initial_placement.h).
+  double initial_coverage = 0.0;
   double initial_scale = 0.1;       ///< objects start shrunk to this scale (§4.1, "10 %")
   int samples_per_object = 200;     ///< interior points of the discrete power diagram per object
   int lloyd_rounds = 30;            ///< centroid (Lloyd) steps of the power diagram
@@ -30,6 +32,11 @@ struct GrowthParams {
   double sample_spacing = 0.3;        ///< surface sample spacing, times the object's bounding radius
   int regrow_rounds = 8;              ///< rounds of shrink-and-regrow for objects stalled below full size (N = 8 in the paper's outer loop); with a time or work limit, rounds in a row without improvement
   double regrow_shrink = 0.9;         ///< scale factor applied to stalled objects at the start of a round (paper §4.5: 0.9)
+  /// With a time or work limit: share of the budget left at its start that the
+  /// regrow rounds may use; past it they go on only while each round brings
+  /// more objects to full size, so that a stage gaining little leaves the
+  /// budget to the stages after it.
+  double regrow_time_share = 0.5;
   int contact_life = 8;               ///< iterations a contact found by the exact guard keeps its separating plane
   double container_sample_spacing = 0.5; ///< container sample spacing, times the mean object sample spacing at current scale
   double jitter = 1e-7;               ///< relative jitter of tetrahedralization sites

@@ -1,5 +1,6 @@
 #include "engine/problem.h"
 
+#include "geometry/convex_hull.h"
 #include "geometry/mesh_io.h"
 #include "geometry/samples.h"
 
@@ -53,6 +54,7 @@ Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh 
     shape.source = input.path;
     shape.mesh = std::move(input.mesh);
     shape.volume = geometry::signed_volume(shape.mesh);
+    shape.hull_volume = std::max(shape.volume, geometry::convex_hull_volume(shape.mesh));
     shape.centroid = geometry::volume_centroid(shape.mesh);
     shape.radius = max_distance_from(shape.mesh, shape.centroid);
     shape.components = std::make_shared<const std::vector<int>>(geometry::component_representatives(shape.mesh));

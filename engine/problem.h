@@ -22,6 +22,9 @@ struct Shape {
   std::string source;           ///< path as given (written to the layout)
   Mesh mesh;                    ///< checked original mesh
   double volume = 0.0;
+  /// Volume of the convex hull of its vertices: the room a spindly or
+  /// branching shape keeps from others (the initial selection counts it).
+  double hull_volume = 0.0;
   Vec3 centroid = Vec3::Zero(); ///< volume centroid: the pivot of every pose
   double radius = 0.0;          ///< max distance of a vertex from the centroid
   std::vector<geometry::LodLevel> lods;  ///< coarsest first, original last

@@ -61,6 +61,11 @@ constexpr double kSolverReach = 100.0;
 constexpr double kContextReach = 1.5;
 // Iterations without progress after which the last barrier stops.
 constexpr int kPatience = 3;
+// Iterations without a new full-size object after which the last barrier
+// stops even while coverage still creeps up: only objects at full size are
+// kept, and on scenes of jammed non-convex objects (issue 11's mixed torus)
+// the creep went on for 25 iterations, 130 s, without one.
+constexpr int kFullSizePatience = 6;
 
 // Container sites. Their spacing follows the objects' world sample spacing
 // (params.growth.container_sample_spacing times its mean), rounded to a
@@ -437,7 +442,8 @@ State continuous_growth(const Problem& problem, const State& state, const Params
     if (all_reached()) continue;
     // The last barrier decides what is kept: objects still growing there get
     // more iterations, until progress stalls (no new full-size object and
-    // under 0.1 % relative coverage gain over kPatience iterations).
+    // under 0.1 % relative coverage gain over kPatience iterations, or no new
+    // full-size object over kFullSizePatience iterations).
     const bool last = k + 1 == barriers.size();
     const int iterations = last ? std::max(params.growth.iterations_per_barrier, params.growth.final_iterations)
                                 : params.growth.iterations_per_barrier;
@@ -463,6 +469,9 @@ State continuous_growth(const Problem& problem, const State& state, const Params
         const auto& then = history[history.size() - 1 - kPatience];
         if (pg.full_size == then.first && pg.coverage < then.second * 1.001) break;
       }
+      if (last && it >= params.growth.iterations_per_barrier && int(history.size()) > kFullSizePatience &&
+          pg.full_size == history[history.size() - 1 - kFullSizePatience].first)
+        break;
     }
   }
   return cur;

@@ -17,6 +17,9 @@ namespace {
 // At most this many diagram points in all: the assignment costs points × sites
 // per weight update, and 20k points already resolve each cell to 1 % or so.
 constexpr int kMaxDiagramPoints = 20000;
+// r of the scene-chosen selection (select_for_growth), on convex hull
+// volumes: the paper's 0.3, which it counts on volumes.
+constexpr double kSceneCoverage = 0.3;
 constexpr int kWeightIterations = 12;
 constexpr int kMaxShrinkSteps = 8;
 // Finest grid tried for the start sites (cells along the longest side).
@@ -155,6 +158,26 @@ std::vector<Vec3> capacity_power_diagram(const std::vector<Vec3>& points, const 
   return sites;
 }
 
+std::vector<int> select_for_growth(const Problem& problem, const Params& params, geometry::Rng& rng,
+                                   PlacementStats* stats) {
+  std::vector<int> order(problem.candidates.size());
+  std::iota(order.begin(), order.end(), 0);
+  geometry::shuffle(order.begin(), order.end(), rng);
+  const bool hull = params.placement.initial_coverage <= 0.0;
+  const double r = hull ? kSceneCoverage : params.placement.initial_coverage;
+  const double budget = r * problem.container_volume;
+  double measure = 0.0;
+  std::vector<int> selected;
+  for (int candidate : order) {
+    const Shape& shape = problem.shapes[problem.candidates[candidate]];
+    const double v = hull ? shape.hull_volume : shape.volume;
+    if (measure + v <= budget) selected.push_back(candidate), measure += v;
+  }
+  if (selected.empty() && !order.empty()) selected.push_back(order.front());  // r too small for even one object
+  if (stats) stats->coverage_target = r, stats->hull_measure = hull;
+  return selected;
+}
+
 State initial_placement(const Problem& problem, const Params& params, Observer& observer, PlacementStats* stats) {
   geometry::Rng rng(params.seed);
   State state;
@@ -163,28 +186,14 @@ State initial_placement(const Problem& problem, const Params& params, Observer& 
     return state;
   }
 
-  // Random selection until the next object would pass r·V(C).
-  std::vector<int> order(problem.candidates.size());
-  std::iota(order.begin(), order.end(), 0);
-  geometry::shuffle(order.begin(), order.end(), rng);
-  const double budget = params.placement.initial_coverage * problem.container_volume;
-  double selected_volume = 0.0;
-  std::vector<int> selected;
-  for (int candidate : order) {
-    const double v = problem.shapes[problem.candidates[candidate]].volume;
-    if (selected_volume + v <= budget) {
-      selected.push_back(candidate);
-      selected_volume += v;
-    } else {
-      state.unplaced.push_back(candidate);
-    }
-  }
-  if (selected.empty() && !order.empty()) {  // r too small for even one object: take the first anyway
-    selected.push_back(order.front());
-    state.unplaced.erase(state.unplaced.begin());
-  }
-  std::sort(state.unplaced.begin(), state.unplaced.end());
+  const std::vector<int> selected = select_for_growth(problem, params, rng, stats);
+  std::vector<char> chosen(problem.candidates.size(), 0);
+  for (int c : selected) chosen[c] = 1;
+  for (int c = 0; c < static_cast<int>(problem.candidates.size()); ++c)
+    if (!chosen[c]) state.unplaced.push_back(c);
   if (selected.empty()) return state;
+  double selected_volume = 0.0;
+  for (int c : selected) selected_volume += problem.shapes[problem.candidates[c]].volume;
 
   // Power diagram over interior samples, capacities ∝ object volume.
   const int point_count =
@@ -239,7 +248,12 @@ State initial_placement(const Problem& problem, const Params& params, Observer& 
     shrunk += steps > 0;
   }
   std::sort(state.unplaced.begin(), state.unplaced.end());
-  if (stats) *stats = {int(selected.size()), int(points.size()), worst_error, shrunk};
+  if (stats) {
+    stats->selected = static_cast<int>(selected.size());
+    stats->interior_samples = static_cast<int>(points.size());
+    stats->worst_capacity_error = worst_error;
+    stats->shrunk = shrunk;
+  }
   const Progress progress = progress_of(problem, state, "initial placement", 0.0, 0, observer);
   observer.on_progress(progress);
   return state;

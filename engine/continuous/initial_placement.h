@@ -15,10 +15,26 @@ namespace ipack::engine {
 /// Statistics of the power diagram, for the report and tests.
 struct PlacementStats {
   int selected = 0;               ///< objects selected
+  double coverage_target = 0.0;   ///< r used: Σ measure ≤ r·V(C)
+  bool hull_measure = false;      ///< the selection counted convex hull volumes (else volumes)
   int interior_samples = 0;       ///< points of the discrete diagram
   double worst_capacity_error = 0.0;  ///< max_j |cell_j − c_j| / c_j after the last round
   int shrunk = 0;                 ///< objects shrunk below the initial scale to start free of overlaps
 };
+
+/// The candidates growth starts with, in the order drawn (a shuffle by
+/// `rng`), and r. With params.placement.initial_coverage > 0 it is the
+/// paper's rule: candidates until Σ V(B) would pass r·V(C). With 0 (the
+/// default) the measure comes from the scene: r = 0.3 counted on convex hull
+/// volumes, so that spindly or branching shapes, which keep room far beyond
+/// their volume from each other, start fewer (issue 11's mixed torus: 113
+/// selected by volume jam and stall; r = 0.15 on volumes tripled the
+/// result). Convex shapes select as in the paper. (Selecting all when the
+/// candidates nearly fill the container was measured and rejected: fig12
+/// with random rotations, 11 / 64 against 34 / 64 at r = 0.3, 180 s.)
+/// At least one candidate is selected.
+std::vector<int> select_for_growth(const Problem& problem, const Params& params, geometry::Rng& rng,
+                                   PlacementStats* stats);
 
 /// Discrete capacity-constrained power diagram over `points`: sites move to
 /// their cells' centroids (Lloyd), weights are solved so that cell j holds

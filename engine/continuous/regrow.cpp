@@ -6,19 +6,8 @@
 
 namespace ipack::engine {
 
-namespace {
-
-double full_size_volume(const Problem& problem, const State& state) {
-  double v = 0.0;
-  for (const ObjectState& o : state.objects)
-    if (o.pose.scale >= 1.0) v += problem.shapes[o.shape].volume;
-  return v;
-}
-
-}  // namespace
-
 bool more_full_size_volume(const Problem& problem, const State& a, const State& b) {
-  return full_size_volume(problem, a) > full_size_volume(problem, b);
+  return full_size_coverage(problem, a) > full_size_coverage(problem, b);
 }
 
 bool better_state(const Problem& problem, const State& a, const State& b) {
@@ -44,13 +33,19 @@ State regrow_stalled(const Problem& problem, const State& state, const Params& p
   State best = state;
   State current = state;
   int since_best = 0;
+  const StageBudget share = observer.share_of_rest(params.growth.regrow_time_share);
   for (int round = 0; !observer.should_stop(); ++round) {
     if (params.growth.regrow_rounds <= 0 || count_full_size(current) == int(current.objects.size())) break;
     if (observer.has_budget() ? since_best >= params.growth.regrow_rounds : round >= params.growth.regrow_rounds)
       break;
     current = regrow_round(problem, current, params, observer);
     ++since_best;
+    const bool gained = more_full_size_volume(problem, current, best);
     if (better_state(problem, current, best)) best = current, since_best = 0;
+    if (observer.exhausted(share) && !gained) {
+      observer.on_message("regrow: its share of the budget is used and the last round brought no object to full size");
+      break;
+    }
   }
   return best;
 }

@@ -25,7 +25,9 @@ State regrow_round(const Problem& problem, const State& state, const Params& par
 /// best state seen (more_full_size_volume, ties to more coverage). Without a
 /// time or work limit there are params.growth.regrow_rounds rounds; with one,
 /// rounds go on until the limit or until that many rounds in a row bring no
-/// improvement. Returns at
+/// improvement, and once params.growth.regrow_time_share of the budget left
+/// at the start is used, only while each round adds volume at full size.
+/// Returns at
 /// observer.should_stop() after a completed round.
 /// @param state an intersection-free state
 /// @return the best intersection-free state seen

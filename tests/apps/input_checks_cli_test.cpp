@@ -48,8 +48,8 @@ TEST_CASE("pack refuses non-finite, negative and out-of-range options readably",
     std::string args, option, expected;
   };
   const std::vector<Case> cases = {
-      {"--initial-coverage nan", "--initial-coverage", "a number in [0.001, 1]"},
-      {"--initial-coverage inf", "--initial-coverage", "a number in [0.001, 1]"},
+      {"--initial-coverage nan", "--initial-coverage", "a number in [0, 1]"},
+      {"--initial-coverage inf", "--initial-coverage", "a number in [0, 1]"},
       {"--time-limit nan", "--time-limit", "a number >= 0"},
       {"--time-limit -1", "--time-limit", "a number >= 0"},
       {"--time-limit 1e999", "--time-limit", "a number >= 0"},

@@ -142,3 +142,31 @@ TEST_CASE("grid start: in a torus the sites are inside and as many as the object
   REQUIRE(sites.size() == 30);
   for (const Vec3& s : sites) CHECK(pr.value()->container_query->side(s) == geometry::Side::kInside);
 }
+
+TEST_CASE("the scene-chosen selection counts convex hull volumes; an explicit r counts volumes", "[placement]") {
+  // L-pieces of side 0.25 (volume 1/128, their hull larger) in a unit box.
+  Params params;
+  std::vector<ShapeInput> shapes;
+  shapes.push_back({"l.off", geometry::make_l_piece(0.25, 0), 100});
+  auto built = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3::Ones()), std::move(shapes), params);
+  REQUIRE(built.ok());
+  const Problem& problem = *built.value();
+  const Shape& l = problem.shapes[0];
+  REQUIRE(l.hull_volume > 1.05 * l.volume);
+
+  geometry::Rng by_scene(3);
+  PlacementStats scene_stats;
+  params.placement.initial_coverage = 0.0;  // the default
+  const std::vector<int> scene = select_for_growth(problem, params, by_scene, &scene_stats);
+  CHECK(scene_stats.hull_measure);
+  CHECK(scene_stats.coverage_target == 0.3);
+  CHECK(int(scene.size()) == int(0.3 / l.hull_volume));
+
+  geometry::Rng by_volume(3);
+  PlacementStats volume_stats;
+  params.placement.initial_coverage = 0.3;
+  const std::vector<int> paper = select_for_growth(problem, params, by_volume, &volume_stats);
+  CHECK_FALSE(volume_stats.hull_measure);
+  CHECK(int(paper.size()) == int(0.3 / l.volume));
+  CHECK(paper.size() > scene.size());
+}
