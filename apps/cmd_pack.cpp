@@ -6,6 +6,7 @@
 #include "apps/param_table.h"
 #include "apps/progress_printer.h"
 #include "apps/scene_file.h"
+#include "engine/build_file.h"
 #include "engine/layout_io.h"
 #include "engine/object_geometry.h"
 #include "engine/pack.h"
@@ -65,7 +66,8 @@ class StopSignals {
 
 // The files pack writes into --out, removed before a run so that none is
 // left from an earlier one beside the new ones.
-constexpr const char* kOwnedFiles[] = {"layout.json", "packed.ply", "packed.3mf", "grown.ply", "report.json"};
+constexpr const char* kOwnedFiles[] = {"layout.json", "packed.ply", "packed.3mf", "packed.stl", "grown.ply",
+                                       "report.json"};
 
 // An `ipack validate --json` report: the README's workflow writes it as
 // certificate.json into the output directory, where it describes the layout
@@ -274,7 +276,9 @@ int run_pack(int argc, char** argv) {
       "     rounds in a row without gain)\n"
       "  6. keep objects that reached full size, certify the layout exactly, write it\n\n"
       "Outputs in --out DIR: layout.json (ipack.layout/1), packed.ply (placed items merged),\n"
-      "packed.3mf (one object per item, for printers), report.json (coverage, counts, stage times,\n"
+      "packed.3mf (the build for printers: one object per shape, named after its file, one build item\n"
+      "per placed item with its transform, in --unit), packed.stl with --stl (placed items merged,\n"
+      "binary), report.json (coverage, counts, stage times,\n"
       "what stopped the run, peak memory), grown.ply (every selected object at the scale growth\n"
       "reached, including those dropped; diagnostic). Each is written to a temporary file and renamed\n"
       "into place, never half-written. Before the run, pack removes these files from DIR, with the\n"
@@ -294,7 +298,8 @@ int run_pack(int argc, char** argv) {
       "3 internal error, 130 / 143 stopped by SIGINT / SIGTERM.\n\n"
       "Examples:\n"
       "  ipack pack --container data/scenes/box.off --object data/scenes/cube.off:40 --out out/cubes\n"
-      "  ipack pack data/scenes/demo.json --out out/demo --time-limit 120\n",
+      "  ipack pack data/scenes/demo.json --out out/demo --time-limit 120\n"
+      "  ipack pack data/scenes/demo.json --out out/demo --unit inch --stl   # 3MF in inches, and an STL\n",
       "ipack pack"};
   std::string scene_path;
   std::string container;
@@ -305,6 +310,8 @@ int run_pack(int argc, char** argv) {
   int threads = 0;
   bool quiet = false;
   bool verbose = false;
+  std::string unit = "mm";
+  bool write_stl = false;
   Params params;
   app.add_option("scene", scene_path, "scene file (JSON, see README 'Scene file') instead of --container/--object");
   app.add_option("--container,-c", container, "container mesh (OFF, OBJ, STL, PLY)");
@@ -328,6 +335,12 @@ int run_pack(int argc, char** argv) {
       ->check(value_in(kNonNegative));
   app.add_option("--threads", threads, "worker threads, bounding every parallel loop (0 = all cores)")
       ->check(value_in(kThreadCount));
+  app.add_option("--unit", unit,
+                 "unit of the meshes' numbers, written into packed.3mf (meshes carry none; slicers scale by it): "
+                 "um|mm|cm|in|ft|m or micron|millimeter|centimeter|inch|foot|meter")
+      ->capture_default_str()
+      ->check([](const std::string& u) { return geometry::unit_3mf(u).empty() ? "unknown unit '" + u + "'" : ""; });
+  app.add_flag("--stl", write_stl, "also write packed.stl, the placed items merged (binary STL, floats)");
   app.add_flag("--quiet,-q", quiet, "no progress on stderr");
   app.add_flag("--verbose,-v", verbose, "also print where each growth iteration's time went");
   add_param_flags(app, params);
@@ -398,7 +411,11 @@ int run_pack(int argc, char** argv) {
   Status written = engine::write_layout((dir / "layout.json").string(), layout);
   const std::vector<geometry::Mesh> parts = placed_meshes(*problem.value(), result.state);
   if (written && !parts.empty()) written = geometry::write_mesh((dir / "packed.ply").string(), geometry::merge_meshes(parts));
-  if (written && !parts.empty()) written = geometry::write_3mf((dir / "packed.3mf").string(), parts);
+  if (written && !parts.empty())
+    written = geometry::write_3mf_build((dir / "packed.3mf").string(),
+                                        engine::build_of(*problem.value(), result.state, geometry::unit_3mf(unit)));
+  if (written && !parts.empty() && write_stl)
+    written = geometry::write_mesh((dir / "packed.stl").string(), geometry::merge_meshes(parts));
   const geometry::Mesh grown = geometry::merge_meshes(placed_meshes(*problem.value(), result.grown));
   if (written && !grown.faces.empty()) written = geometry::write_mesh((dir / "grown.ply").string(), grown);
   if (written)

@@ -147,8 +147,9 @@ int run_validate(int argc, char** argv) {
       "A 3MF build (FILE.3mf, e.g. pack's packed.3mf) is certified as written, which is what a printer\n"
       "gets: its items are the build items, each the mesh object it places at the item's transform\n"
       "(world = L·v + t with the file's numbers read as single-precision floats, as a printer reads\n"
-      "them, widened to double exactly; a linear part L that is not a proper rotation is a bad-rotation\n"
-      "violation). Give the container with --container.",
+      "them, widened to double exactly; a linear part L farther than 1e-5 from a proper rotation, as a\n"
+      "scaling or mirror is, is a bad-rotation violation: 6 significant digits hold a rotation to about\n"
+      "2e-6). Give the container with --container.",
       "ipack validate"};
   std::string input_path, container_path, json_path;
   double clearance = 0.0;

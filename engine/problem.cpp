@@ -40,9 +40,6 @@ Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh 
   problem->container_placed = std::make_unique<geometry::PlacedMesh>(
       geometry::make_placed_mesh(problem->container, problem->container.vertices));
   problem->container_query = std::make_unique<geometry::MeshQuery>(*problem->container_placed);
-  const geometry::Box3& box = problem->container_box;
-  problem->clearance =
-      kWrittenShiftsApart * geometry::written_vertex_shift(std::max(box.lo.cwiseAbs().maxCoeff(), box.hi.cwiseAbs().maxCoeff()));
 
   const geometry::Vec3 container_size = problem->container_box.size();
   for (ShapeInput& input : shapes) {
@@ -87,6 +84,12 @@ Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh 
     problem->shapes.push_back(std::move(shape));
     for (int k = 0; k < input.count; ++k) problem->candidates.push_back(shape_index);
   }
+  // Every item's centroid, the translation of its build item, is inside the container's box.
+  const geometry::Box3& box = problem->container_box;
+  double max_radius = 0.0;
+  for (const Shape& shape : problem->shapes) max_radius = std::max(max_radius, shape.radius);
+  problem->clearance = kWrittenShiftsApart * geometry::written_build_shift(
+                                                 max_radius, std::max(box.lo.cwiseAbs().maxCoeff(), box.hi.cwiseAbs().maxCoeff()));
   // The container's field resolves the smallest object at full size, within
   // a voxel budget for large containers (the band over its area).
   double min_radius = std::numeric_limits<double>::infinity();

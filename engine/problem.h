@@ -45,9 +45,11 @@ struct Problem {
   std::vector<Shape> shapes;
   std::vector<int> candidates;  ///< shape index of every candidate object
   /// The gap every result keeps between items and to the wall, certified:
-  /// large enough that the float files (STL, 3MF) written from the layout
-  /// certify too (2.5 times geometry::written_vertex_shift of the container's
-  /// coordinates: two parts may each move by one shift).
+  /// large enough that the float files written from the layout (STL, and the
+  /// 3MF build of build_file.h, whose transforms get 6 significant digits)
+  /// certify too: 2.5 times geometry::written_build_shift of the largest
+  /// shape radius and the container's coordinates (two parts may each move by
+  /// one shift).
   double clearance = 0.0;
   /// The gap the solver's own checks keep: above `clearance`, so that what
   /// they passed the certifier passes (their distances are summed in other

@@ -47,7 +47,6 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Without a requested clearance, gaps are still measured between surfaces
 // closer than this fraction of the median item size, to report min clearance.
 constexpr double kScreenFraction = 0.02;
-constexpr double kRotationTolerance = 1e-9;
 // A triangle-triangle distance computed in double is off by a few units in
 // the last place of the coordinates; this many of them bound it generously.
 constexpr double kDistanceUlps = 64.0;
@@ -295,7 +294,7 @@ ValidationReport run_validation(const Mesh& container, const std::vector<Validat
 
   for (int i = 0; i < n; ++i) {
     const double defect = rotation_defect(items[i].pose.rotation);
-    if (!(defect <= kRotationTolerance)) report.violations.push_back({ViolationKind::kBadRotation, i, -1, defect});
+    if (!(defect <= options.rotation_tolerance)) report.violations.push_back({ViolationKind::kBadRotation, i, -1, defect});
   }
 
   // World points once per item, exactly R·v + t in double as the layout defines.

@@ -3,6 +3,7 @@
 #include "geometry/mesh_check.h"
 #include "geometry/mesh_io.h"
 
+#include <algorithm>
 #include <chrono>
 
 namespace ipack::engine {
@@ -37,7 +38,12 @@ Result<BuildValidation> validate_3mf_file(const std::string& build_path, const s
     items.push_back({&build->objects[std::size_t(item.object)], pose, volumes[std::size_t(item.object)]});
     out.item_objects.push_back(item.object);
   }
-  out.report = validate_items(*container, items, options);
+  // A rotation written with 6 significant digits is a rotation to about 1e-6;
+  // what is certified is the transform as written, whatever its defect, and
+  // the check still refuses a scaling or a mirror.
+  ValidateOptions build_options = options;
+  build_options.rotation_tolerance = std::max(options.rotation_tolerance, geometry::kWrittenRotationDefect);
+  out.report = validate_items(*container, items, build_options);
   out.report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
 }

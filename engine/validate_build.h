@@ -19,8 +19,11 @@ struct BuildValidation {
 /// every mesh object (closed, manifold, ... as for layouts) and certifies the
 /// build items: item i is object item_objects[i] at world = L·v + t with the
 /// item's transform exactly as the file stores it (floats widened to double).
-/// A linear part L that is not a proper rotation is a kBadRotation violation,
-/// as in a layout. Objects no build item places are not certified.
+/// A linear part L farther than geometry::kWrittenRotationDefect (or the
+/// options' tolerance, if larger) from a proper rotation is a kBadRotation
+/// violation: a rotation written with 6 significant digits is one to about
+/// 1e-6, a scaling or mirror is not. Objects no build item places are not
+/// certified.
 /// @param build_path      the .3mf file
 /// @param container_path  the container mesh (OFF, OBJ, STL, PLY)
 /// @param options         clearance and threads

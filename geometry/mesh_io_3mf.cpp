@@ -6,9 +6,11 @@
 #include "geometry/mesh_io_3mf.h"
 
 #include "geometry/file_io.h"
+#include "geometry/mesh_io.h"
 
 #include <Model/COM/NMR_DLLInterfaces.h>
 
+#include <cmath>
 #include <map>
 #include <utility>
 
@@ -70,7 +72,24 @@ void from_lib3mf(const NMR::MODELTRANSFORM& t, Build3mfItem& item) {
   }
 }
 
+constexpr NMR::eModelUnit kUnitOfName[] = {NMR::MODELUNIT_MICROMETER, NMR::MODELUNIT_MILLIMETER,
+                                           NMR::MODELUNIT_CENTIMETER, NMR::MODELUNIT_INCH,
+                                           NMR::MODELUNIT_FOOT, NMR::MODELUNIT_METER};
+
+/// kUnits3mf's index of a 3MF unit name, or -1.
+int unit_index(const std::string& name) {
+  for (int k = 0; k < int(std::size(kUnits3mf)); ++k)
+    if (name == kUnits3mf[k]) return k;
+  return -1;
+}
+
 Status check_build(const std::string& path, const Build3mf& build) {
+  if (unit_index(build.unit) < 0)
+    return err(ErrorKind::kInvalidArgument, path, "refusing to write: unknown 3MF unit '" + build.unit + "'");
+  if (!build.names.empty() && build.names.size() != build.objects.size())
+    return err(ErrorKind::kInvalidArgument, path,
+               "refusing to write: " + std::to_string(build.names.size()) + " names for " +
+                   std::to_string(build.objects.size()) + " objects");
   for (size_t i = 0; i < build.objects.size(); ++i) {
     const Mesh& m = build.objects[i];
     for (size_t f = 0; f < m.faces.size(); ++f)
@@ -91,12 +110,11 @@ Status check_build(const std::string& path, const Build3mf& build) {
 // ---------------------------------------------------------------- writing
 
 /// Adds one mesh object to the model; `object` receives lib3mf's handle.
-Status add_mesh_object(const std::string& path, NMR::PLib3MFModel* model, const Mesh& m, size_t index,
+Status add_mesh_object(const std::string& path, NMR::PLib3MFModel* model, const Mesh& m, const std::string& name,
                        NMR::PLib3MFModelMeshObject** object) {
   *object = nullptr;
   if (NMR::lib3mf_model_addmeshobject(model, object) != LIB3MF_OK || !*object)
     return err(ErrorKind::kInternal, path, lib3mf_message(model, "lib3mf could not add a mesh object"));
-  const std::string name = "object " + std::to_string(index);
   if (NMR::lib3mf_object_setnameutf8(*object, name.c_str()) != LIB3MF_OK)
     return err(ErrorKind::kInternal, path, lib3mf_message(*object, "lib3mf could not name " + name));
   std::vector<NMR::MODELMESHVERTEX> verts(m.vertices.size());
@@ -173,13 +191,34 @@ Result<Mesh> read_mesh_object(const std::string& path, NMR::PLib3MFModelMeshObje
   return m;
 }
 
-/// Every mesh object in resource order, with its resource id.
-Result<std::vector<std::pair<::DWORD, Mesh>>> read_mesh_objects(const std::string& path, NMR::PLib3MFModel* model) {
+/// The object's name as the file holds it (empty when it has none).
+Result<std::string> read_object_name(const std::string& path, NMR::PLib3MFModelObjectResource* obj,
+                                     const std::string& what) {
+  ::ULONG needed = 0;
+  if (NMR::lib3mf_object_getnameutf8(obj, nullptr, 0, &needed) != LIB3MF_OK)
+    return err(ErrorKind::kParse, path, lib3mf_message(obj, "cannot read the name of " + what));
+  if (needed == 0) return std::string();
+  std::string name(needed + 1, '\0');
+  if (NMR::lib3mf_object_getnameutf8(obj, name.data(), ::ULONG(name.size()), &needed) != LIB3MF_OK)
+    return err(ErrorKind::kParse, path, lib3mf_message(obj, "cannot read the name of " + what));
+  name.resize(std::min<std::size_t>(needed, name.size()));
+  while (!name.empty() && name.back() == '\0') name.pop_back();
+  return name;
+}
+
+struct ReadObject {
+  ::DWORD id = 0;
+  Mesh mesh;
+  std::string name;
+};
+
+/// Every mesh object in resource order, with its resource id and name.
+Result<std::vector<ReadObject>> read_mesh_objects(const std::string& path, NMR::PLib3MFModel* model) {
   NMR::PLib3MFModelResourceIterator* iter = nullptr;
   if (NMR::lib3mf_model_getmeshobjects(model, &iter) != LIB3MF_OK || !iter)
     return err(ErrorKind::kParse, path, lib3mf_message(model, "lib3mf cannot list the mesh objects"));
   const Lib3mfHandle iter_ref(iter);
-  std::vector<std::pair<::DWORD, Mesh>> out;
+  std::vector<ReadObject> out;
   for (;;) {
     ::BOOL has_next = false;
     if (NMR::lib3mf_resourceiterator_movenext(iter, &has_next) != LIB3MF_OK)
@@ -193,10 +232,12 @@ Result<std::vector<std::pair<::DWORD, Mesh>>> read_mesh_objects(const std::strin
     ::DWORD id = 0;
     if (NMR::lib3mf_resource_getresourceid(res, &id) != LIB3MF_OK)
       return err(ErrorKind::kParse, path, lib3mf_message(res, "cannot read the resource id of " + name));
-    Result<Mesh> m = read_mesh_object(path, static_cast<NMR::PLib3MFModelMeshObject*>(res),
-                                      name + " (id " + std::to_string(id) + ")");
+    const std::string what = name + " (id " + std::to_string(id) + ")";
+    Result<Mesh> m = read_mesh_object(path, static_cast<NMR::PLib3MFModelMeshObject*>(res), what);
     if (!m) return m.error();
-    out.emplace_back(id, std::move(m).value());
+    Result<std::string> object_name = read_object_name(path, static_cast<NMR::PLib3MFModelObjectResource*>(res), what);
+    if (!object_name) return object_name.error();
+    out.push_back({id, std::move(m).value(), std::move(object_name).value()});
   }
   return out;
 }
@@ -255,6 +296,31 @@ Result<std::vector<Build3mfItem>> read_build_items(const std::string& path, NMR:
 
 }  // namespace
 
+std::string unit_3mf(const std::string& name) {
+  static const std::pair<const char*, const char*> kAbbreviations[] = {
+      {"um", "micron"}, {"mm", "millimeter"}, {"cm", "centimeter"}, {"in", "inch"}, {"ft", "foot"}, {"m", "meter"}};
+  if (unit_index(name) >= 0) return name;
+  for (const auto& [abbreviation, unit] : kAbbreviations)
+    if (name == abbreviation) return unit;
+  return {};
+}
+
+double written_build_shift(double object_radius, double translation_magnitude) {
+  constexpr double kFloatRounding = 0x1p-24;  // half an ulp of a float, relative
+  // A rotation entry (|x| <= 1) through a float, "%g" (6 digits: 5e-7 at most
+  // below 1) and a float again.
+  constexpr double kEntryError = 5e-7 + 2.0 * kFloatRounding;
+  const double r = std::abs(object_radius), t = std::abs(translation_magnitude);
+  // A translation entry below t in magnitude: 6 significant digits round by
+  // half a unit of the 6th digit of the decade below 10^ceil(log10 t) (5e-7
+  // for entries below 1, 5e-6 from 1 to 10: 1.000005 -> 1.00000), plus the
+  // two float roundings.
+  const double sixth_digit = t > 0.0 ? 0.5 * std::pow(10.0, std::ceil(std::log10(t)) - 6.0) : 0.0;
+  const double translation_error = sixth_digit + 2.0 * kFloatRounding * t;
+  const double linear_norm = 1.0 + 3.0 * kEntryError;  // Frobenius bound of the written linear part
+  return linear_norm * written_vertex_shift(r) + 3.0 * kEntryError * r + std::sqrt(3.0) * translation_error;
+}
+
 Status write_3mf(const std::string& path, const std::vector<Mesh>& meshes) {
   Build3mf build;
   build.objects = meshes;
@@ -268,13 +334,14 @@ Status write_3mf_build(const std::string& path, const Build3mf& build) {
   if (NMR::lib3mf_createmodel(&model) != LIB3MF_OK || !model)
     return err(ErrorKind::kInternal, path, "lib3mf could not create a model");
   const Lib3mfHandle model_ref(model);
-  if (NMR::lib3mf_model_setunit(model, NMR::MODELUNIT_MILLIMETER) != LIB3MF_OK)
+  if (NMR::lib3mf_model_setunit(model, kUnitOfName[unit_index(build.unit)]) != LIB3MF_OK)
     return err(ErrorKind::kInternal, path, lib3mf_message(model, "lib3mf could not set the unit"));
   std::vector<Lib3mfHandle> object_refs;
   std::vector<NMR::PLib3MFModelMeshObject*> objects;
   for (size_t i = 0; i < build.objects.size(); ++i) {
     NMR::PLib3MFModelMeshObject* object = nullptr;
-    const Status added = add_mesh_object(path, model, build.objects[i], i, &object);
+    const std::string name = build.names.empty() ? "object " + std::to_string(i) : build.names[i];
+    const Status added = add_mesh_object(path, model, build.objects[i], name, &object);
     if (object) object_refs.emplace_back(object);
     if (!added) return added;
     objects.push_back(object);
@@ -296,10 +363,10 @@ Result<std::vector<Mesh>> read_3mf(const std::string& path) {
   NMR::PLib3MFModel* model = nullptr;
   Result<Lib3mfHandle> model_ref = read_model(path, &model);
   if (!model_ref) return model_ref.error();
-  Result<std::vector<std::pair<::DWORD, Mesh>>> objects = read_mesh_objects(path, model);
+  Result<std::vector<ReadObject>> objects = read_mesh_objects(path, model);
   if (!objects) return objects.error();
   std::vector<Mesh> out;
-  for (auto& [id, mesh] : *objects) out.push_back(std::move(mesh));
+  for (ReadObject& object : *objects) out.push_back(std::move(object.mesh));
   return out;
 }
 
@@ -307,14 +374,20 @@ Result<Build3mf> read_3mf_build(const std::string& path) {
   NMR::PLib3MFModel* model = nullptr;
   Result<Lib3mfHandle> model_ref = read_model(path, &model);
   if (!model_ref) return model_ref.error();
-  Result<std::vector<std::pair<::DWORD, Mesh>>> objects = read_mesh_objects(path, model);
+  Result<std::vector<ReadObject>> objects = read_mesh_objects(path, model);
   if (!objects) return objects.error();
   Build3mf build;
   std::map<::DWORD, int> object_of_id;
-  for (auto& [id, mesh] : *objects) {
-    object_of_id[id] = int(build.objects.size());
-    build.objects.push_back(std::move(mesh));
+  for (ReadObject& object : *objects) {
+    object_of_id[object.id] = int(build.objects.size());
+    build.objects.push_back(std::move(object.mesh));
+    build.names.push_back(std::move(object.name));
   }
+  ::DWORD unit = 0;
+  if (NMR::lib3mf_model_getunit(model, &unit) != LIB3MF_OK)
+    return err(ErrorKind::kParse, path, lib3mf_message(model, "cannot read the unit"));
+  for (int k = 0; k < int(std::size(kUnits3mf)); ++k)
+    if (::DWORD(kUnitOfName[k]) == unit) build.unit = kUnits3mf[k];
   Result<std::vector<Build3mfItem>> items = read_build_items(path, model, object_of_id);
   if (!items) return items.error();
   build.items = std::move(items).value();

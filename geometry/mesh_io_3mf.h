@@ -29,15 +29,46 @@ struct Build3mfItem {
 struct Build3mf {
   std::vector<Mesh> objects;        ///< mesh objects, in the file's resource order
   std::vector<Build3mfItem> items;  ///< build items, in the file's order
+  /// One name per object (written as its "name"; read back as the file holds
+  /// it). Empty when writing: "object K".
+  std::vector<std::string> names;
+  /// The unit of the file's numbers, a 3MF unit name (kUnits3mf). Meshes carry
+  /// none: the user says which one their numbers are in.
+  std::string unit = "millimeter";
 };
+
+/// The 3MF unit names, as the file spells them.
+inline constexpr const char* kUnits3mf[] = {"micron", "millimeter", "centimeter", "inch", "foot", "meter"};
+
+/// The 3MF unit `name` means: a 3MF unit name or an abbreviation (um, mm, cm,
+/// in, ft, m). @return the 3MF name, or empty for an unknown unit
+std::string unit_3mf(const std::string& name);
+
+/// A bound on how far a vertex moves when a build is written by
+/// write_3mf_build and read back: vertex coordinates (object frame, at most
+/// `object_radius` from the object's origin) get 6 decimals, and a build item
+/// whose linear part is a rotation and whose translation entries are below
+/// `translation_magnitude` gets 6 significant digits per entry, all through
+/// floats. The linear part's rounding moves a vertex by about 2e-6 * radius,
+/// the translation's by up to half a unit of the 6th digit (5e-7 for entries
+/// below 1, 5e-6 below 10, 5e-4 below 1000).
+double written_build_shift(double object_radius, double translation_magnitude);
+
+/// How far from a proper rotation (|L·Lᵀ − I| and |det L − 1|) a rotation's
+/// transform is once written to 3MF with 6 significant digits and read back
+/// as floats: a bound with a factor 3 of room.
+inline constexpr double kWrittenRotationDefect = 1e-5;
 
 /// Several meshes (one object each, identity transforms) into one 3MF build.
 /// Written atomically. Errors: kBadIndex for a face index out of range, kIo.
 Status write_3mf(const std::string& path, const std::vector<Mesh>& meshes);
 
-/// Writes objects and build items atomically (at lib3mf's precision, above).
-/// @return Ok; kBadIndex for a face index or item object out of range, kIo
-///         when the file cannot be written, kInternal when lib3mf fails
+/// Writes objects, their names, build items and the unit atomically (at
+/// lib3mf's precision, above).
+/// @return Ok; kBadIndex for a face index or item object out of range,
+///         kInvalidArgument for an unknown unit or a names list that does not
+///         match the objects, kIo when the file cannot be written, kInternal
+///         when lib3mf fails
 Status write_3mf_build(const std::string& path, const Build3mf& build);
 
 /// Reads every mesh object of a 3MF file (for checking 3MF output).
@@ -47,8 +78,8 @@ Status write_3mf_build(const std::string& path, const Build3mf& build);
 ///         it or a lib3mf call fails, kBadIndex for a triangle out of range
 Result<std::vector<Mesh>> read_3mf(const std::string& path);
 
-/// Reads a 3MF build as written: mesh objects and build items with their
-/// transforms (identity where an item has none).
+/// Reads a 3MF build as written: mesh objects with their names, build items
+/// with their transforms (identity where an item has none), and the unit.
 /// @param path  a .3mf file (regular file, at most kMaxMeshFileBytes)
 /// @return the build; errors as read_3mf, and kUnsupportedFormat when a build
 ///         item places a components object (only mesh objects are supported)

@@ -1,3 +1,4 @@
+#include "geometry/mesh_io.h"
 #include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
@@ -34,6 +35,39 @@ TEST_CASE("ipack pack writes a certified layout, meshes and a report", "[pack_cl
   INFO(printed.output);
   CHECK(printed.exit_code == 0);
   CHECK(report["clearance"].get<double>() > 0.0);
+}
+
+TEST_CASE("ipack pack writes packed.3mf as a build: one object per shape, one item per placed object",
+          "[pack_cli]") {
+  TempDir dir("pack_cli_build");
+  const std::string out = dir.file("out");
+  const auto run = run_ipack("pack --container " + kScenes + "box.off --object " + kScenes + "cube.off:10 --object " +
+                             kScenes + "sphere.off:4 --iterations 2 --regrow-rounds 1 --quiet --seed 3 --unit in --stl "
+                             "--out " + out);
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  const auto report = nlohmann::json::parse(ipack::test::read_text(out + "/report.json"));
+  const int placed = report["counts"]["placed"].get<int>();
+  REQUIRE(placed > 0);
+  auto build = ipack::geometry::read_3mf_build(out + "/packed.3mf");
+  REQUIRE(build.ok());
+  CHECK(int(build->items.size()) == placed);
+  CHECK(build->objects.size() <= 2);
+  CHECK(build->unit == "inch");
+  for (const std::string& name : build->names) CHECK((name == "cube" || name == "sphere"));
+  auto stl = ipack::geometry::read_mesh(out + "/packed.stl");
+  REQUIRE(stl.ok());
+  std::size_t faces = 0;
+  for (const auto& item : build->items) faces += build->objects[std::size_t(item.object)].faces.size();
+  CHECK(stl->faces.size() == faces);
+  const auto printed = run_ipack("validate " + out + "/packed.3mf --container " + kScenes + "box.off");
+  INFO(printed.output);
+  CHECK(printed.exit_code == 0);
+
+  const auto bad_unit = run_ipack("pack --container " + kScenes + "box.off --object " + kScenes +
+                                  "cube.off:2 --unit furlong --quiet --out " + dir.file("bad"));
+  CHECK(bad_unit.exit_code == 2);
+  CHECK(bad_unit.output.find("furlong") != std::string::npos);
 }
 
 TEST_CASE("ipack pack rejects bad input with exit code 2 and names the problem", "[pack_cli]") {

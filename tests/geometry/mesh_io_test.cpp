@@ -416,3 +416,74 @@ TEST_CASE("lib3mf 1.8 writes 3MF coordinates with 6 decimals, transforms with 6 
   CHECK(v.z() == 0.5);
   CHECK(back->items[0].translation.x() == double(14285.7f));
 }
+
+TEST_CASE("a 3MF build keeps its object names and its unit", "[mesh_io]") {
+  const test::TempDir dir("io_3mf_names");
+  Build3mf build;
+  build.objects = {make_cube(1.0), make_cube(0.5)};
+  build.names = {"bunny", "gear"};
+  build.unit = "inch";
+  build.items = {Build3mfItem{0}, Build3mfItem{1}, Build3mfItem{1}};
+  REQUIRE(write_3mf_build(dir.file("named.3mf"), build).ok());
+  Result<Build3mf> back = read_3mf_build(dir.file("named.3mf"));
+  REQUIRE(back.ok());
+  CHECK(back->names == build.names);
+  CHECK(back->unit == "inch");
+  CHECK(back->items.size() == 3);
+
+  build.unit = "furlong";
+  Status refused = write_3mf_build(dir.file("furlong.3mf"), build);
+  REQUIRE_FALSE(refused.ok());
+  CHECK(refused.error().kind == ErrorKind::kInvalidArgument);
+  build.unit = "millimeter";
+  build.names = {"only one"};
+  CHECK_FALSE(write_3mf_build(dir.file("names.3mf"), build).ok());
+
+  CHECK(unit_3mf("mm") == "millimeter");
+  CHECK(unit_3mf("in") == "inch");
+  CHECK(unit_3mf("meter") == "meter");
+  CHECK(unit_3mf("yard").empty());
+}
+
+TEST_CASE("written_build_shift bounds how far written transforms move far vertices", "[mesh_io]") {
+  // Rotated build items of a cube whose corners are 0.9 from its origin, at
+  // translations up to 300: each vertex as read back, L·v + t with the file's
+  // floats, stays within the bound of where the doubles put it; and the
+  // rotation as written is within kWrittenRotationDefect of a proper one.
+  const test::TempDir dir("io_3mf_shift");
+  Build3mf build;
+  build.objects = {make_box(Vec3::Constant(-0.5), Vec3(0.5, 0.5, 0.3))};
+  Rng rng(11);
+  for (int i = 0; i < 40; ++i) {
+    Build3mfItem item;
+    Eigen::Quaterniond q(standard_normal(rng), standard_normal(rng), standard_normal(rng), standard_normal(rng));
+    item.linear = q.normalized().toRotationMatrix();
+    const double magnitude = i < 20 ? 1.0 : 300.0;
+    item.translation = Vec3(uniform(rng, 0.9, 1.0), uniform(rng, -1.0, 1.0), uniform(rng, 0.99, 1.0)) * magnitude;
+    build.items.push_back(item);
+  }
+  REQUIRE(write_3mf_build(dir.file("shift.3mf"), build).ok());
+  Result<Build3mf> back = read_3mf_build(dir.file("shift.3mf"));
+  REQUIRE(back.ok());
+  REQUIRE(back->items.size() == build.items.size());
+  double radius = 0.0;
+  for (const Vec3& v : build.objects[0].vertices) radius = std::max(radius, v.norm());
+  double worst_ratio = 0.0;
+  for (size_t i = 0; i < build.items.size(); ++i) {
+    const Build3mfItem& a = build.items[i];
+    const Build3mfItem& b = back->items[i];
+    const double bound = written_build_shift(radius, a.translation.cwiseAbs().maxCoeff());
+    for (size_t k = 0; k < build.objects[0].vertices.size(); ++k) {
+      const Vec3 exact = a.linear * build.objects[0].vertices[k] + a.translation;
+      const Vec3 written = b.linear * back->objects[0].vertices[k] + b.translation;
+      worst_ratio = std::max(worst_ratio, (written - exact).norm() / bound);
+    }
+    const Mat3 l = b.linear;
+    CHECK((l * l.transpose() - Mat3::Identity()).cwiseAbs().maxCoeff() < kWrittenRotationDefect);
+    CHECK(std::abs(l.determinant() - 1.0) < kWrittenRotationDefect);
+  }
+  CHECK(worst_ratio <= 1.0);
+  // The bound is not loose by orders of magnitude: translations near 1 and
+  // 300 are rounded at their 6th digit.
+  CHECK(worst_ratio > 0.05);
+}
