@@ -214,7 +214,9 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
         {"unplaced", result.state.unplaced.size()},
         {"dropped_below_full_size", result.below_full_size},
         {"dropped_by_certificate", result.dropped_by_certificate}}},
-      {"clearance", problem.clearance},  // certified gap between items and to the wall
+      {"clearance", problem.clearance},  // certified gap between items: --clearance + written_margin
+      {"wall_clearance", problem.wall_clearance},  // certified gap to the wall
+      {"written_margin", problem.written_margin},  // what the float files (3MF, STL) need on top
       {"min_clearance", std::isfinite(result.certificate.min_clearance) ? nlohmann::json(result.certificate.min_clearance)
                                                                        : nlohmann::json(nullptr)},
       {"stages", stages},
@@ -299,7 +301,9 @@ int run_pack(int argc, char** argv) {
       "Examples:\n"
       "  ipack pack --container data/scenes/box.off --object data/scenes/cube.off:40 --out out/cubes\n"
       "  ipack pack data/scenes/demo.json --out out/demo --time-limit 120\n"
-      "  ipack pack data/scenes/demo.json --out out/demo --unit inch --stl   # 3MF in inches, and an STL\n",
+      "  ipack pack data/scenes/demo.json --out out/demo --unit inch --stl   # 3MF in inches, and an STL\n"
+      "  ipack pack data/scenes/demo.json --out out/gap --clearance 0.01 --wall-clearance 0.02\n"
+      "  ipack validate out/gap/layout.json --clearance 0.01 --wall-clearance 0.02\n",
       "ipack pack"};
   std::string scene_path;
   std::string container;

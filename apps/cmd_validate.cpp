@@ -49,13 +49,15 @@ std::string item_label(int index, const Subject& subject) {
   return "item " + std::to_string(index) + " (" + subject.number_name + " " + std::to_string(number) + ")";
 }
 
-void print_summary(const Subject& subject, const engine::ValidationReport& r, double clearance) {
+void print_summary(const Subject& subject, const engine::ValidationReport& r, const engine::ValidateOptions& options) {
+  const double clearance = options.clearance;
   std::printf("%-17s%s\n", (subject.kind + ":").c_str(), subject.path.c_str());
   if (!subject.container.empty()) std::printf("container:       %s\n", subject.container.c_str());
   std::printf("items:           %zu\n", subject.item_numbers.size());
   std::printf("coverage:        %.4f %%  (packed %.6g / container %.6g)\n", 100.0 * r.coverage, r.packed_volume,
               r.container_volume);
   if (clearance > 0.0) std::printf("clearance:       %.6g required\n", clearance);
+  if (options.wall_clearance >= 0.0) std::printf("wall clearance:  %.6g required\n", options.wall_clearance);
   if (std::isfinite(r.min_clearance))
     std::printf("min clearance:   %.6g (smallest gap over all pairs and the wall; double precision, +-%.2g)\n",
                 r.min_clearance, r.distance_tolerance);
@@ -88,14 +90,16 @@ void print_summary(const Subject& subject, const engine::ValidationReport& r, do
   std::printf("%s\n", r.certified ? "CERTIFIED" : "NOT CERTIFIED");
 }
 
-std::string json_report(const Subject& subject, const engine::ValidationReport& r, double clearance) {
+std::string json_report(const Subject& subject, const engine::ValidationReport& r,
+                        const engine::ValidateOptions& options) {
   nlohmann::json j;
   j["format"] = "ipack.validate-report/1";
   j[subject.kind] = subject.path;
   if (!subject.container.empty()) j["container"] = subject.container;
   j["certified"] = r.certified;
   j["items"] = subject.item_numbers.size();
-  j["clearance"] = clearance;
+  j["clearance"] = options.clearance;
+  j["wall_clearance"] = options.wall_clearance >= 0.0 ? options.wall_clearance : options.clearance;
   j["min_clearance"] = number_or_null(r.min_clearance);  // null: every gap exceeds measured_up_to
   j["measured_up_to"] = r.measured_up_to;
   j["distance_tolerance"] = r.distance_tolerance;
@@ -153,17 +157,22 @@ int run_validate(int argc, char** argv) {
       "ipack validate"};
   std::string input_path, container_path, json_path;
   double clearance = 0.0;
+  double wall_clearance = -1.0;
   int threads = 0;
   app.add_option("input", input_path, "layout file (ipack.layout/1), or a 3MF build (.3mf) with --container")
       ->required();
   app.add_option("--container", container_path, "container mesh of a 3MF build (a layout names its own)");
   app.add_option("--clearance", clearance, "required gap between items and to the container wall (mesh units)")
       ->check(value_in(kNonNegative));
+  app.add_option("--wall-clearance", wall_clearance,
+                 "required gap between items and the container wall instead (default: --clearance)")
+      ->check(value_in(kNonNegative));
   app.add_option("--json", json_path, "also write a machine-readable report here");
   app.add_option("--threads", threads, "worker threads (0 = all cores)")->check(value_in(kThreadCount));
   app.footer(
       "examples:\n"
       "  ipack validate result/layout.json --clearance 0.001 --json result/validate.json\n"
+      "  ipack validate result/layout.json --clearance 0.02 --wall-clearance 0.05\n"
       "  ipack validate result/packed.3mf --container data/scenes/box.off\n\n"
       "exit codes: 0 certified, 1 violations found, 2 bad input (unreadable layout or build, missing or\n"
       "defective mesh), 3 internal error");
@@ -171,6 +180,7 @@ int run_validate(int argc, char** argv) {
 
   engine::ValidateOptions options;
   options.clearance = clearance;
+  options.wall_clearance = wall_clearance;
   options.threads = threads;
   Subject subject;
   subject.path = input_path;
@@ -194,9 +204,9 @@ int run_validate(int argc, char** argv) {
     for (const engine::LayoutItem& item : layout->items) subject.item_numbers.push_back(item.id);
     report = std::move(checked).value();
   }
-  print_summary(subject, report, clearance);
+  print_summary(subject, report, options);
   if (!json_path.empty()) {
-    Status written = engine::write_file_atomically(json_path, json_report(subject, report, clearance));
+    Status written = engine::write_file_atomically(json_path, json_report(subject, report, options));
     if (!written) return failed(written.error());
   }
   return report.certified ? kExitOk : kExitViolations;

@@ -1,11 +1,14 @@
 #include "apps/param_table.h"
 
 #include <cmath>
+#include <limits>
 #include <cstdio>
 
 namespace ipack::apps {
 
 namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 std::string bound_text(double v, bool integer) {
   char buf[40];
@@ -83,6 +86,13 @@ std::vector<ParamField> param_fields(engine::Params& p) {
        "may use before hole filling takes over", &p.relax.time_share, 0.0, 1.0},
       {"relax-margin", "insertion by relaxation: clearance asked between surfaces, times the smallest object's "
        "bounding radius", &p.relax.margin, 0.0, 0.5},
+      {"clearance",
+       "gap kept between every two items, in mesh units (certified, kept by every stage; e.g. 0.01 for 1 % "
+       "of a unit object). report.json's clearance adds the written files' margin",
+       &p.clearance, 0.0, kInfinity},
+      {"wall-clearance",
+       "gap kept between every item and the container's wall, in mesh units (negative: --clearance)",
+       &p.wall_clearance, -1.0, kInfinity},
       {"lod-alpha", "alpha of the level-of-detail curve rho(k) (paper: 0.05)", &p.lod.alpha, 1e-4, 1.0},
       {"lod-beta", "beta of rho(k), in (0,1) (paper: 0.5)", &p.lod.beta, 0.01, 0.99},
   };

@@ -67,6 +67,7 @@ State certify(const Problem& problem, State state, ValidationReport* report, int
   for (;;) {
     ValidateOptions options;
     options.clearance = problem.clearance;
+    options.wall_clearance = problem.wall_clearance;
     *report = validate_items(problem.container, validate_items_of(problem, state), options);
     if (report->certified) return state;
     std::vector<int> blame(state.objects.size(), 0);

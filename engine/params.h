@@ -71,6 +71,13 @@ struct Params {
   ReplaceParams replace;
   RelaxParams relax;
   FillParams fill;
+  /// Gap kept between every two items, in mesh units (certified; the solver
+  /// keeps it in every stage). 0: items may come as close as the written
+  /// files allow (Problem::written_margin).
+  double clearance = 0.0;
+  /// Gap kept between every item and the container's wall; negative: the
+  /// same as `clearance`.
+  double wall_clearance = -1.0;
   std::uint64_t seed = 1;  ///< every random choice derives from it
   int threads = 0;         ///< pack() and grow_step() run their parallel loops in a task arena of this many threads (0 = TBB's default: all cores, or what a tbb::global_control allows)
 };

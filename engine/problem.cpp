@@ -88,8 +88,11 @@ Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh 
   const geometry::Box3& box = problem->container_box;
   double max_radius = 0.0;
   for (const Shape& shape : problem->shapes) max_radius = std::max(max_radius, shape.radius);
-  problem->clearance = kWrittenShiftsApart * geometry::written_build_shift(
-                                                 max_radius, std::max(box.lo.cwiseAbs().maxCoeff(), box.hi.cwiseAbs().maxCoeff()));
+  problem->written_margin = kWrittenShiftsApart * geometry::written_build_shift(
+                                                      max_radius, std::max(box.lo.cwiseAbs().maxCoeff(), box.hi.cwiseAbs().maxCoeff()));
+  problem->clearance = params.clearance + problem->written_margin;
+  problem->wall_clearance = (params.wall_clearance >= 0.0 ? params.wall_clearance : params.clearance) +
+                            problem->written_margin;
   // The container's field resolves the smallest object at full size, within
   // a voxel budget for large containers (the band over its area).
   double min_radius = std::numeric_limits<double>::infinity();

@@ -44,17 +44,27 @@ struct Problem {
   std::unique_ptr<vdb::LevelSet> container_level_set;       ///< for the guard's inside screen
   std::vector<Shape> shapes;
   std::vector<int> candidates;  ///< shape index of every candidate object
-  /// The gap every result keeps between items and to the wall, certified:
-  /// large enough that the float files written from the layout (STL, and the
-  /// 3MF build of build_file.h, whose transforms get 6 significant digits)
-  /// certify too: 2.5 times geometry::written_build_shift of the largest
-  /// shape radius and the container's coordinates (two parts may each move by
-  /// one shift).
+  /// What the float files written from the layout (STL, and the 3MF build of
+  /// build_file.h, whose transforms get 6 significant digits) need on top of
+  /// the asked gaps to certify as written: 2.5 times
+  /// geometry::written_build_shift of the largest shape radius and the
+  /// container's coordinates (two parts may each move by one shift).
+  double written_margin = 0.0;
+  /// The gap every result keeps between items, certified: the asked one
+  /// (Params::clearance) plus written_margin.
   double clearance = 0.0;
-  /// The gap the solver's own checks keep: above `clearance`, so that what
-  /// they passed the certifier passes (their distances are summed in other
-  /// orders).
-  double solver_clearance() const { return 1.5 * clearance; }
+  /// The gap every result keeps to the container's wall, certified: the
+  /// asked one (Params::wall_clearance, by default Params::clearance) plus
+  /// written_margin.
+  double wall_clearance = 0.0;
+  /// The gaps the solver's own checks keep: half a margin above the
+  /// certified ones, so that what they passed the certifier passes (their
+  /// distances are summed in other orders).
+  double solver_clearance() const { return clearance + 0.5 * written_margin; }
+  double solver_wall_clearance() const { return wall_clearance + 0.5 * written_margin; }
+  /// The gaps asked by the user, which the growth programs keep room for.
+  double asked_clearance() const { return clearance - written_margin; }
+  double asked_wall_clearance() const { return wall_clearance - written_margin; }
 };
 
 /// A shape and how many candidates of it to consider.

@@ -240,13 +240,13 @@ void decide_with_queries(const std::vector<PlacedMesh>& placed, const PlacedMesh
 }
 
 struct Gaps {
-  double clearance, tolerance, measured_up_to;
+  double clearance, wall_clearance, tolerance, measured_up_to;
   double min_gap = kInf;
-  // Records a measured gap; true when it falls short of the clearance (the
+  // Records a measured gap; true when it falls short of `required` (the
   // rounding bound counts against it).
-  bool short_of_clearance(double distance) {
+  bool short_of(double distance, double required) {
     if (distance <= measured_up_to) min_gap = std::min(min_gap, distance);
-    return clearance > 0.0 && distance < clearance + tolerance;
+    return required > 0.0 && distance < required + tolerance;
   }
 };
 
@@ -257,7 +257,7 @@ void collect_violations(const std::vector<PairResult>& pairs, const std::vector<
       out.push_back({ViolationKind::kSurfaceIntersection, pr.a, pr.b, pr.penetration});
     else if (pr.nested)
       out.push_back({ViolationKind::kNested, pr.a, pr.b, pr.penetration});
-    else if (gaps.short_of_clearance(pr.distance))
+    else if (gaps.short_of(pr.distance, gaps.clearance))
       out.push_back({ViolationKind::kClearance, pr.a, pr.b, gaps.clearance - pr.distance});
   }
   for (int i = 0; i < int(walls.size()); ++i) {
@@ -265,8 +265,8 @@ void collect_violations(const std::vector<PairResult>& pairs, const std::vector<
     if (w.crossing) out.push_back({ViolationKind::kContainerCrossing, i, -1, w.penetration});
     if (!w.crossing && w.outside) out.push_back({ViolationKind::kOutsideContainer, i, -1, w.penetration});
     if (w.encloses) out.push_back({ViolationKind::kContainerInside, i, -1, w.penetration});
-    if (!w.crossing && !w.outside && !w.encloses && gaps.short_of_clearance(w.distance))
-      out.push_back({ViolationKind::kClearance, i, -1, gaps.clearance - w.distance});
+    if (!w.crossing && !w.outside && !w.encloses && gaps.short_of(w.distance, gaps.wall_clearance))
+      out.push_back({ViolationKind::kClearance, i, -1, gaps.wall_clearance - w.distance});
   }
   std::sort(out.begin(), out.end(), [](const Violation& x, const Violation& y) {
     return std::make_tuple(int(x.kind), x.item_a, x.item_b) < std::make_tuple(int(y.kind), y.item_a, y.item_b);
@@ -279,6 +279,7 @@ ValidationReport run_validation(const Mesh& container, const std::vector<Validat
   ValidationReport report;
   const int n = int(items.size());
   const double clearance = std::max(0.0, options.clearance);
+  const double wall_clearance = options.wall_clearance >= 0.0 ? options.wall_clearance : clearance;
 
   std::unordered_map<const Mesh*, MeshInfo> infos;
   for (const ValidateItem& it : items) {
@@ -306,7 +307,8 @@ ValidationReport run_validation(const Mesh& container, const std::vector<Validat
   });
   const PlacedMesh container_placed = geometry::make_placed_mesh(container, container.vertices);
   const MeshQuery container_query(container_placed);
-  Gaps gaps{clearance, distance_tolerance(container_placed, placed), measuring_distance(placed, clearance)};
+  Gaps gaps{clearance, wall_clearance, distance_tolerance(container_placed, placed),
+            measuring_distance(placed, std::max(clearance, wall_clearance))};
   report.measured_up_to = gaps.measured_up_to;
   report.distance_tolerance = gaps.tolerance;
   // Gaps just above the clearance must be measured to be refused.

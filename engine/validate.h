@@ -12,6 +12,7 @@ namespace ipack::engine {
 
 struct ValidateOptions {
   double clearance = 0.0;  ///< required gap between items and to the wall (0 = touching forbidden only)
+  double wall_clearance = -1.0;  ///< required gap to the wall instead, when >= 0
   double rotation_tolerance = 1e-9;  ///< largest |R·Rᵀ − I| or |det R − 1| of a proper rotation
   int threads = 0;         ///< every parallel loop (mesh checks while loading included) runs in a task arena of this many threads; 0 = all cores
 };

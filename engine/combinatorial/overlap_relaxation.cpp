@@ -73,11 +73,13 @@ OverlapRelaxation::OverlapRelaxation(const Problem& problem, double voxels_per_r
     largest = std::max(largest, shape.radius);
   }
   margin_ = margin * smallest;
+  item_gap_ = problem.asked_clearance();
+  wall_gap_ = problem.asked_wall_clearance();
   for (const Shape& shape : problem.shapes) {
     const double h = shape.radius / voxels_per_radius;
     // Exact to the margin outside, through the whole inside (a sample may
     // arrive deep inside a newcomer put at full size into a gap).
-    grids_.emplace_back(shape.mesh, h, margin_ + 2.0 * h, shape.radius, interrupted);
+    grids_.emplace_back(shape.mesh, h, margin_ + item_gap_ + 2.0 * h, shape.radius, interrupted);
     if (grids_.back().empty()) return;  // interrupted
     const double spacing = sample_spacing * shape.radius;
     std::vector<Vec3> samples = geometry::surface_samples(shape.mesh, spacing);
@@ -98,8 +100,9 @@ OverlapRelaxation::OverlapRelaxation(const Problem& problem, double voxels_per_r
   // points per axis (~100 MB of floats) for containers much larger than it.
   const Vec3 extent = problem.container_box.size();
   const double h = std::max(smallest / voxels_per_radius, extent.maxCoeff() / 300.0);
-  container_grid_ =
-      vdb::DistanceGrid(problem.container, h, largest + margin_, 1.1 * largest + margin_ + 2.0 * h, interrupted);
+  const double wall_margin = margin_ + wall_gap_;
+  container_grid_ = vdb::DistanceGrid(problem.container, h, largest + wall_margin,
+                                      1.1 * largest + wall_margin + 2.0 * h, interrupted);
   ready_ = !container_grid_.empty();
 }
 
@@ -116,7 +119,10 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_
                                    std::vector<Vec3>* force, std::vector<Vec3>* torque, double* deepest,
                                    Penalties* overlap) const {
   const int n = static_cast<int>(bodies.size());
-  const double m = margin_;
+  // The margin beyond the asked clearances: a shortfall of at most
+  // kSettledShare of the margin still keeps them.
+  const double m = margin_ + item_gap_;
+  const double mw = margin_ + wall_gap_;
   // Per body: its samples' terms, with what they push on the bodies they
   // press into; summed in index order afterwards so that the result does
   // not depend on the thread schedule.
@@ -136,7 +142,7 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_
     Terms& t = terms[i];
     // Wall: only when the centre is within reach of it (the grid is exact
     // that deep inside).
-    const bool wall = container_grid_.value(a.position, nullptr) > -(a.reach + m);
+    const bool wall = container_grid_.value(a.position, nullptr) > -(a.reach + mw);
     std::vector<int> near;
     for (int j = 0; j < n; ++j)
       if (j != i && (bodies[j].position - a.position).norm() < a.reach + bodies[j].reach + m) {
@@ -155,8 +161,8 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_
       if (wall) {
         Vec3 g;
         const double inside = -container_grid_.value(p, &g);
-        if (inside < m) {
-          const double short_by = m - inside;
+        if (inside < mw) {
+          const double short_by = mw - inside;
           const double ww = weights ? w * weights->wall[i] : w;
           t.energy += ww * short_by * short_by;
           t.wall_energy += w * short_by * short_by;

@@ -83,6 +83,10 @@ class OverlapRelaxation {
   std::vector<std::vector<Vec3>> samples_;        ///< per shape: surface samples, then interior points; rest coordinates minus the centroid
   vdb::DistanceGrid container_grid_;             ///< exact to the largest radius inside, so a body's centre tells whether any sample can reach the wall
   double margin_ = 0.0;
+  /// The asked clearances (Problem::asked_clearance, asked_wall_clearance):
+  /// the margin is kept beyond them, so a settled state keeps them.
+  double item_gap_ = 0.0;
+  double wall_gap_ = 0.0;
   bool ready_ = false;
 };
 

@@ -109,7 +109,17 @@ struct SampleContext {
   double gap_share = 0.5;     ///< how far toward a neighbour's surface its plane lies (CAT: halfway)
   std::vector<int> near;      ///< labels whose CAT facets the exact planes replaced
   std::vector<Vec3> nearby;   ///< scratch of nearby_points
+  double item_room = 0.0;     ///< the asked clearance between items (Problem::asked_clearance)
+  double wall_room = 0.0;     ///< the asked clearance to the wall
 };
+
+// A constraint plane moved toward the sample by `room`, so that the program
+// keeps the asked clearance; never past the sample, so that the current pose
+// (the guard kept the gaps) stays feasible.
+Vec3 keep_room(const Vec3& q, const Vec3& n, const Vec3& x, double room) {
+  if (!(room > 0.0)) return q;
+  return q + std::min(room, std::max(0.0, (x - q).dot(n))) * n;
+}
 
 // Half-spaces of one sample (site p, sample i of its object, world position
 // x): exact planes toward the container and toward neighbours within reach,
@@ -123,7 +133,10 @@ void add_sample_constraints(SampleContext& ctx, int p, int i, const Vec3& x, con
   // which would stop the sample halfway and miss the wall between sites.
   ctx.problem.container_query->nearby_points(x, ctx.wall_reach, kSameDirectionCos, ctx.nearby);
   const bool near_wall = !ctx.nearby.empty();
-  for (const Vec3& c : ctx.nearby) out.push_back({i, c, (x - c).normalized()});
+  for (const Vec3& c : ctx.nearby) {
+    const Vec3 n = (x - c).normalized();
+    out.push_back({i, keep_room(c, n, x, ctx.wall_room), n});
+  }
   // A recent contact: the point may not advance toward what it touched (a
   // tiny slack keeps the identity step strictly feasible).
   if (contact) out.push_back({i, x - 1e-6 * length_scale * contact->normal, contact->normal});
@@ -144,7 +157,8 @@ void add_sample_constraints(SampleContext& ctx, int p, int i, const Vec3& x, con
       // Halfway exactly as 0.5·(x + cp): the packing's trajectory is chaotic, and
       // this keeps the CAT-cell growth bit-for-bit what it was before CDT cells.
       const Vec3 q = ctx.gap_share == 0.5 ? Vec3(0.5 * (x + cp)) : Vec3(x + ctx.gap_share * (cp - x));
-      out.push_back({i, q, (x - cp).normalized()});
+      const Vec3 n = (x - cp).normalized();
+      out.push_back({i, keep_room(q, n, x, ctx.gap_share * ctx.item_room), n});
     }
   }
   for (int c = cat.offsets[p]; c < cat.offsets[p + 1]; ++c) {
@@ -152,7 +166,8 @@ void add_sample_constraints(SampleContext& ctx, int p, int i, const Vec3& x, con
     if (h.other == 0 ? near_wall : std::find(ctx.near.begin(), ctx.near.end(), h.other) != ctx.near.end()) continue;
     const Vec3 d = x - h.q;
     if (d.dot(h.n) < kMinFacingCos * d.norm()) continue;
-    out.push_back({i, h.q, h.n});
+    // A CAT facet lies about halfway to what is beyond it: half the gap on each side.
+    out.push_back({i, keep_room(h.q, h.n, x, 0.5 * (h.other == 0 ? ctx.wall_room : ctx.item_room)), h.n});
   }
 }
 
@@ -324,8 +339,11 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
       if (static_cast<std::size_t>(hi) < pc.offsets.size()) {
         pr.constraints.reserve(pc.offsets[hi] - pc.offsets[lo]);
         const double reach = options.cdt_cells ? kCdtNeighbourReach : kNeighbourReach;
-        SampleContext ctx{problem, pc, placed, surface, kWallReach * shape.radius * o.pose.scale,
-                          reach * shape.radius * o.pose.scale, options.cdt_cells ? kCdtGapShare : 0.5, {}, {}};
+        SampleContext ctx{problem, pc, placed, surface,
+                          kWallReach * shape.radius * o.pose.scale + problem.asked_wall_clearance(),
+                          reach * shape.radius * o.pose.scale + problem.asked_clearance(),
+                          options.cdt_cells ? kCdtGapShare : 0.5, {}, {}, problem.asked_clearance(),
+                          problem.asked_wall_clearance()};
         for (int p = lo; p < hi; ++p) {
           const int i = p - lo;
           const int contact_index = i - lod_count[j];

@@ -114,7 +114,7 @@ bool inside_container(const Problem& problem, const geometry::PlacedMesh& object
   for (int v : *object.components)
     if (problem.container_query->side(object.points[v]) != geometry::Side::kInside) return false;
   if (geometry::component_inside(*problem.container_placed, object)) return false;
-  const double gap = problem.solver_clearance();
+  const double gap = problem.solver_wall_clearance();
   return gap <= 0.0 || problem.container_query->surface_distance(object, gap) >= gap;
 }
 

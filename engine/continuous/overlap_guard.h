@@ -28,7 +28,7 @@ geometry::ScaledPose interpolate_pose(const geometry::ScaledPose& from, const ge
 /// True when the placed object's surface does not meet the container's, every
 /// component of the object lies inside the container, no shell of the
 /// container (an obstacle) lies inside the object (exact), and the object
-/// keeps problem.solver_clearance() from the wall (double precision).
+/// keeps problem.solver_wall_clearance() from the wall (double precision).
 bool inside_container(const Problem& problem, const geometry::PlacedMesh& object);
 
 /// True when two placed objects neither touch nor nest, component by

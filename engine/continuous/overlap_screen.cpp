@@ -72,7 +72,7 @@ bool screen_inside_container(const Problem& problem, const geometry::PlacedMesh&
     if (box_meets(container.points[v], container.points[v], object.box)) return false;
   for (const geometry::Face& f : *object.faces) {
     const Ball ball = triangle_ball(object, f);
-    if (!(ls->distance_bound(ball.centre) < -(ball.radius + problem.solver_clearance()))) return false;
+    if (!(ls->distance_bound(ball.centre) < -(ball.radius + problem.solver_wall_clearance()))) return false;
   }
   return true;
 }
