@@ -139,7 +139,7 @@ Result<std::unique_ptr<engine::Problem>> load_problem(const Scene& scene, const 
   for (const SceneObject& o : scene.objects) {
     auto mesh = geometry::load_checked_mesh(o.mesh, &warnings);
     if (!mesh) return mesh.error();
-    shapes.push_back({o.mesh, std::move(mesh.value()), o.count});
+    shapes.push_back({o.mesh, std::move(mesh.value()), o.count, o.rotation});
   }
   if (!quiet)
     for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
@@ -157,7 +157,7 @@ engine::Layout make_layout(const engine::Problem& problem, const engine::State& 
   double packed = 0.0;
   for (const engine::ObjectState& o : state.objects) {
     const engine::Shape& shape = problem.shapes[o.shape];
-    layout.items.push_back({id++, relative_to_out(shape.source), o.pose.rigid(shape.centroid)});
+    layout.items.push_back({id++, relative_to_out(shape.source), o.pose.rigid(shape.centroid), shape.rotation});
     packed += shape.volume;
   }
   std::vector<int> unplaced_per_shape(problem.shapes.size(), 0);
@@ -303,6 +303,8 @@ int run_pack(int argc, char** argv) {
       "  ipack pack data/scenes/demo.json --out out/demo --time-limit 120\n"
       "  ipack pack data/scenes/demo.json --out out/demo --unit inch --stl   # 3MF in inches, and an STL\n"
       "  ipack pack data/scenes/demo.json --out out/gap --clearance 0.01 --wall-clearance 0.02\n"
+      "  ipack pack -c data/scenes/box.off -o data/scenes/cube.off:20:rot=z -o data/scenes/torus.off:5:rot=none \\\n"
+      "      --out out/upright && ipack validate out/upright/layout.json --check-rotation\n"
       "  ipack validate out/gap/layout.json --clearance 0.01 --wall-clearance 0.02\n",
       "ipack pack"};
   std::string scene_path;
@@ -319,7 +321,9 @@ int run_pack(int argc, char** argv) {
   Params params;
   app.add_option("scene", scene_path, "scene file (JSON, see README 'Scene file') instead of --container/--object");
   app.add_option("--container,-c", container, "container mesh (OFF, OBJ, STL, PLY)");
-  app.add_option("--object,-o", objects, "object mesh with optional copy count, MESH[:COUNT] (repeatable)");
+  app.add_option("--object,-o", objects,
+                 "object mesh with optional copy count and rotation, MESH[:COUNT][:rot=free|z|none] (repeatable): "
+                 "z turns it about the container's z axis only (keeps its print orientation), none not at all");
   app.add_option("--out", out_dir, "output directory (created)")->required();
   app.add_option("--seed", params.seed,
                  "random seed; same seed and thread count give the same layout (unless --time-limit ends a stage)")

@@ -75,9 +75,9 @@ void print_summary(const Subject& subject, const engine::ValidationReport& r, co
   std::printf("%s\n", counts.empty() ? "" : ")");
   for (std::size_t k = 0; k < r.violations.size() && k < kMaxListed; ++k) {
     const engine::Violation& v = r.violations[k];
-    const std::string other =
-        v.kind == engine::ViolationKind::kBadRotation ? "" : " - " + item_label(v.item_b, subject);
-    const char* what = v.kind == engine::ViolationKind::kBadRotation ? "defect"
+    const bool rotation = v.kind == engine::ViolationKind::kBadRotation || v.kind == engine::ViolationKind::kRotationMode;
+    const std::string other = rotation ? "" : " - " + item_label(v.item_b, subject);
+    const char* what = rotation ? "defect"
                        : v.kind == engine::ViolationKind::kClearance ? "shortfall"
                                                                      : "penetration";
     const std::string amount = std::isnan(v.penetration) ? "not measured (no vertex inside the other)"
@@ -159,6 +159,7 @@ int run_validate(int argc, char** argv) {
   double clearance = 0.0;
   double wall_clearance = -1.0;
   int threads = 0;
+  bool check_rotation = false;
   app.add_option("input", input_path, "layout file (ipack.layout/1), or a 3MF build (.3mf) with --container")
       ->required();
   app.add_option("--container", container_path, "container mesh of a 3MF build (a layout names its own)");
@@ -167,13 +168,17 @@ int run_validate(int argc, char** argv) {
   app.add_option("--wall-clearance", wall_clearance,
                  "required gap between items and the container wall instead (default: --clearance)")
       ->check(value_in(kNonNegative));
+  app.add_flag("--check-rotation", check_rotation,
+              "also refuse an item whose rotation is not of its layout's rotation_mode (z: about the z axis only, "
+              "third row and column (0, 0, 1); none: the identity), as pack's MESH:rot=z|none asked");
   app.add_option("--json", json_path, "also write a machine-readable report here");
   app.add_option("--threads", threads, "worker threads (0 = all cores)")->check(value_in(kThreadCount));
   app.footer(
       "examples:\n"
       "  ipack validate result/layout.json --clearance 0.001 --json result/validate.json\n"
       "  ipack validate result/layout.json --clearance 0.02 --wall-clearance 0.05\n"
-      "  ipack validate result/packed.3mf --container data/scenes/box.off\n\n"
+      "  ipack validate result/packed.3mf --container data/scenes/box.off\n"
+      "  ipack validate result/layout.json --check-rotation\n\n"
       "exit codes: 0 certified, 1 violations found, 2 bad input (unreadable layout or build, missing or\n"
       "defective mesh), 3 internal error");
   if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
@@ -181,6 +186,7 @@ int run_validate(int argc, char** argv) {
   engine::ValidateOptions options;
   options.clearance = clearance;
   options.wall_clearance = wall_clearance;
+  options.check_rotation = check_rotation;
   options.threads = threads;
   Subject subject;
   subject.path = input_path;

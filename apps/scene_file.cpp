@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <initializer_list>
 #include <limits>
+#include <optional>
 
 namespace ipack::apps {
 
@@ -75,11 +76,20 @@ SceneObject object_entry(const json& o, std::size_t index,
                          const std::function<std::string(const std::string&)>& resolve) {
   const std::string where = "objects[" + std::to_string(index) + "]";
   if (!o.is_object()) throw SceneError{ErrorKind::kParse, where, "must be an object {\"mesh\": ..., \"count\": N}"};
-  only_keys(o, {"mesh", "count"}, "in " + where);
+  only_keys(o, {"mesh", "count", "rotation"}, "in " + where);
   if (!o.contains("mesh")) throw SceneError{ErrorKind::kParse, where, "needs \"mesh\""};
   SceneObject so;
   so.mesh = resolve(string_value(o["mesh"], where + ".mesh"));
   if (o.contains("count")) so.count = int(number_in(o["count"], {1, kMaxCount, true}, where + ".count"));
+  if (o.contains("rotation")) {
+    const json& r = o["rotation"];
+    const std::optional<engine::RotationMode> mode =
+        r.is_string() ? engine::rotation_mode_of(r.get<std::string>()) : std::nullopt;
+    if (!mode)
+      throw SceneError{ErrorKind::kInvalidArgument, where + ".rotation",
+                       "must be \"free\", \"z\" or \"none\", not " + shown(r)};
+    so.rotation = *mode;
+  }
   return so;
 }
 
@@ -133,8 +143,18 @@ Result<Scene> scene_from_arguments(const std::string& container, const std::vect
   if (objects.empty()) return make_error(ErrorKind::kInvalidArgument, "at least one --object is required");
   Scene scene;
   scene.container = container;
-  for (const std::string& arg : objects) {
+  for (const std::string& given : objects) {
     SceneObject o;
+    std::string arg = given;
+    // A trailing ":rot=MODE" first, then ":COUNT".
+    if (const size_t rot = arg.rfind(":rot="); rot != std::string::npos && rot > 1) {
+      const std::optional<engine::RotationMode> mode = engine::rotation_mode_of(arg.substr(rot + 5));
+      if (!mode)
+        return make_error(ErrorKind::kInvalidArgument,
+                          "--object " + given + ": rotation after ':rot=' must be free, z or none");
+      o.rotation = *mode;
+      arg.erase(rot);
+    }
     const size_t colon = arg.rfind(':');
     if (colon != std::string::npos && colon > 1) {
       const std::string count = arg.substr(colon + 1);
@@ -147,7 +167,7 @@ Result<Scene> scene_from_arguments(const std::string& container, const std::vect
       }
       if (used != count.size() || n < 1 || n > 1000000)
         return make_error(ErrorKind::kInvalidArgument,
-                          "--object " + arg + ": count after ':' must be a whole number from 1 to 1000000");
+                          "--object " + given + ": count after ':' must be a whole number from 1 to 1000000");
       o.mesh = arg.substr(0, colon);
       o.count = int(n);
     } else {

@@ -2,13 +2,14 @@
 // Scene description for `ipack pack`, from a JSON file or from the
 // --container/--object flags. Format (paths relative to the scene file):
 //   {"container": "box.off",
-//    "objects": [{"mesh": "cube.off", "count": 40}, {"mesh": "bunny.off", "count": 5}],
+//    "objects": [{"mesh": "cube.off", "count": 40}, {"mesh": "bunny.off", "count": 5, "rotation": "z"}],
 //    "seed": 1, "time_limit": 120,
 //    "params": {"initial_coverage": 0.3, "iterations_per_barrier": 4}}
 // "params" keys are the long flag names with '_' for '-'; a flag given on the
 // command line wins over the scene's value.
 
 #include "engine/params.h"
+#include "engine/rotation_mode.h"
 #include "geometry/result.h"
 
 #include <functional>
@@ -20,6 +21,7 @@ namespace ipack::apps {
 struct SceneObject {
   std::string mesh;
   int count = 1;
+  engine::RotationMode rotation = engine::RotationMode::kFree;  ///< "rotation" / MESH:...:rot=MODE
 };
 
 struct Scene {
@@ -27,7 +29,8 @@ struct Scene {
   std::vector<SceneObject> objects;
 };
 
-/// Parses MESH[:COUNT] arguments (a Windows-style "C:\..." drive is not split).
+/// Parses MESH[:COUNT][:rot=free|z|none] arguments (a Windows-style "C:\..."
+/// drive is not split).
 Result<Scene> scene_from_arguments(const std::string& container, const std::vector<std::string>& objects);
 
 /// Reads a scene file. Settings it holds are applied to `params` and

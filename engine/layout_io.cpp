@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <initializer_list>
+#include <optional>
 
 namespace ipack::engine {
 namespace {
@@ -109,12 +110,17 @@ Layout parse_layout(const json& root) {
   for (std::size_t i = 0; i < items.size(); ++i) {
     const std::string f = "items[" + std::to_string(i) + "]";
     const json& it = items[i];
-    if (it.is_object()) only_keys(it, {"id", "mesh", "rotation", "translation"}, f);
+    if (it.is_object()) only_keys(it, {"id", "mesh", "rotation", "translation", "rotation_mode"}, f);
     LayoutItem item;
     item.id = int(integer(require(it, "id", f), f + ".id", INT32_MIN, INT32_MAX));
     item.mesh = string(require(it, "mesh", f), f + ".mesh");
     item.pose.rotation = rotation(require(it, "rotation", f), f + ".rotation");
     item.pose.translation = vec3(require(it, "translation", f), f + ".translation");
+    if (auto mode = it.find("rotation_mode"); mode != it.end()) {
+      const std::optional<RotationMode> m = mode->is_string() ? rotation_mode_of(mode->get<std::string>()) : std::nullopt;
+      if (!m) throw FieldError{ErrorKind::kParse, f + ".rotation_mode", "is not \"free\", \"z\" or \"none\""};
+      item.rotation_mode = *m;
+    }
     layout.items.push_back(std::move(item));
   }
   if (auto u = root.find("unplaced"); u != root.end()) {
@@ -203,7 +209,10 @@ Status write_layout(const std::string& path, const Layout& layout) {
     out += "{\"id\": " + std::to_string(it.id) + ", \"mesh\": " + quoted(it.mesh) + ",\n     \"rotation\": [";
     for (int row = 0; row < 3; ++row)
       out += std::string(row ? ", " : "") + "[" + num(r(row, 0)) + ", " + num(r(row, 1)) + ", " + num(r(row, 2)) + "]";
-    out += "],\n     \"translation\": [" + num(t.x()) + ", " + num(t.y()) + ", " + num(t.z()) + "]}";
+    out += "],\n     \"translation\": [" + num(t.x()) + ", " + num(t.y()) + ", " + num(t.z()) + "]";
+    if (it.rotation_mode != RotationMode::kFree)
+      out += ", \"rotation_mode\": " + quoted(rotation_mode_name(it.rotation_mode));
+    out += "}";
   }
   out += layout.items.empty() ? "],\n" : "\n  ],\n";
   out += "  \"unplaced\": [";

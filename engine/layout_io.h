@@ -2,6 +2,7 @@
 // The ipack.layout/1 file format (DESIGN.md "Layout file"). Other tools read
 // it: it changes only with a new version number.
 
+#include "engine/rotation_mode.h"
 #include "geometry/transform.h"
 #include "geometry/result.h"
 
@@ -16,6 +17,10 @@ struct LayoutItem {
   int id = 0;
   std::string mesh;  ///< path relative to the layout file, as written
   geometry::RigidTransform pose;
+  /// How the packer was allowed to turn the item: written as
+  /// "rotation_mode": "z" | "none" when restricted (absent: free, as in every
+  /// earlier file), for `ipack validate --check-rotation`.
+  RotationMode rotation_mode = RotationMode::kFree;
 };
 
 struct UnplacedEntry {

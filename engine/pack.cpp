@@ -68,6 +68,7 @@ State certify(const Problem& problem, State state, ValidationReport* report, int
     ValidateOptions options;
     options.clearance = problem.clearance;
     options.wall_clearance = problem.wall_clearance;
+    options.check_rotation = true;  // every stage keeps restricted rotations exact
     *report = validate_items(problem.container, validate_items_of(problem, state), options);
     if (report->certified) return state;
     std::vector<int> blame(state.objects.size(), 0);
@@ -89,7 +90,7 @@ std::vector<ValidateItem> validate_items_of(const Problem& problem, const State&
   std::vector<ValidateItem> items;
   for (const ObjectState& o : state.objects) {
     const Shape& shape = problem.shapes[o.shape];
-    items.push_back({&shape.mesh, o.pose.rigid(shape.centroid), shape.volume});
+    items.push_back({&shape.mesh, o.pose.rigid(shape.centroid), shape.volume, shape.rotation});
   }
   return items;
 }

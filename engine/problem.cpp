@@ -49,6 +49,7 @@ Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh 
     Shape shape;
     shape.source = input.path;
     shape.mesh = std::move(input.mesh);
+    shape.rotation = input.rotation;
     shape.volume = geometry::signed_volume(shape.mesh);
     shape.centroid = geometry::volume_centroid(shape.mesh);
     shape.radius = max_distance_from(shape.mesh, shape.centroid);

@@ -3,6 +3,7 @@
 // every stage.
 
 #include "engine/params.h"
+#include "engine/rotation_mode.h"
 #include "geometry/exact_intersect.h"
 #include "geometry/lod.h"
 #include "geometry/result.h"
@@ -32,6 +33,8 @@ struct Shape {
   /// Signed distance field of the original mesh in rest coordinates (voxel
   /// radius / vdb::kVoxelsPerRadius), for the guard's overlap screen.
   std::shared_ptr<const vdb::LevelSet> level_set;
+  /// How every stage may turn objects of this shape (restrict_rotation).
+  RotationMode rotation = RotationMode::kFree;
 };
 
 struct Problem {
@@ -72,6 +75,7 @@ struct ShapeInput {
   std::string path;  ///< for messages and the layout
   Mesh mesh;         ///< already read and checked
   int count = 1;
+  RotationMode rotation = RotationMode::kFree;
 };
 
 /// Builds LOD chains and samples. Fails on a container or shape that the

@@ -36,6 +36,7 @@ const char* violation_kind_name(ViolationKind kind) {
     case ViolationKind::kContainerInside: return "container-inside-item";
     case ViolationKind::kClearance: return "clearance";
     case ViolationKind::kBadRotation: return "bad-rotation";
+    case ViolationKind::kRotationMode: return "rotation-mode";
   }
   return "unknown";
 }
@@ -44,6 +45,8 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+// pack keeps restricted rotations exact; a layout from elsewhere may round.
+constexpr double kRotationModeTolerance = 1e-9;
 // Without a requested clearance, gaps are still measured between surfaces
 // closer than this fraction of the median item size, to report min clearance.
 constexpr double kScreenFraction = 0.02;
@@ -296,6 +299,9 @@ ValidationReport run_validation(const Mesh& container, const std::vector<Validat
   for (int i = 0; i < n; ++i) {
     const double defect = rotation_defect(items[i].pose.rotation);
     if (!(defect <= options.rotation_tolerance)) report.violations.push_back({ViolationKind::kBadRotation, i, -1, defect});
+    const double mode_defect = rotation_mode_defect(items[i].pose.rotation, items[i].rotation_mode);
+    if (options.check_rotation && !(mode_defect <= kRotationModeTolerance))
+      report.violations.push_back({ViolationKind::kRotationMode, i, -1, mode_defect});
   }
 
   // World points once per item, exactly R·v + t in double as the layout defines.
@@ -372,7 +378,7 @@ Result<ValidationReport> load_and_validate(const Layout& layout, const std::stri
       volumes[key] = geometry::signed_volume(*mesh);
       pos = meshes.emplace(key, std::make_unique<Mesh>(std::move(mesh).value())).first;
     }
-    items.push_back({pos->second.get(), it.pose, volumes[key]});
+    items.push_back({pos->second.get(), it.pose, volumes[key], it.rotation_mode});
   }
   ValidationReport report = validate_items(*container, items, options);
   report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

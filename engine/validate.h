@@ -14,6 +14,9 @@ struct ValidateOptions {
   double clearance = 0.0;  ///< required gap between items and to the wall (0 = touching forbidden only)
   double wall_clearance = -1.0;  ///< required gap to the wall instead, when >= 0
   double rotation_tolerance = 1e-9;  ///< largest |R·Rᵀ − I| or |det R − 1| of a proper rotation
+  /// Also refuse an item whose rotation is not of its rotation_mode (z: third
+  /// row and column (0, 0, 1); none: the identity; within 1e-9): kRotationMode.
+  bool check_rotation = false;
   int threads = 0;         ///< every parallel loop (mesh checks while loading included) runs in a task arena of this many threads; 0 = all cores
 };
 
@@ -25,6 +28,7 @@ enum class ViolationKind {
   kContainerInside,      ///< a shell of the container (an obstacle) lies inside an item (no crossing)
   kClearance,            ///< closer than the requested clearance
   kBadRotation,          ///< rotation not orthonormal with det +1
+  kRotationMode,         ///< rotation not of the item's RotationMode (with check_rotation)
 };
 const char* violation_kind_name(ViolationKind kind);
 
@@ -43,6 +47,7 @@ struct ValidateItem {
   const geometry::Mesh* mesh = nullptr;
   geometry::RigidTransform pose;
   double volume = 0.0;  ///< for coverage
+  RotationMode rotation_mode = RotationMode::kFree;  ///< what check_rotation holds the rotation to
 };
 
 struct ValidationReport {

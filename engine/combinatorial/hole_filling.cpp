@@ -146,7 +146,7 @@ Insertion insert(const Problem& problem, const State& cur, const std::vector<Hol
     double best_scale = 0.0;
     for (int turn = 0; turn < kStartTurns && !observer.interrupted(); ++turn) {
       ObjectState probe = object;
-      probe.pose.rotation = random_rotation(rng, M_PI);
+      probe.pose.rotation = random_turn(problem.shapes[object.shape].rotation, rng, M_PI);
       probe.pose.scale = half;
       if (!pose_is_free(problem, probe, trial.objects, trial.objects.size())) continue;
       double lo = half, hi = 1.0;
@@ -168,7 +168,7 @@ Insertion insert(const Problem& problem, const State& cur, const std::vector<Hol
       object.pose.scale = std::max(half, kStartMargin * best_scale);
       if (!pose_is_free(problem, object, trial.objects, trial.objects.size())) object.pose.scale = best_scale;
     } else {  // no turn fits half the hole: halve the last one until it fits
-      object.pose.rotation = random_rotation(rng, M_PI);
+      object.pose.rotation = random_turn(problem.shapes[object.shape].rotation, rng, M_PI);
       object.pose.scale = half;
       int halvings = 0;
       while (!pose_is_free(problem, object, trial.objects, trial.objects.size()) && halvings < kMaxStartHalvings) {

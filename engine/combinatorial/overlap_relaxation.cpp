@@ -245,7 +245,8 @@ struct OverlapRelaxation::Run {
     for (std::size_t k = 0; k < moving.size(); ++k) {
       const int j = moving[k];
       bodies[j].position = start[j].position + start[j].reach * Vec3(x[6 * k], x[6 * k + 1], x[6 * k + 2]);
-      bodies[j].rotation = exp_rotation(Vec3(x[6 * k + 3], x[6 * k + 4], x[6 * k + 5])) * start[j].rotation;
+      const Vec3 mask = turn_axes(self->problem_.shapes[start[j].shape].rotation);
+      bodies[j].rotation = exp_rotation(mask.cwiseProduct(Vec3(x[6 * k + 3], x[6 * k + 4], x[6 * k + 5]))) * start[j].rotation;
     }
   }
 
@@ -268,7 +269,9 @@ struct OverlapRelaxation::Run {
       for (std::size_t k = 0; k < run.moving.size(); ++k) {
         const int j = run.moving[k];
         const Vec3 dt = run.start[j].reach * run.force[j];
-        const Vec3 dw = left_jacobian(Vec3(x[6 * k + 3], x[6 * k + 4], x[6 * k + 5])).transpose() * run.torque[j];
+        const Vec3 mask = turn_axes(run.self->problem_.shapes[run.start[j].shape].rotation);
+        const Vec3 w = mask.cwiseProduct(Vec3(x[6 * k + 3], x[6 * k + 4], x[6 * k + 5]));
+        const Vec3 dw = mask.cwiseProduct(left_jacobian(w).transpose() * run.torque[j]);
         for (int d = 0; d < 3; ++d) grad[6 * k + d] = dt[d], grad[6 * k + 3 + d] = dw[d];
       }
     return e;
@@ -347,7 +350,8 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
   for (int j : run.moving) {
     ObjectState& o = result.state.objects[j];
     o.pose.position = run.bodies[j].position;
-    o.pose.rotation = geometry::orthonormalize(run.bodies[j].rotation);
+    o.pose.rotation =
+        restrict_rotation(geometry::orthonormalize(run.bodies[j].rotation), problem_.shapes[o.shape].rotation);
     o.contacts.clear();
   }
   return result;

@@ -111,7 +111,7 @@ State with_newcomer(const Problem& problem, const State& state, int shape, const
   double best = std::numeric_limits<double>::infinity();
   Mat3 best_turn = Mat3::Identity();
   for (int t = 0; t < params.relax.turns; ++t) {
-    trial.objects.back().pose.rotation = random_rotation(rng, M_PI);
+    trial.objects.back().pose.rotation = random_turn(problem.shapes[shape].rotation, rng, M_PI);
     observer.add_work(kWorkPerRelaxEvaluation);
     const double e = relaxation.energy(trial);
     if (e < best) best = e, best_turn = trial.objects.back().pose.rotation;

@@ -37,7 +37,7 @@ Fit suitability(const Problem& problem, const State& state, int slot, int candid
     b.candidate = candidate;
     b.shape = best.object.shape;
     b.pose.position = leaving.pose.position;
-    b.pose.rotation = random_rotation(rng, M_PI);
+    b.pose.rotation = random_turn(shape.rotation, rng, M_PI);
     b.pose.scale = std::min(1.0, kStartFraction * leaving_radius / shape.radius);
     int halvings = 0;
     while (!pose_is_free(problem, b, others, others.size()) && halvings < kMaxStartHalvings) {

@@ -332,6 +332,7 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
       if (o.pose.scale >= cap * (1.0 - kCapTolerance)) pr.drift = options.drift;
       pr.f_max = std::min(std::max(pr.f_cap, 1.0) * kSolverReach, std::numeric_limits<double>::max());
       pr.max_rotation = params.growth.max_rotation;
+      pr.rotation_axes = turn_axes(shape.rotation);
       pr.max_evaluations = params.growth.max_nlp_evaluations;
       pr.length_scale = std::max(shape.radius * o.pose.scale, 1e-300);
       pr.observer = &observer;
@@ -359,6 +360,7 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
       evals[j] = res.evaluations;
       fractions[j] = res.step_fraction;
       geometry::ScaledPose pose = res.pose;
+      pose.rotation = restrict_rotation(pose.rotation, shape.rotation);  // exact zeros for z-only turns
       // Algorithm 1: s·f is capped at the barrier; snap to it when within
       // round-off so that "at full size" means scale == 1 exactly.
       // (An object above the barrier — hole filling starts the schedule

@@ -221,14 +221,14 @@ SlsqpAnswer run_slsqp(const GrowthNlpProblem& pr, const std::vector<int>& workin
   nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, kVars);
   if (!opt) return answer;
   pk.opt = opt;
-  const double rot = pr.max_rotation;
+  const Vec3 rot = pr.max_rotation * pr.rotation_axes;
   // The translation is bounded only to keep the line search sane: a cell is a
   // few object sizes wide at most.
   // Compaction moves at most one length scale per step, so that objects
   // settle together rather than one racing into its neighbour's half.
   const double tau = compact ? 1.0 : 1e3;
-  const double lower[kVars] = {1.0, -rot, -rot, -rot, -tau, -tau, -tau};
-  const double upper[kVars] = {f_max, rot, rot, rot, tau, tau, tau};
+  const double lower[kVars] = {1.0, -rot.x(), -rot.y(), -rot.z(), -tau, -tau, -tau};
+  const double upper[kVars] = {f_max, rot.x(), rot.y(), rot.z(), tau, tau, tau};
   nlopt_set_lower_bounds(opt, lower);
   nlopt_set_upper_bounds(opt, upper);
   Vec3 drift = pr.drift;
@@ -352,7 +352,7 @@ GrowthNlpResult solve_growth_nlp(const GrowthNlpProblem& pr) {
   out.solver_ok = any;
   if (!any) return out;
 
-  const double rot = pr.max_rotation;
+  const Vec3 rot = pr.max_rotation * pr.rotation_axes;
   const double f_star = std::clamp(x[0], 1.0, f_max);
   const Vec3 th_star = Vec3(x[1], x[2], x[3]).cwiseMax(-rot).cwiseMin(rot);
   const Vec3 t_star = pr.length_scale * Vec3(x[4], x[5], x[6]);

@@ -39,6 +39,9 @@ struct GrowthNlpProblem {
   /// (maximizes drift·t), turning freely within the rotation bound.
   Vec3 drift = Vec3::Zero();
   double max_rotation = 0.2617993877991494;  ///< |θ_k| bound (π/12)
+  /// Per angle θ_k: 1 to let it turn, 0 to hold it at 0 (turn_axes of the
+  /// shape's RotationMode: z only keeps a turn about z a turn about z).
+  Vec3 rotation_axes = Vec3::Ones();
   int max_evaluations = 200;      ///< NLopt evaluation cap (per solve of the working set)
   /// Solve with a working set of the constraints near the start, grown by
   /// those the answer violates (see solve_growth_nlp); false: all from the start.

@@ -222,7 +222,7 @@ State initial_placement(const Problem& problem, const Params& params, Observer& 
     object.candidate = selected[j];
     object.shape = problem.candidates[selected[j]];
     object.pose.scale = params.placement.initial_scale;
-    object.pose.rotation = random_rotation(rng, params.placement.initial_rotation);
+    object.pose.rotation = random_turn(problem.shapes[object.shape].rotation, rng, params.placement.initial_rotation);
     object.pose.position = sites[j];
     state.objects.push_back(object);
     // Cells ignore shape: shrink until the start pose touches nothing.

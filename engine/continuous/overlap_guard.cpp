@@ -267,6 +267,8 @@ State guard_step(const Problem& problem, const State& old, const State& proposed
       } else {
         cur.objects[j].pose =
             interpolate_pose(old.objects[j].pose, proposed.objects[j].pose, std::ldexp(1.0, -halvings[j]));
+        cur.objects[j].pose.rotation =
+            restrict_rotation(cur.objects[j].pose.rotation, problem.shapes[cur.objects[j].shape].rotation);
       }
       dirty[j] = 1;
     }

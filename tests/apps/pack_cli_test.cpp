@@ -70,6 +70,49 @@ TEST_CASE("ipack pack writes packed.3mf as a build: one object per shape, one it
   CHECK(bad_unit.output.find("furlong") != std::string::npos);
 }
 
+TEST_CASE("ipack pack MESH:COUNT:rot=none and a scene's \"rotation\": \"z\" are kept and checked", "[pack_cli]") {
+  TempDir dir("pack_cli_rotation");
+  const std::string out = dir.file("out");
+  const auto run = run_ipack("pack --container " + kScenes + "box.off --object " + kScenes + "cube.off:8:rot=none " +
+                             "--iterations 2 --regrow-rounds 1 --quiet --seed 3 --clearance 0.01 --out " + out);
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  const auto layout = nlohmann::json::parse(ipack::test::read_text(out + "/layout.json"));
+  REQUIRE(!layout["items"].empty());
+  for (const auto& item : layout["items"]) {
+    CHECK(item["rotation_mode"] == "none");
+    CHECK(item["rotation"] == nlohmann::json::parse("[[1,0,0],[0,1,0],[0,0,1]]"));
+  }
+  const auto checked = run_ipack("validate " + out + "/layout.json --check-rotation --clearance 0.01");
+  INFO(checked.output);
+  CHECK(checked.exit_code == 0);
+  const auto too_close = run_ipack("validate " + out + "/layout.json --clearance 0.5");
+  CHECK(too_close.exit_code == 1);
+
+  const std::string scene = dir.write("z.json", "{\"container\": \"" + kScenes + "box.off\", \"objects\": [{\"mesh\": \"" +
+                                                    kScenes + "cube.off\", \"count\": 6, \"rotation\": \"z\"}], "
+                                                    "\"params\": {\"iterations\": 2, \"regrow_rounds\": 1}}");
+  const auto z_run = run_ipack("pack " + scene + " --quiet --out " + dir.file("z"));
+  INFO(z_run.output);
+  REQUIRE(z_run.exit_code == 0);
+  const auto z_layout = nlohmann::json::parse(ipack::test::read_text(dir.file("z") + "/layout.json"));
+  for (const auto& item : z_layout["items"]) {
+    CHECK(item["rotation_mode"] == "z");
+    CHECK(item["rotation"][2] == nlohmann::json::parse("[0,0,1]"));
+  }
+  CHECK(run_ipack("validate " + dir.file("z") + "/layout.json --check-rotation").exit_code == 0);
+
+  const auto bad_mode = run_ipack("pack --container " + kScenes + "box.off --object " + kScenes +
+                                  "cube.off:2:rot=xy --quiet --out " + dir.file("bad"));
+  CHECK(bad_mode.exit_code == 2);
+  CHECK(bad_mode.output.find("rot=") != std::string::npos);
+  const std::string bad_scene = dir.write("bad.json", "{\"container\": \"box.off\", \"objects\": [{\"mesh\": "
+                                                      "\"cube.off\", \"rotation\": \"sideways\"}]}");
+  const auto bad_scene_run = run_ipack("pack " + bad_scene + " --quiet --out " + dir.file("bad2"));
+  CHECK(bad_scene_run.exit_code == 2);
+  CHECK(bad_scene_run.output.find("objects[0].rotation") != std::string::npos);
+}
+
 TEST_CASE("ipack pack rejects bad input with exit code 2 and names the problem", "[pack_cli]") {
   TempDir dir("pack_cli_bad");
   const std::string out = dir.file("out");
