@@ -49,13 +49,15 @@ std::string item_label(int index, const Subject& subject) {
   return "item " + std::to_string(index) + " (" + subject.number_name + " " + std::to_string(number) + ")";
 }
 
-void print_summary(const Subject& subject, const engine::ValidationReport& r, double clearance) {
+void print_summary(const Subject& subject, const engine::ValidationReport& r, const engine::ValidateOptions& options) {
+  const double clearance = options.clearance;
   std::printf("%-17s%s\n", (subject.kind + ":").c_str(), subject.path.c_str());
   if (!subject.container.empty()) std::printf("container:       %s\n", subject.container.c_str());
   std::printf("items:           %zu\n", subject.item_numbers.size());
   std::printf("coverage:        %.4f %%  (packed %.6g / container %.6g)\n", 100.0 * r.coverage, r.packed_volume,
               r.container_volume);
   if (clearance > 0.0) std::printf("clearance:       %.6g required\n", clearance);
+  if (options.wall_clearance >= 0.0) std::printf("wall clearance:  %.6g required\n", options.wall_clearance);
   if (std::isfinite(r.min_clearance))
     std::printf("min clearance:   %.6g (smallest gap over all pairs and the wall; double precision, +-%.2g)\n",
                 r.min_clearance, r.distance_tolerance);
@@ -73,9 +75,9 @@ void print_summary(const Subject& subject, const engine::ValidationReport& r, do
   std::printf("%s\n", counts.empty() ? "" : ")");
   for (std::size_t k = 0; k < r.violations.size() && k < kMaxListed; ++k) {
     const engine::Violation& v = r.violations[k];
-    const std::string other =
-        v.kind == engine::ViolationKind::kBadRotation ? "" : " - " + item_label(v.item_b, subject);
-    const char* what = v.kind == engine::ViolationKind::kBadRotation ? "defect"
+    const bool rotation = v.kind == engine::ViolationKind::kBadRotation || v.kind == engine::ViolationKind::kRotationMode;
+    const std::string other = rotation ? "" : " - " + item_label(v.item_b, subject);
+    const char* what = rotation ? "defect"
                        : v.kind == engine::ViolationKind::kClearance ? "shortfall"
                                                                      : "penetration";
     const std::string amount = std::isnan(v.penetration) ? "not measured (no vertex inside the other)"
@@ -88,14 +90,16 @@ void print_summary(const Subject& subject, const engine::ValidationReport& r, do
   std::printf("%s\n", r.certified ? "CERTIFIED" : "NOT CERTIFIED");
 }
 
-std::string json_report(const Subject& subject, const engine::ValidationReport& r, double clearance) {
+std::string json_report(const Subject& subject, const engine::ValidationReport& r,
+                        const engine::ValidateOptions& options) {
   nlohmann::json j;
   j["format"] = "ipack.validate-report/1";
   j[subject.kind] = subject.path;
   if (!subject.container.empty()) j["container"] = subject.container;
   j["certified"] = r.certified;
   j["items"] = subject.item_numbers.size();
-  j["clearance"] = clearance;
+  j["clearance"] = options.clearance;
+  j["wall_clearance"] = options.wall_clearance >= 0.0 ? options.wall_clearance : options.clearance;
   j["min_clearance"] = number_or_null(r.min_clearance);  // null: every gap exceeds measured_up_to
   j["measured_up_to"] = r.measured_up_to;
   j["distance_tolerance"] = r.distance_tolerance;
@@ -147,29 +151,42 @@ int run_validate(int argc, char** argv) {
       "A 3MF build (FILE.3mf, e.g. pack's packed.3mf) is certified as written, which is what a printer\n"
       "gets: its items are the build items, each the mesh object it places at the item's transform\n"
       "(world = L·v + t with the file's numbers read as single-precision floats, as a printer reads\n"
-      "them, widened to double exactly; a linear part L that is not a proper rotation is a bad-rotation\n"
-      "violation). Give the container with --container.",
+      "them, widened to double exactly; a linear part L farther than 1e-5 from a proper rotation, as a\n"
+      "scaling or mirror is, is a bad-rotation violation: 6 significant digits hold a rotation to about\n"
+      "2e-6). Give the container with --container.",
       "ipack validate"};
   std::string input_path, container_path, json_path;
   double clearance = 0.0;
+  double wall_clearance = -1.0;
   int threads = 0;
+  bool check_rotation = false;
   app.add_option("input", input_path, "layout file (ipack.layout/1), or a 3MF build (.3mf) with --container")
       ->required();
   app.add_option("--container", container_path, "container mesh of a 3MF build (a layout names its own)");
   app.add_option("--clearance", clearance, "required gap between items and to the container wall (mesh units)")
       ->check(value_in(kNonNegative));
+  app.add_option("--wall-clearance", wall_clearance,
+                 "required gap between items and the container wall instead (default: --clearance)")
+      ->check(value_in(kNonNegative));
+  app.add_flag("--check-rotation", check_rotation,
+              "also refuse an item whose rotation is not of its layout's rotation_mode (z: about the z axis only, "
+              "third row and column (0, 0, 1); none: the identity), as pack's MESH:rot=z|none asked");
   app.add_option("--json", json_path, "also write a machine-readable report here");
   app.add_option("--threads", threads, "worker threads (0 = all cores)")->check(value_in(kThreadCount));
   app.footer(
       "examples:\n"
       "  ipack validate result/layout.json --clearance 0.001 --json result/validate.json\n"
-      "  ipack validate result/packed.3mf --container data/scenes/box.off\n\n"
+      "  ipack validate result/layout.json --clearance 0.02 --wall-clearance 0.05\n"
+      "  ipack validate result/packed.3mf --container data/scenes/box.off\n"
+      "  ipack validate result/layout.json --check-rotation\n\n"
       "exit codes: 0 certified, 1 violations found, 2 bad input (unreadable layout or build, missing or\n"
       "defective mesh), 3 internal error");
   if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
 
   engine::ValidateOptions options;
   options.clearance = clearance;
+  options.wall_clearance = wall_clearance;
+  options.check_rotation = check_rotation;
   options.threads = threads;
   Subject subject;
   subject.path = input_path;
@@ -193,9 +210,9 @@ int run_validate(int argc, char** argv) {
     for (const engine::LayoutItem& item : layout->items) subject.item_numbers.push_back(item.id);
     report = std::move(checked).value();
   }
-  print_summary(subject, report, clearance);
+  print_summary(subject, report, options);
   if (!json_path.empty()) {
-    Status written = engine::write_file_atomically(json_path, json_report(subject, report, clearance));
+    Status written = engine::write_file_atomically(json_path, json_report(subject, report, options));
     if (!written) return failed(written.error());
   }
   return report.certified ? kExitOk : kExitViolations;

@@ -112,16 +112,28 @@ struct SampleContext {
   double wall_reach = 0.0;
   double neighbour_reach = 0.0;
   double gap_share = 0.5;     ///< how far toward a neighbour's surface its plane lies (CAT: halfway)
-  /// Planes are moved this far toward the sample, so that what the program
-  /// allows keeps the guard's clearance: the full gap from the wall, half
-  /// of it from a neighbour that moves too (it keeps the other half).
-  /// Without it two objects pressed against one shared plane are closer
-  /// than the clearance, and the guard backs off every such step.
-  double wall_gap = 0.0;
-  double neighbour_gap = 0.0;
   std::vector<int> near;      ///< labels whose CAT facets the exact planes replaced
   std::vector<Vec3> nearby;   ///< scratch of nearby_points
+  /// Room the planes keep between items: the guard's clearance
+  /// (Problem::solver_clearance). Without it two objects pressed against one
+  /// shared plane end closer than that, every such step is a conflict
+  /// without a crossing (no contact is learnt) and is backed off again:
+  /// fig12 fell from 47 to 30 of 64 (and to 29 with half of it). To the
+  /// wall: half way from the asked gap to the guard's, because the guard's
+  /// full gap slowed a lone cube's growth to its box (test "growth: a cube
+  /// alone in a box grows to the box": scale 1.82 instead of 1.97 after 14
+  /// steps; not understood).
+  double item_room = 0.0;
+  double wall_room = 0.0;
 };
+
+// A constraint plane moved toward the sample by `room`, so that the program
+// keeps the guard's clearance; never past the sample, so that the current pose
+// (the guard kept the gaps) stays feasible.
+Vec3 keep_room(const Vec3& q, const Vec3& n, const Vec3& x, double room, double slack) {
+  if (!(room > 0.0)) return q;
+  return q + std::min(room, std::max(0.0, (x - q).dot(n) - slack)) * n;
+}
 
 // Half-spaces of one sample (site p, sample i of its object, world position
 // x): exact planes toward the container and toward neighbours within reach,
@@ -133,11 +145,15 @@ void add_sample_constraints(SampleContext& ctx, int p, int i, const Vec3& x, con
   // closest points of the wall triangles in reach (one per direction: a
   // corner gives each of its walls) replace the CAT facets toward the wall,
   // which would stop the sample halfway and miss the wall between sites.
+  // The program asks g >= 2e-9·length_scale (growth_nlp.cpp): a moved plane
+  // stops short of the sample by more, so that the current pose stays
+  // strictly feasible.
+  const double slack = 4e-9 * length_scale;
   ctx.problem.container_query->nearby_points(x, ctx.wall_reach, kSameDirectionCos, ctx.nearby);
   const bool near_wall = !ctx.nearby.empty();
   for (const Vec3& c : ctx.nearby) {
     const Vec3 n = (x - c).normalized();
-    out.push_back({i, c + ctx.wall_gap * n, n});
+    out.push_back({i, keep_room(c, n, x, ctx.wall_room, slack), n});
   }
   // A recent contact: the point may not advance toward what it touched (a
   // tiny slack keeps the identity step strictly feasible).
@@ -160,7 +176,7 @@ void add_sample_constraints(SampleContext& ctx, int p, int i, const Vec3& x, con
       // this keeps the CAT-cell growth bit-for-bit what it was before CDT cells.
       const Vec3 q = ctx.gap_share == 0.5 ? Vec3(0.5 * (x + cp)) : Vec3(x + ctx.gap_share * (cp - x));
       const Vec3 n = (x - cp).normalized();
-      out.push_back({i, q + ctx.neighbour_gap * n, n});
+      out.push_back({i, keep_room(q, n, x, ctx.gap_share * ctx.item_room, slack), n});
     }
   }
   for (int c = cat.offsets[p]; c < cat.offsets[p + 1]; ++c) {
@@ -168,7 +184,8 @@ void add_sample_constraints(SampleContext& ctx, int p, int i, const Vec3& x, con
     if (h.other == 0 ? near_wall : std::find(ctx.near.begin(), ctx.near.end(), h.other) != ctx.near.end()) continue;
     const Vec3 d = x - h.q;
     if (d.dot(h.n) < kMinFacingCos * d.norm()) continue;
-    out.push_back({i, h.q + (h.other == 0 ? ctx.wall_gap : ctx.neighbour_gap) * h.n, h.n});
+    // A CAT facet lies about halfway to what is beyond it: half the gap on each side.
+    out.push_back({i, keep_room(h.q, h.n, x, 0.5 * (h.other == 0 ? ctx.wall_room : ctx.item_room), slack), h.n});
   }
 }
 
@@ -333,6 +350,7 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
       if (o.pose.scale >= cap * (1.0 - kCapTolerance)) pr.drift = options.drift;
       pr.f_max = std::min(std::max(pr.f_cap, 1.0) * kSolverReach, std::numeric_limits<double>::max());
       pr.max_rotation = params.growth.max_rotation;
+      pr.rotation_axes = turn_axes(shape.rotation);
       pr.max_evaluations = params.growth.max_nlp_evaluations;
       pr.length_scale = std::max(shape.radius * o.pose.scale, 1e-300);
       pr.observer = &observer;
@@ -340,11 +358,12 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
       if (static_cast<std::size_t>(hi) < pc.offsets.size()) {
         pr.constraints.reserve(pc.offsets[hi] - pc.offsets[lo]);
         const double reach = options.cdt_cells ? kCdtNeighbourReach : kNeighbourReach;
-        SampleContext ctx{problem, pc, placed, surface, kWallReach * shape.radius * o.pose.scale,
-                          reach * shape.radius * o.pose.scale, options.cdt_cells ? kCdtGapShare : 0.5,
+        SampleContext ctx{problem, pc, placed, surface,
+                          kWallReach * shape.radius * o.pose.scale + problem.asked_wall_clearance(),
+                          reach * shape.radius * o.pose.scale + problem.asked_clearance(),
+                          options.cdt_cells ? kCdtGapShare : 0.5, {}, {},
                           problem.solver_clearance(),
-                          // In CDT cells the neighbour holds still and keeps no share.
-                          (options.cdt_cells ? 1.0 : 0.5) * problem.solver_clearance(), {}, {}};
+                          0.5 * (problem.asked_wall_clearance() + problem.solver_wall_clearance())};
         for (int p = lo; p < hi; ++p) {
           const int i = p - lo;
           const int contact_index = i - lod_count[j];
@@ -360,6 +379,7 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
       evals[j] = res.evaluations;
       fractions[j] = res.step_fraction;
       geometry::ScaledPose pose = res.pose;
+      pose.rotation = restrict_rotation(pose.rotation, shape.rotation);  // exact zeros for z-only turns
       // Algorithm 1: s·f is capped at the barrier; snap to it when within
       // round-off so that "at full size" means scale == 1 exactly.
       // (An object above the barrier — hole filling starts the schedule

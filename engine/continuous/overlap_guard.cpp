@@ -114,7 +114,7 @@ bool inside_container(const Problem& problem, const geometry::PlacedMesh& object
   for (int v : *object.components)
     if (problem.container_query->side(object.points[v]) != geometry::Side::kInside) return false;
   if (geometry::component_inside(*problem.container_placed, object)) return false;
-  const double gap = problem.solver_clearance();
+  const double gap = problem.solver_wall_clearance();
   return gap <= 0.0 || problem.container_query->surface_distance(object, gap) >= gap;
 }
 
@@ -267,6 +267,8 @@ State guard_step(const Problem& problem, const State& old, const State& proposed
       } else {
         cur.objects[j].pose =
             interpolate_pose(old.objects[j].pose, proposed.objects[j].pose, std::ldexp(1.0, -halvings[j]));
+        cur.objects[j].pose.rotation =
+            restrict_rotation(cur.objects[j].pose.rotation, problem.shapes[cur.objects[j].shape].rotation);
       }
       dirty[j] = 1;
     }

@@ -117,7 +117,7 @@ TEST_CASE("scene files: counts, types and misspelt keys are refused naming the k
       {"{" + cube + "}", ", \"params\": {\"iterations\": 2.5}",
        "parameter \"iterations\" must be a whole number from 1 to 1000"},
       {"{" + cube + "}", ", \"params\": {\"initial_coverage\": 2}",
-       "parameter \"initial_coverage\" must be a number in [0.001, 1]"},
+       "parameter \"initial_coverage\" must be a number in [0, 1]"},
       {"{\"mesh\": 7}", "", "objects[0].mesh must be a string"},
   };
   for (const Case& c : cases) {

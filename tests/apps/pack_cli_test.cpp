@@ -1,3 +1,4 @@
+#include "geometry/mesh_io.h"
 #include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
@@ -51,6 +52,82 @@ TEST_CASE("ipack pack writes a certified layout, meshes and a report", "[pack_cl
   const auto& finish = *std::find_if(stages.begin(), stages.end(), [](const auto& s) { return s["stage"] == "finish"; });
   CHECK(finish["full_size"][1] == report["counts"]["placed"]);
   CHECK(finish["full_size_coverage"][1].get<double>() == Approx(report["coverage"].get<double>()));
+}
+
+TEST_CASE("ipack pack writes packed.3mf as a build: one object per shape, one item per placed object",
+          "[pack_cli]") {
+  TempDir dir("pack_cli_build");
+  const std::string out = dir.file("out");
+  const auto run = run_ipack("pack --container " + kScenes + "box.off --object " + kScenes + "cube.off:10 --object " +
+                             kScenes + "sphere.off:4 --iterations 2 --regrow-rounds 1 --quiet --seed 3 --unit in --stl "
+                             "--out " + out);
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  const auto report = nlohmann::json::parse(ipack::test::read_text(out + "/report.json"));
+  const int placed = report["counts"]["placed"].get<int>();
+  REQUIRE(placed > 0);
+  auto build = ipack::geometry::read_3mf_build(out + "/packed.3mf");
+  REQUIRE(build.ok());
+  CHECK(int(build->items.size()) == placed);
+  CHECK(build->objects.size() <= 2);
+  CHECK(build->unit == "inch");
+  for (const std::string& name : build->names) CHECK((name == "cube" || name == "sphere"));
+  auto stl = ipack::geometry::read_mesh(out + "/packed.stl");
+  REQUIRE(stl.ok());
+  std::size_t faces = 0;
+  for (const auto& item : build->items) faces += build->objects[std::size_t(item.object)].faces.size();
+  CHECK(stl->faces.size() == faces);
+  const auto printed = run_ipack("validate " + out + "/packed.3mf --container " + kScenes + "box.off");
+  INFO(printed.output);
+  CHECK(printed.exit_code == 0);
+
+  const auto bad_unit = run_ipack("pack --container " + kScenes + "box.off --object " + kScenes +
+                                  "cube.off:2 --unit furlong --quiet --out " + dir.file("bad"));
+  CHECK(bad_unit.exit_code == 2);
+  CHECK(bad_unit.output.find("furlong") != std::string::npos);
+}
+
+TEST_CASE("ipack pack MESH:COUNT:rot=none and a scene's \"rotation\": \"z\" are kept and checked", "[pack_cli]") {
+  TempDir dir("pack_cli_rotation");
+  const std::string out = dir.file("out");
+  const auto run = run_ipack("pack --container " + kScenes + "box.off --object " + kScenes + "cube.off:8:rot=none " +
+                             "--iterations 2 --regrow-rounds 1 --quiet --seed 3 --clearance 0.01 --out " + out);
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  const auto layout = nlohmann::json::parse(ipack::test::read_text(out + "/layout.json"));
+  REQUIRE(!layout["items"].empty());
+  for (const auto& item : layout["items"]) {
+    CHECK(item["rotation_mode"] == "none");
+    CHECK(item["rotation"] == nlohmann::json::parse("[[1,0,0],[0,1,0],[0,0,1]]"));
+  }
+  const auto checked = run_ipack("validate " + out + "/layout.json --check-rotation --clearance 0.01");
+  INFO(checked.output);
+  CHECK(checked.exit_code == 0);
+  const auto too_close = run_ipack("validate " + out + "/layout.json --clearance 0.5");
+  CHECK(too_close.exit_code == 1);
+
+  const std::string scene = dir.write("z.json", "{\"container\": \"" + kScenes + "box.off\", \"objects\": [{\"mesh\": \"" +
+                                                    kScenes + "cube.off\", \"count\": 6, \"rotation\": \"z\"}], "
+                                                    "\"params\": {\"iterations\": 2, \"regrow_rounds\": 1}}");
+  const auto z_run = run_ipack("pack " + scene + " --quiet --out " + dir.file("z"));
+  INFO(z_run.output);
+  REQUIRE(z_run.exit_code == 0);
+  const auto z_layout = nlohmann::json::parse(ipack::test::read_text(dir.file("z") + "/layout.json"));
+  for (const auto& item : z_layout["items"]) {
+    CHECK(item["rotation_mode"] == "z");
+    CHECK(item["rotation"][2] == nlohmann::json::parse("[0,0,1]"));
+  }
+  CHECK(run_ipack("validate " + dir.file("z") + "/layout.json --check-rotation").exit_code == 0);
+
+  const auto bad_mode = run_ipack("pack --container " + kScenes + "box.off --object " + kScenes +
+                                  "cube.off:2:rot=xy --quiet --out " + dir.file("bad"));
+  CHECK(bad_mode.exit_code == 2);
+  CHECK(bad_mode.output.find("rot=") != std::string::npos);
+  const std::string bad_scene = dir.write("bad.json", "{\"container\": \"box.off\", \"objects\": [{\"mesh\": "
+                                                      "\"cube.off\", \"rotation\": \"sideways\"}]}");
+  const auto bad_scene_run = run_ipack("pack " + bad_scene + " --quiet --out " + dir.file("bad2"));
+  CHECK(bad_scene_run.exit_code == 2);
+  CHECK(bad_scene_run.output.find("objects[0].rotation") != std::string::npos);
 }
 
 TEST_CASE("ipack pack rejects bad input with exit code 2 and names the problem", "[pack_cli]") {
