@@ -17,6 +17,12 @@ endif()
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
 option(IPACK_BUILD_TESTS "Build the Catch2 test suite" ON)
 option(IPACK_FUZZ "Build only the libFuzzer harnesses of the file readers (clang; scripts/fuzz.sh)" OFF)
+
+# The layout format fixes R·v + t to be evaluated without fused multiply-add
+# (geometry/transform.h rigid_apply): no contraction anywhere in the project,
+# the fuzz build included, so that its readers compute as the shipped ones.
+add_compile_options(-ffp-contract=off)
+
 if(IPACK_FUZZ)
   add_subdirectory(tests/fuzz)
   return()
@@ -37,10 +43,6 @@ find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIB3MF REQUIRED IMPORTED_TARGET lib3MF)
 # TetGen is not used (README "Dependencies"); OpenMesh only by the tests, below.
-
-# The layout format fixes R·v + t to be evaluated without fused multiply-add
-# (geometry/transform.h rigid_apply): no contraction anywhere in the project.
-add_compile_options(-ffp-contract=off)
 
 # FindOpenVDB flips BUILD_SHARED_LIBS on: every library below says STATIC.
 # Dependencies are PRIVATE unless a public header includes them: only Eigen
