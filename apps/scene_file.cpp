@@ -1,6 +1,7 @@
 #include "apps/scene_file.h"
 
 #include "apps/param_table.h"
+#include "engine/json_keys.h"
 #include "geometry/file_io.h"
 
 #include <nlohmann/json.hpp>
@@ -10,6 +11,7 @@
 #include <filesystem>
 #include <initializer_list>
 #include <limits>
+#include <optional>
 
 namespace ipack::apps {
 
@@ -31,17 +33,12 @@ struct SceneError {
 // A misspelt key ("seeed") is refused, not silently ignored. `where` is
 // "top-level" or "in objects[2]".
 void only_keys(const json& obj, std::initializer_list<const char*> keys, const std::string& where) {
-  for (auto it = obj.begin(); it != obj.end(); ++it) {
-    bool known = false;
-    for (const char* k : keys) known |= it.key() == k;
-    if (known) continue;
-    std::string expected;
-    for (const char* k : keys) expected += std::string(expected.empty() ? "\"" : ", \"") + k + "\"";
-    const bool top = where == "top-level";
-    throw SceneError{ErrorKind::kParse,
-                     "unknown " + (top ? where + " key \"" + it.key() + "\"" : "key \"" + it.key() + "\" " + where),
-                     "(expected " + expected + ")"};
-  }
+  const std::optional<std::string> key = engine::unknown_key(obj, keys);
+  if (!key) return;
+  const bool top = where == "top-level";
+  throw SceneError{ErrorKind::kParse,
+                   "unknown " + (top ? where + " key \"" + *key + "\"" : "key \"" + *key + "\" " + where),
+                   "(expected " + engine::key_list(keys, "\"") + ")"};
 }
 
 std::string shown(const json& value) {

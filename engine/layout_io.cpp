@@ -1,5 +1,6 @@
 #include "engine/layout_io.h"
 
+#include "engine/json_keys.h"
 #include "geometry/file_io.h"
 
 #include <nlohmann/json.hpp>
@@ -8,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <initializer_list>
+#include <optional>
 
 namespace ipack::engine {
 namespace {
@@ -33,15 +35,10 @@ const json& require(const json& obj, const char* key, const std::string& where) 
 // A misspelt key is refused, not ignored: "translaton" would otherwise be
 // reported as a missing "translation", "seeed" not at all.
 void only_keys(const json& obj, std::initializer_list<const char*> keys, const std::string& where) {
-  for (auto it = obj.begin(); it != obj.end(); ++it) {
-    bool known = false;
-    for (const char* k : keys) known |= it.key() == k;
-    if (known) continue;
-    std::string expected;
-    for (const char* k : keys) expected += std::string(expected.empty() ? "" : ", ") + k;
-    throw FieldError{ErrorKind::kParse, where.empty() ? it.key() : where + "." + it.key(),
-                     "is not a known key (expected " + expected + ")"};
-  }
+  const std::optional<std::string> key = unknown_key(obj, keys);
+  if (!key) return;
+  throw FieldError{ErrorKind::kParse, where.empty() ? *key : where + "." + *key,
+                   "is not a known key (expected " + key_list(keys, "") + ")"};
 }
 
 double number(const json& j, const std::string& field) {
