@@ -86,13 +86,6 @@ bool any_component_in_box(const PlacedMesh& x, const Box3& box) {
   return false;
 }
 
-// A component of x inside y (surfaces apart), with y's query built already.
-bool component_in(const PlacedMesh& x, const PlacedMesh& y, const MeshQuery& qy) {
-  for (int v : *x.components)
-    if (box_contains(y.box, x.points[v]) && qy.side(x.points[v]) != Side::kOutside) return true;
-  return false;
-}
-
 // Deepest vertex of `x` inside `y`: the distance to y's surface is how far the
 // overlap reaches at least. NaN when no vertex of x is inside y.
 double depth_inside(const PlacedMesh& x, const PlacedMesh& y, const MeshQuery& qy) {
@@ -223,8 +216,8 @@ void decide_with_queries(const std::vector<PlacedMesh>& placed, const PlacedMesh
     PairResult& pr = pairs[k];
     const PlacedMesh &pa = placed[pr.a], &pb = placed[pr.b];
     if (!pr.intersect)
-      pr.nested = (pr.check_a_in_b && component_in(pa, pb, *queries[pr.b])) ||
-                  (pr.check_b_in_a && component_in(pb, pa, *queries[pr.a]));
+      pr.nested = (pr.check_a_in_b && geometry::component_inside(pa, pb, *queries[pr.b])) ||
+                  (pr.check_b_in_a && geometry::component_inside(pb, pa, *queries[pr.a]));
     if (pr.intersect || pr.nested) {
       if (queries[pr.b]) pr.penetration = std::fmax(pr.penetration, depth_inside(pa, pb, *queries[pr.b]));
       if (queries[pr.a]) pr.penetration = std::fmax(pr.penetration, depth_inside(pb, pa, *queries[pr.a]));
@@ -233,7 +226,7 @@ void decide_with_queries(const std::vector<PlacedMesh>& placed, const PlacedMesh
   parallel_each(n, [&](std::size_t i) {
     ContainerResult& w = walls[i];
     if (w.check_encloses && !w.crossing) {
-      w.encloses = component_in(container, placed[i], *queries[i]);
+      w.encloses = geometry::component_inside(container, placed[i], *queries[i]);
       if (w.encloses) w.penetration = depth_inside(container, placed[i], *queries[i]);
     }
     if (w.crossing || w.outside) w.penetration = depth_outside(placed[i], container_query);

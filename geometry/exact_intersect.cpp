@@ -292,17 +292,28 @@ Side MeshQuery::side(const Vec3& p) const {
   }
 }
 
+namespace {
+
+bool in_box(const Box3& box, const Vec3& p) {
+  return (p.array() >= box.lo.array()).all() && (p.array() <= box.hi.array()).all();
+}
+
+}  // namespace
+
+bool component_inside(const PlacedMesh& x, const PlacedMesh& y, const MeshQuery& query_of_y) {
+  if (!x.components) return false;
+  for (int v : *x.components)
+    if (in_box(y.box, x.points[v]) && query_of_y.side(x.points[v]) != Side::kOutside) return true;
+  return false;
+}
+
 bool component_inside(const PlacedMesh& x, const PlacedMesh& y) {
   if (!x.components || y.box.empty()) return false;
-  std::vector<Vec3> candidates;
-  for (int v : *x.components)
-    if ((x.points[v].array() >= y.box.lo.array()).all() && (x.points[v].array() <= y.box.hi.array()).all())
-      candidates.push_back(x.points[v]);
-  if (candidates.empty()) return false;
-  const MeshQuery query(y);
-  for (const Vec3& p : candidates)
-    if (query.side(p) != Side::kOutside) return true;
-  return false;
+  // Building the query costs a tree over y: only when a representative of x
+  // could be inside.
+  const bool candidate = std::any_of(x.components->begin(), x.components->end(),
+                                     [&](int v) { return in_box(y.box, x.points[v]); });
+  return candidate && component_inside(x, y, MeshQuery(y));
 }
 
 double MeshQuery::distance(const Vec3& p) const {

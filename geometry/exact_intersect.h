@@ -94,6 +94,14 @@ class MeshQuery {
   std::unique_ptr<Impl> impl_;
 };
 
+/// component_inside with the query of `y` built already, for a caller that
+/// holds one (the validator builds each item's query once for all its pairs).
+/// @param x mesh whose component representatives are tested
+/// @param y mesh whose solid is tested against
+/// @param query_of_y a MeshQuery of `y`
+/// @return as component_inside(x, y)
+bool component_inside(const PlacedMesh& x, const PlacedMesh& y, const MeshQuery& query_of_y);
+
 /// Smallest distance between the surfaces of a and b, considering only
 /// triangle pairs whose boxes are within `cutoff`; returns +inf when none is.
 double surface_distance(const PlacedMesh& a, const PlacedMesh& b, double cutoff);

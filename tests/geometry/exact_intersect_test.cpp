@@ -17,6 +17,12 @@ PlacedMesh place(const Mesh& m, const Vec3& t, const Mat3& r = Mat3::Identity())
 
 Mat3 rot_z(double a) { return Eigen::AngleAxisd(a, Vec3::UnitZ()).toRotationMatrix(); }
 
+bool box_contains_any(const Box3& box, const PlacedMesh& x) {
+  for (int v : *x.components)
+    if ((x.points[v].array() >= box.lo.array()).all() && (x.points[v].array() <= box.hi.array()).all()) return true;
+  return false;
+}
+
 }  // namespace
 
 TEST_CASE("unit cubes: touching and 1e-9 overlap intersect, 1e-9 gap does not", "[exact_intersect]") {
@@ -91,6 +97,27 @@ TEST_CASE("nested sphere: no surface contact, side test decides", "[exact_inters
   CHECK_FALSE(surfaces_intersect(s, b));
   CHECK(MeshQuery(b).side(s.points[0]) == Side::kInside);
   CHECK_FALSE(MeshQuery(b).intersects(s));
+}
+
+TEST_CASE("component_inside: the same answer with and without a query built by the caller", "[exact_intersect]") {
+  // A cube turned 45 degrees about z: its box has corners outside it, so a
+  // representative in the box is not yet inside.
+  const PlacedMesh turned = place(make_cube(4.0), Vec3::Zero(), rot_z(M_PI / 4));
+  const MeshQuery query(turned);
+  const Mesh ball = make_sphere(0.2);
+  struct Case {
+    Vec3 at;
+    bool inside;
+  };
+  for (const Case& c : {Case{Vec3(0.3, -0.2, 0.1), true},    // inside the solid
+                        Case{Vec3(2.3, 2.3, 0.0), false},    // in its box, outside the solid
+                        Case{Vec3(9.0, 0.0, 0.0), false}}) {  // outside its box
+    CAPTURE(c.at.transpose());
+    const PlacedMesh x = place(ball, c.at);
+    REQUIRE(box_contains_any(turned.box, x) == (c.at.x() < 3.0));
+    CHECK(component_inside(x, turned) == c.inside);
+    CHECK(component_inside(x, turned, query) == c.inside);
+  }
 }
 
 TEST_CASE("MeshQuery::intersects agrees with surfaces_intersect on rotated pairs", "[exact_intersect]") {
