@@ -102,7 +102,8 @@ TEST_CASE("nested sphere: no surface contact, side test decides", "[exact_inters
 TEST_CASE("component_inside: the same answer with and without a query built by the caller", "[exact_intersect]") {
   // A cube turned 45 degrees about z: its box has corners outside it, so a
   // representative in the box is not yet inside.
-  const PlacedMesh turned = place(make_cube(4.0), Vec3::Zero(), rot_z(M_PI / 4));
+  const Mesh cube = make_cube(4.0);  // a PlacedMesh points at its mesh's faces
+  const PlacedMesh turned = place(cube, Vec3::Zero(), rot_z(M_PI / 4));
   const MeshQuery query(turned);
   const Mesh ball = make_sphere(0.2);
   struct Case {
