@@ -17,21 +17,6 @@ geometry::Mat3 turn_about_z(double c, double s) {
 
 }  // namespace
 
-const char* rotation_mode_name(RotationMode mode) {
-  switch (mode) {
-    case RotationMode::kFree: return "free";
-    case RotationMode::kZ: return "z";
-    case RotationMode::kNone: return "none";
-  }
-  return "free";
-}
-
-std::optional<RotationMode> rotation_mode_of(const std::string& name) {
-  for (RotationMode mode : {RotationMode::kFree, RotationMode::kZ, RotationMode::kNone})
-    if (name == rotation_mode_name(mode)) return mode;
-  return std::nullopt;
-}
-
 geometry::Mat3 restrict_rotation(const geometry::Mat3& r, RotationMode mode) {
   switch (mode) {
     case RotationMode::kFree: return r;

@@ -26,7 +26,7 @@ set(root ${CMAKE_SOURCE_DIR})
 file(GLOB IPACK_FUZZ_READER_SOURCES CONFIGURE_DEPENDS
   ${root}/geometry/mesh_io*.cpp ${root}/geometry/file_io*.cpp ${root}/geometry/mesh.cpp
   ${root}/geometry/result.cpp ${root}/geometry/transform.cpp
-  ${root}/engine/layout_io.cpp
+  ${root}/engine/layout_io.cpp ${root}/engine/rotation_mode_names.cpp
   ${root}/apps/scene_file.cpp ${root}/apps/param_table.cpp ${root}/apps/cli_parse.cpp)
 add_library(ipack_fuzz_readers STATIC ${IPACK_FUZZ_READER_SOURCES})
 target_include_directories(ipack_fuzz_readers PUBLIC ${root} ${CMAKE_CURRENT_SOURCE_DIR})
