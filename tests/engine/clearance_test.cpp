@@ -11,18 +11,9 @@
 
 using namespace ipack;
 using namespace ipack::engine;
+using ipack::test::has_violation;
 using geometry::Mesh;
 using geometry::Vec3;
-
-namespace {
-
-bool has(const ValidationReport& r, ViolationKind kind, int a, int b) {
-  for (const Violation& v : r.violations)
-    if (v.kind == kind && v.item_a == a && v.item_b == b) return true;
-  return false;
-}
-
-}  // namespace
 
 TEST_CASE("validate: the wall clearance is checked apart from the clearance between items", "[clearance]") {
   // Two cubes 0.05 apart, each 0.1 from the wall.
@@ -34,14 +25,14 @@ TEST_CASE("validate: the wall clearance is checked apart from the clearance betw
   options.clearance = 0.04;
   options.wall_clearance = 0.2;
   ValidationReport walls = validate_items(box, items, options);
-  CHECK(has(walls, ViolationKind::kClearance, 0, -1));
-  CHECK(has(walls, ViolationKind::kClearance, 1, -1));
-  CHECK_FALSE(has(walls, ViolationKind::kClearance, 0, 1));
+  CHECK(has_violation(walls, ViolationKind::kClearance, 0, -1));
+  CHECK(has_violation(walls, ViolationKind::kClearance, 1, -1));
+  CHECK_FALSE(has_violation(walls, ViolationKind::kClearance, 0, 1));
   options.clearance = 0.06;
   options.wall_clearance = 0.09;
   ValidationReport pair = validate_items(box, items, options);
   CHECK(pair.violations.size() == 1);
-  CHECK(has(pair, ViolationKind::kClearance, 0, 1));
+  CHECK(has_violation(pair, ViolationKind::kClearance, 0, 1));
   options.wall_clearance = -1.0;  // the same as between items: 0.06 < 0.1
   CHECK(validate_items(box, items, options).violations.size() == 1);
   options.clearance = 0.04;

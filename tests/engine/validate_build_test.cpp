@@ -11,6 +11,7 @@
 
 using namespace ipack;
 using namespace ipack::engine;
+using ipack::test::has_violation;
 using geometry::Build3mf;
 using geometry::Build3mfItem;
 using geometry::Mat3;
@@ -18,12 +19,6 @@ using geometry::Mesh;
 using geometry::Vec3;
 
 namespace {
-
-bool has(const ValidationReport& r, ViolationKind kind, int a, int b) {
-  for (const Violation& v : r.violations)
-    if (v.kind == kind && v.item_a == a && v.item_b == b) return true;
-  return false;
-}
 
 Mesh moved(Mesh m, const Vec3& t) {
   for (Vec3& v : m.vertices) v += t;
@@ -66,7 +61,7 @@ TEST_CASE("validate_3mf_file: pack's form (world coordinates, identity items), d
   Result<BuildValidation> fused = validate_3mf_file(overlapping, box, {});
   REQUIRE(fused.ok());
   CHECK_FALSE(fused->report.certified);
-  CHECK(has(fused->report, ViolationKind::kSurfaceIntersection, 0, 1));
+  CHECK(has_violation(fused->report, ViolationKind::kSurfaceIntersection, 0, 1));
 }
 
 TEST_CASE("validate_3mf_file: one object placed twice by item transforms", "[validate_build]") {
@@ -91,14 +86,14 @@ TEST_CASE("validate_3mf_file: one object placed twice by item transforms", "[val
   REQUIRE(geometry::write_3mf_build(path, build).ok());
   Result<BuildValidation> fused = validate_3mf_file(path, box, {});
   REQUIRE(fused.ok());
-  CHECK(has(fused->report, ViolationKind::kSurfaceIntersection, 0, 1));
+  CHECK(has_violation(fused->report, ViolationKind::kSurfaceIntersection, 0, 1));
 
   // A transform that scales is not a placement of the object as made.
   build.items[1] = placed(0, Vec3(2, 2, 2), 1.5 * Mat3::Identity());
   REQUIRE(geometry::write_3mf_build(path, build).ok());
   Result<BuildValidation> scaled = validate_3mf_file(path, box, {});
   REQUIRE(scaled.ok());
-  CHECK(has(scaled->report, ViolationKind::kBadRotation, 1, -1));
+  CHECK(has_violation(scaled->report, ViolationKind::kBadRotation, 1, -1));
 }
 
 TEST_CASE("validate_3mf_file: unreadable build, defective object or container are errors", "[validate_build]") {
@@ -141,5 +136,5 @@ TEST_CASE("validate_layout certifies the layout it is given, without reading the
   CHECK(report->coverage == Approx(2.0 / 64.0));
   Result<ValidationReport> from_file = validate_layout_file(path, {});
   REQUIRE(from_file.ok());
-  CHECK(has(*from_file, ViolationKind::kSurfaceIntersection, 1, 2));
+  CHECK(has_violation(*from_file, ViolationKind::kSurfaceIntersection, 1, 2));
 }

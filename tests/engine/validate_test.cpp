@@ -5,6 +5,8 @@
 #include "support/exact_check.h"
 #include "support/arena_workers.h"
 
+#include "support/fixtures.h"
+
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -14,6 +16,7 @@
 
 using namespace ipack;
 using namespace ipack::engine;
+using ipack::test::has_violation;
 using geometry::Mat3;
 using geometry::Mesh;
 using geometry::Vec3;
@@ -41,12 +44,6 @@ std::vector<ValidateItem> grid_items(const Mesh& cube, const Mesh& ball) {
   return items;
 }
 
-bool has(const ValidationReport& r, ViolationKind kind, int a, int b) {
-  for (const Violation& v : r.violations)
-    if (v.kind == kind && v.item_a == a && v.item_b == b) return true;
-  return false;
-}
-
 const Mesh& big_box() {
   static const Mesh m = geometry::make_box(Vec3(-5, -5, -5), Vec3(5, 5, 5));
   return m;
@@ -65,7 +62,7 @@ TEST_CASE("validate: unit cubes 1e-9 apart certified, 1e-9 overlap not", "[valid
       validate_items(big_box(), {item(cube, Vec3::Zero()), item(cube, Vec3(1 - 1e-9, 0, 0))}, {});
   CHECK_FALSE(overlap.certified);
   REQUIRE(overlap.violations.size() == 1);
-  CHECK(has(overlap, ViolationKind::kSurfaceIntersection, 0, 1));
+  CHECK(has_violation(overlap, ViolationKind::kSurfaceIntersection, 0, 1));
 }
 
 TEST_CASE("validate: sphere nested in a big cube item is an overlap", "[validate]") {
@@ -77,7 +74,7 @@ TEST_CASE("validate: sphere nested in a big cube item is an overlap", "[validate
     const ValidationReport r = validate_items(big_box(), items, {});
     CHECK_FALSE(r.certified);
     REQUIRE(r.violations.size() == 1);
-    CHECK(has(r, ViolationKind::kNested, 0, 1));
+    CHECK(has_violation(r, ViolationKind::kNested, 0, 1));
     CHECK(r.violations[0].penetration > 0.5);  // the ball's vertices are ≥ 1 deep
   }
 }
@@ -89,7 +86,7 @@ TEST_CASE("validate: container crossing by 1e-6 and item entirely outside", "[va
       container, {item(cube, Vec3(5, 5, 5)), item(cube, Vec3(10 - 0.5 + 1e-6, 5, 5), rot_z(0.0))}, {});
   CHECK_FALSE(poke.certified);
   REQUIRE(poke.violations.size() == 1);
-  CHECK(has(poke, ViolationKind::kContainerCrossing, 1, -1));
+  CHECK(has_violation(poke, ViolationKind::kContainerCrossing, 1, -1));
   CHECK(poke.violations[0].penetration == Approx(1e-6).margin(1e-9));
 
   const ValidationReport inside = validate_items(container, {item(cube, Vec3(10 - 0.5 - 1e-6, 5, 5))}, {});
@@ -98,13 +95,13 @@ TEST_CASE("validate: container crossing by 1e-6 and item entirely outside", "[va
   const ValidationReport away = validate_items(container, {item(cube, Vec3(5, 5, 5)), item(cube, Vec3(20, 5, 5))}, {});
   CHECK_FALSE(away.certified);
   REQUIRE(away.violations.size() == 1);
-  CHECK(has(away, ViolationKind::kOutsideContainer, 1, -1));
+  CHECK(has_violation(away, ViolationKind::kOutsideContainer, 1, -1));
   CHECK(away.violations[0].penetration == Approx(10.5));  // farthest vertex 20.5, wall at 10
 
   // Container nested inside a big item: no crossing, yet not inside.
   const Mesh huge = geometry::make_cube(40.0);
   const ValidationReport swallowed = validate_items(container, {item(huge, Vec3(5, 5, 5))}, {});
-  CHECK(has(swallowed, ViolationKind::kOutsideContainer, 0, -1));
+  CHECK(has_violation(swallowed, ViolationKind::kOutsideContainer, 0, -1));
 }
 
 TEST_CASE("validate: 45-degree cube edge 1e-4 into a neighbour, and 1e-4 away", "[validate]") {
@@ -115,7 +112,7 @@ TEST_CASE("validate: 45-degree cube edge 1e-4 into a neighbour, and 1e-4 away", 
       validate_items(big_box(), {item(cube, Vec3::Zero(), rot_z(M_PI / 4)), item(slab, Vec3(edge_x - 1e-4, 0, 0))}, {});
   CHECK_FALSE(in.certified);
   REQUIRE(in.violations.size() == 1);
-  CHECK(has(in, ViolationKind::kSurfaceIntersection, 0, 1));
+  CHECK(has_violation(in, ViolationKind::kSurfaceIntersection, 0, 1));
   CHECK(in.violations[0].penetration == Approx(1e-4).epsilon(1e-6));
   const ValidationReport out =
       validate_items(big_box(), {item(cube, Vec3::Zero(), rot_z(M_PI / 4)), item(slab, Vec3(edge_x + 1e-4, 0, 0))}, {});
@@ -148,7 +145,7 @@ TEST_CASE("validate: clean grid of 64 randomly rotated cubes and spheres", "[val
   const ValidationReport bad = validate_items(container, items, {});
   CHECK_FALSE(bad.certified);
   REQUIRE(bad.violations.size() == 1);
-  CHECK(has(bad, ViolationKind::kSurfaceIntersection, 20, 21));
+  CHECK(has_violation(bad, ViolationKind::kSurfaceIntersection, 20, 21));
 }
 
 TEST_CASE("validate: item in the hole of a torus container", "[validate]") {
@@ -159,7 +156,7 @@ TEST_CASE("validate: item in the hole of a torus container", "[validate]") {
   const ValidationReport in_hole = validate_items(torus, {item(cube, Vec3(2, 0, 0)), item(cube, Vec3::Zero())}, {});
   CHECK_FALSE(in_hole.certified);
   REQUIRE(in_hole.violations.size() == 1);
-  CHECK(has(in_hole, ViolationKind::kOutsideContainer, 1, -1));
+  CHECK(has_violation(in_hole, ViolationKind::kOutsideContainer, 1, -1));
 }
 
 TEST_CASE("validate: clearance between items and to the wall", "[validate]") {
@@ -170,7 +167,7 @@ TEST_CASE("validate: clearance between items and to the wall", "[validate]") {
   const ValidationReport fail = validate_items(big_box(), items, wide);
   CHECK_FALSE(fail.certified);
   REQUIRE(fail.violations.size() == 1);
-  CHECK(has(fail, ViolationKind::kClearance, 0, 1));
+  CHECK(has_violation(fail, ViolationKind::kClearance, 0, 1));
   CHECK(fail.violations[0].penetration == Approx(0.01).epsilon(1e-6));
   CHECK(fail.min_clearance == Approx(0.01).epsilon(1e-6));
   ValidateOptions narrow;
@@ -178,7 +175,7 @@ TEST_CASE("validate: clearance between items and to the wall", "[validate]") {
   CHECK(validate_items(big_box(), items, narrow).certified);
 
   const ValidationReport wall = validate_items(big_box(), {item(cube, Vec3(4 - 0.01, 0, 0))}, wide);
-  CHECK(has(wall, ViolationKind::kClearance, 0, -1));
+  CHECK(has_violation(wall, ViolationKind::kClearance, 0, -1));
   CHECK(validate_items(big_box(), {item(cube, Vec3(4 - 0.01, 0, 0))}, narrow).certified);
 }
 
@@ -188,12 +185,12 @@ TEST_CASE("validate: improper rotations are flagged", "[validate]") {
   mirror(2, 2) = -1.0;
   const ValidationReport m = validate_items(big_box(), {item(cube, Vec3::Zero(), mirror)}, {});
   CHECK_FALSE(m.certified);
-  CHECK(has(m, ViolationKind::kBadRotation, 0, -1));
+  CHECK(has_violation(m, ViolationKind::kBadRotation, 0, -1));
   const Mat3 stretched = 1.001 * rot_z(0.3);
-  CHECK(has(validate_items(big_box(), {item(cube, Vec3::Zero(), stretched)}, {}), ViolationKind::kBadRotation, 0, -1));
+  CHECK(has_violation(validate_items(big_box(), {item(cube, Vec3::Zero(), stretched)}, {}), ViolationKind::kBadRotation, 0, -1));
   Mat3 sheared = rot_z(0.3);
   sheared(0, 1) += 1e-6;
-  CHECK(has(validate_items(big_box(), {item(cube, Vec3::Zero(), sheared)}, {}), ViolationKind::kBadRotation, 0, -1));
+  CHECK(has_violation(validate_items(big_box(), {item(cube, Vec3::Zero(), sheared)}, {}), ViolationKind::kBadRotation, 0, -1));
   CHECK(validate_items(big_box(), {item(cube, Vec3::Zero(), rot_z(0.3))}, {}).certified);
 }
 
@@ -220,7 +217,7 @@ TEST_CASE("validate_layout_file: items sharing a mesh file, an overlap, a missin
   REQUIRE(write_layout(path, layout).ok());
   auto bad = validate_layout_file(path, {});
   REQUIRE(bad.ok());
-  CHECK(has(*bad, ViolationKind::kSurfaceIntersection, 2, 3));
+  CHECK(has_violation(*bad, ViolationKind::kSurfaceIntersection, 2, 3));
 
   layout.items[5].mesh = "meshes/missing.off";
   REQUIRE(write_layout(path, layout).ok());

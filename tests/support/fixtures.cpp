@@ -10,6 +10,12 @@
 
 namespace ipack::test {
 
+bool has_violation(const engine::ValidationReport& report, engine::ViolationKind kind, int a, int b) {
+  for (const engine::Violation& v : report.violations)
+    if (v.kind == kind && v.item_a == a && v.item_b == b) return true;
+  return false;
+}
+
 namespace fs = std::filesystem;
 
 TempDir::TempDir(const std::string& tag) {

@@ -4,6 +4,7 @@
 
 #include "engine/params.h"
 #include "engine/problem.h"
+#include "engine/validate.h"
 #include "geometry/mesh.h"
 
 #include <filesystem>
@@ -34,6 +35,10 @@ struct TempDir {
 
   std::filesystem::path path;  ///< the directory, created by the constructor
 };
+
+/// The report holds a violation of `kind` between items a and b (b = -1:
+/// the container), in that order.
+bool has_violation(const engine::ValidationReport& report, engine::ViolationKind kind, int a, int b);
 
 /// Engine parameters for the small box-and-cube scenes of the engine tests:
 /// no LOD chain (boxes have nothing to simplify) and samples every 0.15 radii.
