@@ -114,25 +114,35 @@ struct SampleContext {
   double gap_share = 0.5;     ///< how far toward a neighbour's surface its plane lies (CAT: halfway)
   std::vector<int> near;      ///< labels whose CAT facets the exact planes replaced
   std::vector<Vec3> nearby;   ///< scratch of nearby_points
-  /// Room the planes keep between items: the guard's clearance
-  /// (Problem::solver_clearance). Without it two objects pressed against one
-  /// shared plane end closer than that, every such step is a conflict
-  /// without a crossing (no contact is learnt) and is backed off again:
-  /// fig12 fell from 47 to 30 of 64 (and to 29 with half of it). To the
-  /// wall: half way from the asked gap to the guard's, because the guard's
-  /// full gap slowed a lone cube's growth to its box (test "growth: a cube
-  /// alone in a box grows to the box": scale 1.82 instead of 1.97 after 14
-  /// steps; not understood).
+  /// Room the planes keep: the guard's clearance between items
+  /// (Problem::solver_clearance) and to the wall (solver_wall_clearance).
+  /// Without it two objects pressed against one shared plane end closer than
+  /// the guard allows, every such step is a conflict without a crossing (no
+  /// contact is learnt) and is backed off again: fig12 fell from 47 to 30 of
+  /// 64. With half of the wall's gap a lone cube was backed off at every
+  /// step on its way to the walls (see keep_room for the trap that made the
+  /// full gap stall it).
   double item_room = 0.0;
   double wall_room = 0.0;
 };
 
 // A constraint plane moved toward the sample by `room`, so that the program
-// keeps the guard's clearance; never past the sample, so that the current pose
-// (the guard kept the gaps) stays feasible.
+// keeps the guard's clearance, but never past the sample: the current pose
+// (the guard kept the gaps) stays feasible. Where the sample is far, the
+// plane aims 2·slack beyond the room and stops `slack` short of the sample,
+// so that the identity step is strictly feasible for the solver. Where the
+// sample is within 3·slack of the room, the plane is held at the room (at the
+// sample, if closer): a plane at "the sample less slack" there would lie
+// inside the guard's gap, the program would propose steps the guard must
+// refuse, and each step would let the sample creep a slack further in — a
+// lone cube stalled against its walls at scale 1.71 of 2, every step
+// reverted. The identity step is then feasible in double (what the
+// verification checks) if not by the solver's margin.
 Vec3 keep_room(const Vec3& q, const Vec3& n, const Vec3& x, double room, double slack) {
   if (!(room > 0.0)) return q;
-  return q + std::min(room, std::max(0.0, (x - q).dot(n) - slack)) * n;
+  const double to_sample = (x - q).dot(n);
+  const double far = std::min(room + 2.0 * slack, to_sample - slack);
+  return q + std::max({0.0, far, std::min(room, to_sample)}) * n;
 }
 
 // Half-spaces of one sample (site p, sample i of its object, world position
@@ -362,8 +372,7 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
                           kWallReach * shape.radius * o.pose.scale + problem.asked_wall_clearance(),
                           reach * shape.radius * o.pose.scale + problem.asked_clearance(),
                           options.cdt_cells ? kCdtGapShare : 0.5, {}, {},
-                          problem.solver_clearance(),
-                          0.5 * (problem.asked_wall_clearance() + problem.solver_wall_clearance())};
+                          problem.solver_clearance(), problem.solver_wall_clearance()};
         for (int p = lo; p < hi; ++p) {
           const int i = p - lo;
           const int contact_index = i - lod_count[j];

@@ -39,7 +39,12 @@ struct Packed {
   std::vector<int> sample;
   std::vector<Vec3> n;
   std::vector<double> b;
-  double margin = 0.0;  // solve for g >= margin so that the double check passes
+  /// Per constraint: solve for g >= margin so that the double check passes;
+  /// never above the identity step's own g, so that the start stays feasible
+  /// for the solver (a plane held at the guard's gap may lie closer to its
+  /// sample than the margin — see keep_room in growth.cpp: from an infeasible
+  /// start SLSQP ran off to f = 165, five iterations without growth).
+  std::vector<double> margin;
   // Scratch per evaluation (one Packed per solve, so no sharing between threads).
   std::vector<Vec3> ru, d0, d1, d2;
   int evaluations = 0;
@@ -54,13 +59,16 @@ Packed pack(const GrowthNlpProblem& problem, const std::vector<int>& working) {
   pk.sample.resize(m);
   pk.n.resize(m);
   pk.b.resize(m);
+  pk.margin.resize(m);
+  const double margin = 2e-9 * problem.length_scale;
   for (std::size_t c = 0; c < m; ++c) {
     const SampleConstraint& sc = problem.constraints[working[c]];
     pk.sample[c] = sc.sample;
     pk.n[c] = sc.n;
     pk.b[c] = sc.n.dot(sc.q - problem.position);
+    const double at_start = problem.scale * sc.n.dot(problem.samples[sc.sample]) - pk.b[c];
+    pk.margin[c] = std::clamp(at_start, 0.0, margin);
   }
-  pk.margin = 2e-9 * problem.length_scale;
   const std::size_t k = problem.samples.size();
   pk.ru.resize(k);
   pk.d0.resize(k);
@@ -117,7 +125,7 @@ void constraints(unsigned m, double* result, unsigned, const double* x, double* 
     const int i = pk.sample[c];
     const Vec3& n = pk.n[c];
     const double nru = n.dot(pk.ru[i]);
-    result[c] = pk.margin - (n.dot(t) + fs * nru - pk.b[c]);
+    result[c] = pk.margin[c] - (n.dot(t) + fs * nru - pk.b[c]);
     if (grad) {
       double* g = grad + static_cast<std::size_t>(c) * kVars;
       g[0] = -s * nru;
@@ -209,6 +217,11 @@ bool extend_working_set(const GrowthNlpProblem& pr, const double* x, std::vector
 struct SlsqpAnswer {
   double x[kVars] = {1.0, 0, 0, 0, 0, 0, 0};
   bool any = false;  ///< x is a step worth verifying
+  /// The solver's last finite iterate, kept or not: where the working set
+  /// falls short. A run that leaves the working set's feasible region (seen:
+  /// f = 165 of a cube at 1.82 in its box, every far wall missing from the
+  /// set) is not kept, but the constraints it violates join the set.
+  double last[kVars] = {1.0, 0, 0, 0, 0, 0, 0};
   int evaluations = 0;
 };
 
@@ -236,7 +249,8 @@ SlsqpAnswer run_slsqp(const GrowthNlpProblem& pr, const std::vector<int>& workin
   else nlopt_set_max_objective(opt, objective, nullptr);
   // NLopt returns the best point it deems feasible: a zero tolerance rejects
   // the optimum for round-off in the tight constraints. tol < margin keeps g >= 0.
-  std::vector<double> tol(working.size(), 1e-9 * pr.length_scale);
+  std::vector<double> tol(working.size());
+  for (std::size_t c = 0; c < working.size(); ++c) tol[c] = 0.5 * pk.margin[c];
   nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(working.size()), constraints, &pk, tol.data());
   nlopt_set_xtol_rel(opt, 1e-9);
   nlopt_set_ftol_rel(opt, 1e-10);
@@ -250,6 +264,7 @@ SlsqpAnswer run_slsqp(const GrowthNlpProblem& pr, const std::vector<int>& workin
   // search, seen on a box in a sphere — still leaves that step).
   double x[kVars] = {f_scale, 0, 0, 0, 0, 0, 0};
   std::copy(x, x + kVars, answer.x);
+  std::copy(x, x + kVars, answer.last);
   double best_f = f_scale;
   answer.any = f_scale > 1.0;
   const int budget = std::max(1, pr.max_evaluations);
@@ -272,6 +287,7 @@ SlsqpAnswer run_slsqp(const GrowthNlpProblem& pr, const std::vector<int>& workin
     bool finite = true;
     for (double v : x) finite = finite && std::isfinite(v);
     if (!usable || !finite) break;
+    std::copy(x, x + kVars, answer.last);
     if (x[0] < best_f) break;  // a failed run can hand back a worse point
     const double gain = x[0] - best_f;
     // Keep the restart only if it stays feasible up to the solver's tolerance.
@@ -347,7 +363,9 @@ GrowthNlpResult solve_growth_nlp(const GrowthNlpProblem& pr) {
     any = true;
     std::copy(answer.x, answer.x + kVars, x);
     if (pr.observer && pr.observer->interrupted()) break;
-    if (working.size() == pr.constraints.size() || !extend_working_set(pr, x, working)) break;
+    if (working.size() == pr.constraints.size()) break;
+    const bool added_at_answer = extend_working_set(pr, x, working);
+    if (!extend_working_set(pr, answer.last, working) && !added_at_answer) break;
   }
   out.solver_ok = any;
   if (!any) return out;
