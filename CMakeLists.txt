@@ -42,6 +42,8 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(PNG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIB3MF REQUIRED IMPORTED_TARGET lib3MF)
+# LEMON's network simplex: the assignment of object swapping (engine/combinatorial/assignment.cpp).
+find_package(lemon CONFIG REQUIRED)
 # TetGen is not used (README "Dependencies"); OpenMesh only by the tests, below.
 
 # FindOpenVDB flips BUILD_SHARED_LIBS on: every library below says STATIC.
@@ -70,7 +72,8 @@ add_library(ipack_engine STATIC ${IPACK_ENGINE_SOURCES})
 add_library(ipack::engine ALIAS ipack_engine)
 target_link_libraries(ipack_engine
   PUBLIC ipack::geometry ipack::vdb
-  PRIVATE NLopt::nlopt nlohmann_json::nlohmann_json TBB::tbb)
+  PRIVATE NLopt::nlopt nlohmann_json::nlohmann_json TBB::tbb ${LEMON_LIBRARIES})
+target_include_directories(ipack_engine SYSTEM PRIVATE ${LEMON_INCLUDE_DIRS})
 target_compile_options(ipack_engine PRIVATE ${IPACK_WARNINGS})
 
 file(GLOB IPACK_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)

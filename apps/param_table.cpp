@@ -73,6 +73,12 @@ std::vector<ParamField> param_fields(engine::Params& p) {
        "in a stalled object's cell (paper: 20; 0 = no replacement)", &p.replace.trials, 0, 1000},
       {"replace-shapes", "replacement: unplaced shapes scored per stalled object, the closest in volume (0 = all)",
        &p.replace.max_shapes, 0, 100000},
+      {"swap-rounds", "object swapping (paper 4.3): rounds of the outer loop, each a swapping pass and growth, "
+       "until a round adds no full-size volume (paper: 8; 0 = no swapping)", &p.swap.rounds, 0, 1000},
+      {"swap-trials", "swapping: random orientations per suitability score of a shape in another object's cell",
+       &p.swap.trials, 1, 1000},
+      {"swap-time-share", "with --time-limit or --work-limit: share of the budget left at its start the swapping "
+       "rounds may use", &p.swap.time_share, 0.0, 1.0},
       {"fill-failures", "hole filling (paper 4.6): rounds in a row that place no unplaced object before it stops, "
        "without --time-limit (with one it runs until the limit or no hole is left; 0 = no hole filling)",
        &p.fill.max_failures, 0, 1000},

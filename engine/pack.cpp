@@ -4,6 +4,7 @@
 #include "engine/combinatorial/hole_filling.h"
 #include "engine/combinatorial/relaxed_insertion.h"
 #include "engine/combinatorial/replacement.h"
+#include "engine/combinatorial/swapping.h"
 #include "engine/continuous/growth.h"
 #include "engine/continuous/regrow.h"
 #include "engine/object_geometry.h"
@@ -155,6 +156,8 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
   stage("continuous growth", [&] { return continuous_growth(problem, state, params, observer); });
   // Shrink-and-regrow rounds while some object is stalled below full size.
   stage("regrow", [&] { return regrow_stalled(problem, state, params, observer); });
+  // Objects trade cells where their shapes fit better, then grow on (§4.3, the outer loop).
+  stage("swapping", [&] { return swap_rounds(problem, state, params, observer); });
   // Objects still stalled grow into the room their neighbours leave (§4.4).
   stage("enlargement", [&] { return enlarge_stalled(problem, state, params, observer); });
   // Objects still stalled make way for better-suited unplaced ones or leave (§4.5).

@@ -65,6 +65,12 @@ struct ReplaceParams {
   int max_shapes = 3;   ///< unplaced shapes scored per stalled object, the closest in volume (0 = all)
 };
 
+struct SwapParams {
+  int rounds = 8;             ///< outer loop (paper §4.3: N = 8): swapping then growth, until a round gains nothing (0 = no swapping)
+  int trials = 2;             ///< random orientations per suitability score of a shape in another object's cell
+  double time_share = 0.25;   ///< with a time or work limit: share of the budget left at its start the outer loop may use
+};
+
 struct LodParams {
   double alpha = 0.05;   ///< α of ρ(k) (§4.2.3)
   double beta = 0.5;     ///< β of ρ(k)
@@ -76,6 +82,7 @@ struct Params {
   GrowthParams growth;
   LodParams lod;
   ReplaceParams replace;
+  SwapParams swap;
   RelaxParams relax;
   FillParams fill;
   /// Gap kept between every two items, in mesh units (certified; the solver

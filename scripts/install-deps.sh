@@ -9,7 +9,7 @@ packages=(
   # the library and the program
   libopenvdb-dev libboost-iostreams-dev libtbb-dev libblosc-dev
   libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev
-  libnlopt-dev libcli11-dev nlohmann-json3-dev lib3mf-dev libzip-dev libpng-dev
+  libnlopt-dev libcli11-dev nlohmann-json3-dev lib3mf-dev libzip-dev libpng-dev liblemon-dev
   # the tests (GMP above serves their brute-force exact check too)
   catch2 libopenmesh-dev
 )
