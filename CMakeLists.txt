@@ -77,6 +77,10 @@ file(GLOB IPACK_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
 add_executable(ipack ${IPACK_APP_SOURCES})
 target_link_libraries(ipack PRIVATE ipack::engine CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG TBB::tbb)
 target_compile_options(ipack PRIVATE ${IPACK_WARNINGS})
+# `ipack view` inlines three.js into its pages, read at run time from here
+# (Debian's libjs-three; the IPACK_THREE_DIR environment variable overrides it).
+set(IPACK_THREE_DIR "/usr/share/javascript/three" CACHE PATH "three.js r111 with examples/js/controls (libjs-three)")
+target_compile_definitions(ipack PRIVATE IPACK_THREE_DIR="${IPACK_THREE_DIR}")
 
 if(IPACK_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
@@ -94,7 +98,8 @@ if(IPACK_BUILD_TESTS)
   target_compile_definitions(ipack_test_support PUBLIC
     IPACK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" IPACK_BINARY="$<TARGET_FILE:ipack>")
   # One test binary per module, so a change in one module relinks one binary.
-  foreach(module geometry vdb engine apps)
+  # view: `ipack view` pages in headless Chromium, CTest label "browser".
+  foreach(module geometry vdb engine apps view)
     file(GLOB_RECURSE tests CONFIGURE_DEPENDS tests/${module}/*_test.cpp)
     if(tests)
       add_executable(ipack_${module}_tests ${tests})
@@ -103,7 +108,11 @@ if(IPACK_BUILD_TESTS)
       if(module STREQUAL "geometry")
         target_link_libraries(ipack_geometry_tests PRIVATE OpenMeshCore)
       endif()
-      catch_discover_tests(ipack_${module}_tests TEST_PREFIX "${module}: ")
+      set(labels ${module})
+      if(module STREQUAL "view")
+        set(labels browser)
+      endif()
+      catch_discover_tests(ipack_${module}_tests TEST_PREFIX "${module}: " PROPERTIES LABELS ${labels})
     endif()
   endforeach()
 endif()

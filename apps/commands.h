@@ -14,6 +14,7 @@ int run_pack(int argc, char** argv);
 int run_grow(int argc, char** argv);
 int run_simplify(int argc, char** argv);
 int run_render(int argc, char** argv);
+int run_view(int argc, char** argv);  // apps/cmd_view.cpp: layout -> self-contained HTML
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitViolations = 1;

@@ -20,6 +20,7 @@ constexpr Command kCommands[] = {
     {"validate", ipack::apps::run_validate, "certify a layout: no overlaps, inside the container (exact)"},
     {"grow", ipack::apps::run_grow, "largest scale at which one object fits in a container"},
     {"render", ipack::apps::run_render, "draw a layout to a PNG picture"},
+    {"view", ipack::apps::run_view, "write a layout as one HTML page to turn in a browser (WebGL)"},
     {"info", ipack::apps::run_info, "check meshes and print their size, volume and defects"},
     {"simplify", ipack::apps::run_simplify, "decimate a mesh (Lindstrom-Turk) to a target vertex count"},
     {"shapes", ipack::apps::run_shapes, "write procedural test shapes (cube, sphere, torus, L-pieces ...)"},

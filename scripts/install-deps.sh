@@ -10,8 +10,12 @@ packages=(
   libopenvdb-dev libboost-iostreams-dev libtbb-dev libblosc-dev
   libcgal-dev libgmp-dev libmpfr-dev libeigen3-dev
   libnlopt-dev libcli11-dev nlohmann-json3-dev lib3mf-dev libzip-dev libpng-dev
+  # ipack view: three.js r111, inlined into its pages (run time)
+  libjs-three
   # the tests (GMP above serves their brute-force exact check too)
   catch2 libopenmesh-dev
+  # the viewer test opens ipack view's pages in headless Chromium (label "browser")
+  chromium
 )
 missing=()
 for p in "${packages[@]}"; do
