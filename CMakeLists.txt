@@ -47,13 +47,17 @@ pkg_check_modules(LIB3MF REQUIRED IMPORTED_TARGET lib3MF)
 # FindOpenVDB flips BUILD_SHARED_LIBS on: every library below says STATIC.
 # Dependencies are PRIVATE unless a public header includes them: only Eigen
 # (geometry/mesh.h) and the ipack modules themselves are PUBLIC.
+include(GNUInstallDirs)
 set(IPACK_WARNINGS -Wall -Wextra -Wno-maybe-uninitialized -Wno-unused-parameter)
 
 # Sources are globbed per module so that adding a file needs no CMake edit.
 file(GLOB_RECURSE IPACK_GEOMETRY_SOURCES CONFIGURE_DEPENDS geometry/*.cpp)
 add_library(ipack_geometry STATIC ${IPACK_GEOMETRY_SOURCES})
 add_library(ipack::geometry ALIAS ipack_geometry)
-target_include_directories(ipack_geometry PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Installed headers keep their module paths under include/ipack: consumers
+# write #include "engine/pack.h" (or <ipack/engine/pack.h>), as the sources do.
+target_include_directories(ipack_geometry PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/ipack> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ipack_geometry
   PUBLIC Eigen3::Eigen
   PRIVATE CGAL::CGAL CGAL::TBB_support TBB::tbb PkgConfig::LIB3MF)
@@ -82,6 +86,26 @@ target_compile_options(ipack PRIVATE ${IPACK_WARNINGS})
 set(IPACK_THREE_DIR "/usr/share/javascript/three" CACHE PATH "three.js r111 with examples/js/controls (libjs-three)")
 target_compile_definitions(ipack PRIVATE IPACK_THREE_DIR="${IPACK_THREE_DIR}")
 
+# cmake --install: the program, the public headers (none includes a
+# third-party header but Eigen's) and the CMake package ipack
+# (find_package(ipack) gives ipack::engine, ipack::geometry, ipack::vdb).
+include(CMakePackageConfigHelpers)
+set_target_properties(ipack_geometry PROPERTIES EXPORT_NAME geometry)
+set_target_properties(ipack_vdb PROPERTIES EXPORT_NAME vdb)
+set_target_properties(ipack_engine PROPERTIES EXPORT_NAME engine)
+install(TARGETS ipack RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS ipack_geometry ipack_vdb ipack_engine EXPORT ipackTargets
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY geometry engine vdb DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ipack
+  FILES_MATCHING PATTERN "*.h" PATTERN "openvdb_mesh.h" EXCLUDE)  # OpenVDB's types: vdb/*.cpp only
+set(IPACK_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/ipack)
+install(EXPORT ipackTargets NAMESPACE ipack:: DESTINATION ${IPACK_CMAKE_DIR})
+configure_package_config_file(cmake/ipackConfig.cmake.in ${CMAKE_BINARY_DIR}/ipackConfig.cmake
+  INSTALL_DESTINATION ${IPACK_CMAKE_DIR})
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/ipackConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/ipackConfig.cmake ${CMAKE_BINARY_DIR}/ipackConfigVersion.cmake
+  DESTINATION ${IPACK_CMAKE_DIR})
+
 if(IPACK_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
   # An independent reader of the files ipack writes (tests/geometry/mesh_io_interop_test.cpp).
@@ -99,6 +123,14 @@ if(IPACK_BUILD_TESTS)
     IPACK_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}" IPACK_BINARY="$<TARGET_FILE:ipack>")
   # One test binary per module, so a change in one module relinks one binary.
   # view: `ipack view` pages in headless Chromium, CTest label "browser".
+  # The installed package, consumed by tests/consumer (a project of its own)
+  # from a prefix inside the build tree. CTest label "install".
+  add_test(NAME "install: a consumer project finds ipack, packs 10 cubes and certifies them"
+    COMMAND ${CMAKE_COMMAND} -DIPACK_BUILD_DIR=${CMAKE_BINARY_DIR} -DIPACK_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+            -DCMAKE_MAKE_PROGRAM=${CMAKE_MAKE_PROGRAM} -DGENERATOR=${CMAKE_GENERATOR}
+            -DCOMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/consumer/run.cmake)
+  set_tests_properties("install: a consumer project finds ipack, packs 10 cubes and certifies them"
+    PROPERTIES LABELS install TIMEOUT 900)
   foreach(module geometry vdb engine apps view)
     file(GLOB_RECURSE tests CONFIGURE_DEPENDS tests/${module}/*_test.cpp)
     if(tests)
