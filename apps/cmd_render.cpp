@@ -52,12 +52,21 @@ std::vector<geometry::Mesh> split_components(const geometry::Mesh& mesh) {
   return parts;
 }
 
+std::string section_note(const geometry::Mesh& container, const RenderOptions& options) {
+  if (!options.show_section) return "";
+  char text[64];
+  std::snprintf(text, sizeof text, ", section at z = %.6g", section_height(container, options));
+  return text;
+}
+
 }  // namespace
 
 int run_render(int argc, char** argv) {
   CLI::App app{
-      "Render a layout to a PNG picture: items flat-shaded in distinct colours, the container's far\n"
-      "walls in grey so the inside stays visible.\n\n"
+      "Render a layout to a PNG picture: on the left the items flat-shaded in distinct colours, the\n"
+      "container's far walls in grey so the inside stays visible and its edges as lines; on the right\n"
+      "(40 % of --width) a horizontal cross-section seen from above (x right, y up), where it cuts\n"
+      "marked in red on the container on the left.\n\n"
       "Example:\n"
       "  ipack render out/demo/layout.json --out out/demo/layout.png --view -1,-1.6,-1.1\n"
       "  ipack render --container data/scenes/box.off --items out/demo/grown.ply --out grown.png\n",
@@ -79,8 +88,11 @@ int run_render(int argc, char** argv) {
       ->delimiter(',')
       ->expected(3)
       ->check(value_in(kAnyFinite));
-  bool no_container = false;
+  bool no_container = false, no_section = false;
   app.add_flag("--no-container", no_container, "do not draw the container's walls");
+  app.add_option("--section-z", options.section_z, "height of the cross-section (default: the middle of the container)")
+      ->check(value_in(kAnyFinite));
+  app.add_flag("--no-section", no_section, "only the 3D view, over the whole --width");
   if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
   if (view.size() == 3) options.view_direction = geometry::Vec3(view[0], view[1], view[2]);
   if (options.view_direction.norm() == 0) {
@@ -88,6 +100,7 @@ int run_render(int argc, char** argv) {
     return kExitBadInput;
   }
   options.show_container = !no_container;
+  options.show_section = !no_section;
 
   if (layout_path.empty() == (container_path.empty() || items_path.empty())) {
     std::fprintf(stderr, "ipack render: give a layout file, or --container and --items (not both)\n");
@@ -105,7 +118,7 @@ int run_render(int argc, char** argv) {
       std::fprintf(stderr, "ipack render: %s\n", written.error().message.c_str());
       return kExitBadInput;
     }
-    std::printf("%s\n", out.c_str());
+    std::printf("%s%s\n", out.c_str(), section_note(container.value(), options).c_str());
     return kExitOk;
   }
   auto layout = engine::read_layout(layout_path);
@@ -138,7 +151,7 @@ int run_render(int argc, char** argv) {
     std::fprintf(stderr, "ipack render: %s\n", written.error().message.c_str());
     return kExitBadInput;
   }
-  std::printf("%s: %zu items\n", out.c_str(), items.size());
+  std::printf("%s: %zu items%s\n", out.c_str(), items.size(), section_note(container.value(), options).c_str());
   return kExitOk;
 }
 
