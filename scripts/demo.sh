@@ -9,5 +9,6 @@ out=out/demo
 build/bin/ipack pack data/scenes/demo.json --out "$out"
 build/bin/ipack validate "$out/layout.json"
 build/bin/ipack render "$out/layout.json" --out "$out/layout.png"
+build/bin/ipack view "$out/layout.json" --out "$out/view.html"
 echo
-echo "result: $(pwd)/$out  (layout.json, packed.ply, packed.3mf, report.json, layout.png)"
+echo "result: $(pwd)/$out  (layout.json, packed.ply, packed.3mf, report.json, layout.png, view.html: open it in a browser)"
