@@ -49,7 +49,8 @@ Result<ViewerLibrary> load_viewer_library(const std::string& dir);
 
 /// The page: container as a transparent shell with its edges, items in
 /// distinct colours (flat-shaded, one instanced draw per shape), orbit
-/// controls, a cut plane slider, the legend and the list of unplaced objects.
+/// controls, a cut plane slider (page.html#cut=F opens it at the fraction F
+/// of the container's height), the legend and the list of unplaced objects.
 /// The page reports what it drew as attributes of <html> (for tests and
 /// scripts): data-ipack-state="done", data-ipack-items (items in the scene),
 /// data-ipack-drawn (items drawn by WebGL in the first frame),

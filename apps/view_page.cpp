@@ -211,7 +211,9 @@ input[type=range] { width: 100%; }
     document.getElementById('picked').textContent = hit ? 'item id ' + hit.object.userData.ids[hit.instanceId] : '';
   });
 
-  slider.value = 1000;
+  // view.html#cut=0.5 opens cut at half the container's height (for links and screenshots).
+  var asked = /cut=([0-9.]+)/.exec(window.location.hash);
+  slider.value = asked ? Math.round(1000 * Math.min(1, Math.max(0, parseFloat(asked[1])))) : 1000;
   resize();
   setCut();
   drawn = 0;

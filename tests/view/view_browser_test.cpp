@@ -28,11 +28,13 @@ std::string chromium() {
 
 // Runs headless Chromium on `page` and returns the attributes data-ipack-*
 // of the dumped <html> element ("dump" holds the whole output when none).
-std::map<std::string, std::string> page_report(const std::string& page, const TempDir& dir) {
+// `fragment` ("#cut=0") is passed on in the URL.
+std::map<std::string, std::string> page_report(const std::string& page, const TempDir& dir,
+                                               const std::string& fragment = "") {
   const std::string cmd = "timeout 120 " + chromium() +
                           " --headless --no-sandbox --disable-gpu --use-angle=swiftshader --enable-unsafe-swiftshader"
                           " --window-size=1000,700 --user-data-dir='" + dir.file("profile") + "' --dump-dom 'file://" +
-                          page + "' 2>/dev/null";
+                          page + fragment + "' 2>/dev/null";
   std::string dom;
   if (FILE* pipe = ::popen(cmd.c_str(), "r")) {
     char buffer[65536];
@@ -83,6 +85,15 @@ TEST_CASE("a view of a packed layout loads in headless Chromium without script e
   CHECK(report["unplaced"] == std::to_string(unplaced));
   // Of the 64 x 64 sample of the first frame, some hundreds show items (600 on this scene).
   CHECK(std::stoi(report["pixels"]) > 100);
+
+  // The cut slider at the bottom of the container (view.html#cut=0) clips
+  // every item away: the items are still drawn, no pixel shows one.
+  auto cut = page_report(page, dir, "#cut=0");
+  INFO("cut page: errors=" << cut["errors"]);
+  CHECK(cut["errors"].empty());
+  REQUIRE(cut["state"] == "done");
+  CHECK(cut["drawn"] == std::to_string(layout->items.size()));
+  CHECK(cut["pixels"] == "0");
 }
 
 TEST_CASE("the browser check sees a script error of the page", "[view][browser]") {
