@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <numbers>
 
 namespace ipack::apps {
 
@@ -131,7 +132,7 @@ std::vector<std::pair<int, int>> outline_edges(const geometry::Mesh& mesh, const
   }
   std::vector<std::pair<int, int>> edges;
   for (const auto& [edge, n] : normals) {
-    const bool sharp = n.size() != 2 || n[0].dot(n[1]) < std::cos(25.0 * M_PI / 180);
+    const bool sharp = n.size() != 2 || n[0].dot(n[1]) < std::cos(25.0 * std::numbers::pi / 180);
     const bool silhouette = n.size() == 2 && (n[0].dot(forward) < 0) != (n[1].dot(forward) < 0);
     if (sharp || silhouette) edges.push_back(edge);
   }
