@@ -128,7 +128,8 @@ if(IPACK_BUILD_TESTS)
   add_test(NAME "install: a consumer project finds ipack, packs 10 cubes and certifies them"
     COMMAND ${CMAKE_COMMAND} -DIPACK_BUILD_DIR=${CMAKE_BINARY_DIR} -DIPACK_SOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
             -DCMAKE_MAKE_PROGRAM=${CMAKE_MAKE_PROGRAM} -DGENERATOR=${CMAKE_GENERATOR}
-            -DCOMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER} -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/consumer/run.cmake)
+            -DCOMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+            "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/consumer/run.cmake)
   set_tests_properties("install: a consumer project finds ipack, packs 10 cubes and certifies them"
     PROPERTIES LABELS install TIMEOUT 900)
   foreach(module geometry vdb engine apps view)

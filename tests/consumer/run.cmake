@@ -2,7 +2,9 @@
 # checks that the installed headers include no third-party header but
 # Eigen's and only headers that were installed, then configures, builds and
 # runs tests/consumer against that prefix. Arguments: IPACK_BUILD_DIR,
-# IPACK_SOURCE_DIR, GENERATOR, CMAKE_MAKE_PROGRAM, COMPILER_LAUNCHER.
+# IPACK_SOURCE_DIR, GENERATOR, CMAKE_MAKE_PROGRAM, COMPILER_LAUNCHER, and the
+# build's CXX_FLAGS and LINKER_FLAGS (a sanitizer build's static libraries
+# link only into a program built with the same sanitizers).
 set(work ${IPACK_BUILD_DIR}/consumer)
 set(prefix ${work}/prefix)
 file(REMOVE_RECURSE ${work})
@@ -46,6 +48,12 @@ if(CMAKE_MAKE_PROGRAM)
 endif()
 if(COMPILER_LAUNCHER)
   list(APPEND configure -DCMAKE_CXX_COMPILER_LAUNCHER=${COMPILER_LAUNCHER})
+endif()
+if(CXX_FLAGS)
+  list(APPEND configure "-DCMAKE_CXX_FLAGS=${CXX_FLAGS}")
+endif()
+if(LINKER_FLAGS)
+  list(APPEND configure "-DCMAKE_EXE_LINKER_FLAGS=${LINKER_FLAGS}")
 endif()
 run("configure tests/consumer" ${configure})
 run("build tests/consumer" ${CMAKE_COMMAND} --build ${work}/build -j2)
