@@ -87,8 +87,13 @@ input[type=range] { width: 100%; }
     flat.computeVertexNormals();
     return { indexed: g, flat: flat };
   }
-  // Golden-angle hues: neighbouring items get distinct colours.
-  function colour(i) { return new THREE.Color().setHSL((i * 0.618033988749895) % 1, 0.62, 0.56); }
+  // Golden-angle hues, as ipack render's palette (apps/render_image.cpp): an
+  // item has the same colour in both pictures.
+  function colour(i) {
+    var hue = ((i * 0.618033988749895) % 1) * 6, x = 1 - Math.abs((hue % 2) - 1);
+    var c = [[1, x, 0], [x, 1, 0], [0, 1, x], [0, x, 1], [x, 0, 1], [1, 0, x]][Math.min(5, Math.floor(hue))];
+    return new THREE.Color(0.35 + 0.6 * c[0], 0.35 + 0.6 * c[1], 0.35 + 0.6 * c[2]);
+  }
 
   var scene = new THREE.Scene();
   scene.background = new THREE.Color(0xeef0f3);
