@@ -45,7 +45,7 @@ std::map<std::string, std::string> page_report(const std::string& page, const Te
   std::smatch html;
   const std::string head = dom.substr(0, 4096);
   if (!std::regex_search(head, html, std::regex("<html[^>]*>"))) {
-    report["dump"] = head;
+    report["dump"] = dom.empty() ? "no output from: " + cmd + " (chromium missing? scripts/install-deps.sh)" : head;
     return report;
   }
   const std::string tag = html.str();
