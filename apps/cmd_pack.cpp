@@ -5,6 +5,7 @@
 #include "apps/commands.h"
 #include "apps/param_table.h"
 #include "apps/progress_printer.h"
+#include "apps/repair_inputs.h"
 #include "apps/scene_file.h"
 #include "engine/build_file.h"
 #include "engine/layout_io.h"
@@ -131,19 +132,25 @@ void add_param_flags(CLI::App& app, Params& p) {
 }
 
 // Loads every mesh, checking it; a defect is a one-line error naming the file.
-Result<std::unique_ptr<engine::Problem>> load_problem(const Scene& scene, const Params& params, bool quiet) {
+// With `repair`, what the checks refuse is repaired and queued in `repaired`
+// (written into the output directory later; the layout refers to it).
+Result<std::unique_ptr<engine::Problem>> load_problem(const Scene& scene, const Params& params, bool quiet,
+                                                      bool repair, const std::string& out_dir,
+                                                      std::vector<RepairedFile>* repaired) {
   std::vector<std::string> warnings;
-  auto container = geometry::load_checked_mesh(scene.container, &warnings);
+  std::string container_source;
+  auto container = load_input_mesh(scene.container, repair, out_dir, &container_source, repaired, &warnings);
   if (!container) return container.error();
   std::vector<engine::ShapeInput> shapes;
   for (const SceneObject& o : scene.objects) {
-    auto mesh = geometry::load_checked_mesh(o.mesh, &warnings);
+    std::string source;
+    auto mesh = load_input_mesh(o.mesh, repair, out_dir, &source, repaired, &warnings);
     if (!mesh) return mesh.error();
-    shapes.push_back({o.mesh, std::move(mesh.value()), o.count, o.rotation});
+    shapes.push_back({source, std::move(mesh.value()), o.count, o.rotation});
   }
   if (!quiet)
     for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-  return engine::build_problem(scene.container, std::move(container.value()), std::move(shapes), params);
+  return engine::build_problem(container_source, std::move(container.value()), std::move(shapes), params);
 }
 
 engine::Layout make_layout(const engine::Problem& problem, const engine::State& state, const fs::path& out_dir,
@@ -329,6 +336,7 @@ int run_pack(int argc, char** argv) {
   bool verbose = false;
   std::string unit = "mm";
   bool write_stl = false;
+  bool repair = false;
   Params params;
   app.add_option("scene", scene_path, "scene file (JSON, see README 'Scene file') instead of --container/--object");
   app.add_option("--container,-c", container, "container mesh (OFF, OBJ, STL, PLY)");
@@ -360,6 +368,9 @@ int run_pack(int argc, char** argv) {
       ->capture_default_str()
       ->check([](const std::string& u) { return geometry::unit_3mf(u).empty() ? "unknown unit '" + u + "'" : ""; });
   app.add_flag("--stl", write_stl, "also write packed.stl, the placed items merged (binary STL, floats)");
+  app.add_flag("--repair", repair,
+               "repair meshes that `ipack info` refuses, in memory (as `ipack repair`); each repaired mesh is "
+               "written into --out as STEM.repaired.off, and the layout refers to it");
   app.add_flag("--quiet,-q", quiet, "no progress on stderr");
   app.add_flag("--verbose,-v", verbose, "also print where each growth iteration's time went");
   add_param_flags(app, params);
@@ -400,7 +411,8 @@ int run_pack(int argc, char** argv) {
   observer.set_time_limit(time_limit);
   observer.set_work_limit(work_limit);
   observer.watch_flag(&g_stop_signal);
-  auto problem = load_problem(scene, params, quiet);
+  std::vector<RepairedFile> repaired;
+  auto problem = load_problem(scene, params, quiet, repair, out_dir, &repaired);
   if (!problem) {
     std::fprintf(stderr, "ipack pack: %s\n", problem.error().message.c_str());
     return exit_code_of(problem.error());
@@ -414,6 +426,10 @@ int run_pack(int argc, char** argv) {
   if (Status cleared = clear_outputs(out_dir, quiet); !cleared) {
     std::fprintf(stderr, "ipack pack: %s\n", cleared.error().message.c_str());
     return kExitBadInput;
+  }
+  if (Status written = write_repaired(repaired); !written) {
+    std::fprintf(stderr, "ipack pack: %s\n", written.error().message.c_str());
+    return exit_code_of(written.error());
   }
 
   observer.set_problem(problem.value().get());

@@ -14,6 +14,7 @@ int run_pack(int argc, char** argv);
 int run_grow(int argc, char** argv);
 int run_simplify(int argc, char** argv);
 int run_render(int argc, char** argv);
+int run_repair(int argc, char** argv);  // issue 14 §2: mesh repair
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitViolations = 1;

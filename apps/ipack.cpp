@@ -21,6 +21,7 @@ constexpr Command kCommands[] = {
     {"grow", ipack::apps::run_grow, "largest scale at which one object fits in a container"},
     {"render", ipack::apps::run_render, "draw a layout to a PNG picture"},
     {"info", ipack::apps::run_info, "check meshes and print their size, volume and defects"},
+    {"repair", ipack::apps::run_repair, "make a broken mesh (scan, CAD export) a closed solid, or say why not"},
     {"simplify", ipack::apps::run_simplify, "decimate a mesh (Lindstrom-Turk) to a target vertex count"},
     {"shapes", ipack::apps::run_shapes, "write procedural test shapes (cube, sphere, torus, L-pieces ...)"},
 };
