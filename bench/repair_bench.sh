@@ -33,7 +33,7 @@ if [[ ! -d "$work/data/meshes" ]]; then
 fi
 mkdir -p "$work/repaired" "$work/logs"
 
-total=0 clean=0 refused=0 usable=0
+total=0 clean=0 refused=0 usable=0 off_total=0 off_refused=0 off_usable=0
 declare -A refused_by usable_by left_by
 for mesh in "$work"/data/meshes/*.{off,ply,stl}; do
   [[ -f "$mesh" ]] || continue
@@ -43,8 +43,11 @@ for mesh in "$work"/data/meshes/*.{off,ply,stl}; do
   # Unreadable files (no face count) are not meshes of the set.
   [[ -n "$faces" ]] && (( faces < max_faces )) || continue
   total=$((total + 1))
+  is_off=0; [[ "$name" == *.off ]] && is_off=1
+  off_total=$((off_total + is_off))
   if (( rc == 0 )); then clean=$((clean + 1)); continue; fi
   refused=$((refused + 1))
+  off_refused=$((off_refused + is_off))
   defect="$(echo "$report" | grep -o '\[[a-z-]*\]$' | tr -d '[]')"
   refused_by[$defect]=$(( ${refused_by[$defect]:-0} + 1 ))
   out="$work/repaired/${name%.*}.off"
@@ -52,8 +55,9 @@ for mesh in "$work"/data/meshes/*.{off,ply,stl}; do
   if timeout "$per_mesh_seconds" "$ipack" repair "$mesh" "$out" > "$work/logs/$name.repair" 2>&1 &&
      "$ipack" info "$out" > "$work/logs/$name.info" 2>&1; then
     usable=$((usable + 1))
+    off_usable=$((off_usable + is_off))
     usable_by[$defect]=$(( ${usable_by[$defect]:-0} + 1 ))
-    verdict="usable"
+    verdict="usable ($(grep -o 'volume.*' "$work/logs/$name.repair" | tail -1))"
   else
     left="$(grep -o 'cannot be repaired: .*' "$work/logs/$name.repair" | head -1 | cut -c 21-)" || true
     [[ -n "$left" ]] || left="$(tail -1 "$work/logs/$name.repair")"
@@ -66,6 +70,7 @@ done
 echo
 echo "repair_bench: $total meshes under $max_faces faces, $clean pass ipack info, $refused refused;"
 echo "repair_bench: ipack repair makes $usable of the $refused usable (pass ipack info afterwards)"
+echo "repair_bench: .off files only: $off_total meshes, $off_refused refused, $off_usable made usable"
 printf '%-26s %8s %8s %8s\n' "first defect" refused usable left
 for d in "${!refused_by[@]}"; do
   printf '%-26s %8d %8d %8d\n' "$d" "${refused_by[$d]}" "${usable_by[$d]:-0}" "${left_by[$d]:-0}"

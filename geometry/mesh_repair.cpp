@@ -7,12 +7,11 @@
 
 #include "geometry/mesh_repair.h"
 
+#include "geometry/mesh_autorefine.h"
 #include "geometry/mesh_check.h"
 
-#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/border.h>
-#include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
 #include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
@@ -26,9 +25,9 @@
 #include <CGAL/Polygon_mesh_processing/stitch_borders.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 #include <CGAL/Surface_mesh.h>
-#include <CGAL/boost/graph/copy_face_graph.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 
@@ -82,6 +81,33 @@ SurfaceMesh surface_of_soup(Soup soup, RepairReport& r) {
 
 // ---- surface mesh --------------------------------------------------------
 
+Mesh mesh_of(const SurfaceMesh& sm) {
+  Mesh mesh;
+  std::vector<int> index(sm.number_of_vertices() + sm.number_of_removed_vertices(), -1);
+  for (SurfaceMesh::Vertex_index v : sm.vertices()) {
+    index[std::size_t(v)] = int(mesh.vertices.size());
+    const Point& p = sm.point(v);
+    mesh.vertices.emplace_back(p.x(), p.y(), p.z());
+  }
+  for (SurfaceMesh::Face_index f : sm.faces()) {
+    Face face{};
+    int k = 0;
+    for (SurfaceMesh::Vertex_index v : CGAL::vertices_around_face(sm.halfedge(f), sm))
+      if (k < 3) face[std::size_t(k++)] = index[std::size_t(v)];
+    mesh.faces.push_back(face);
+  }
+  return mesh;
+}
+
+/// A closed oriented manifold mesh (as autorefinement returns) as a Surface_mesh.
+SurfaceMesh surface_of(const Mesh& mesh) {
+  SurfaceMesh sm;
+  std::vector<SurfaceMesh::Vertex_index> vertex;
+  for (const Vec3& p : mesh.vertices) vertex.push_back(sm.add_vertex(Point(p[0], p[1], p[2])));
+  for (const Face& f : mesh.faces) sm.add_face(vertex[size_t(f[0])], vertex[size_t(f[1])], vertex[size_t(f[2])]);
+  return sm;
+}
+
 int count_degenerate_faces(const SurfaceMesh& sm) {
   int n = 0;
   for (SurfaceMesh::Face_index f : sm.faces()) n += PMP::is_degenerate_triangle_face(f, sm);
@@ -122,26 +148,13 @@ void close_holes(SurfaceMesh& sm, RepairReport& r) {
   r.hole_area_fraction = closed_area > 0.0 ? patch_area / closed_area : 1.0;
 }
 
-using ExactK = CGAL::Exact_predicates_exact_constructions_kernel;
-using ExactMesh = CGAL::Surface_mesh<ExactK::Point_3>;
-
-/// Autorefinement (cut the surface along its self-intersections, drop the
-/// patches inside, stitch) in exact constructions, rounded back to doubles:
-/// the caller checks again, rounding can bring intersections back. CGAL
-/// throws on configurations it does not handle (a triple intersection of
-/// input triangles); that is a failure of this step, not of the repair.
+/// mesh_autorefine.cpp on a copy as an ipack mesh (that file keeps CGAL's
+/// preconditions on; no CGAL type crosses between the two).
 bool autorefine(SurfaceMesh& sm) {
-  try {
-    ExactMesh exact;
-    CGAL::copy_face_graph(sm, exact);
-    if (!PMP::experimental::autorefine_and_remove_self_intersections(exact)) return false;
-    SurfaceMesh rounded;
-    CGAL::copy_face_graph(exact, rounded);
-    sm = std::move(rounded);
-    return true;
-  } catch (const std::exception&) {
-    return false;
-  }
+  Mesh mesh = mesh_of(sm);
+  if (!autorefine_mesh(mesh)) return false;
+  sm = surface_of(mesh);
+  return true;
 }
 
 /// CGAL's local repair: remove the faces involved, refill, smooth. Works in
@@ -154,14 +167,47 @@ void remove_self_intersections_locally(SurfaceMesh& sm) {
   sm.collect_garbage();
 }
 
+/// Volume and extent of a surface, to judge what a self-intersection step
+/// made of it.
+struct Shape {
+  double volume;
+  Vec3 size;
+};
+
+Shape shape_of(const SurfaceMesh& sm) {
+  const Mesh mesh = mesh_of(sm);
+  return {std::abs(signed_volume(mesh)), bounding_box(mesh).size()};
+}
+
+/// Both self-intersection steps can "succeed" by throwing most of the part
+/// away (autorefinement keeps the wrong side of a pinch: CGAL's cow became
+/// 10 faces of volume 1e-9). A result is kept only if it keeps at least half
+/// the volume and 90 % of the extent along every axis. Half, not more: the
+/// union of two overlapping parts has less volume than their signed sum.
+bool plausible(const SurfaceMesh& result, const Shape& before) {
+  const Shape after = shape_of(result);
+  return after.volume >= 0.5 * before.volume && after.volume <= 1.5 * before.volume &&
+         (after.size.array() >= 0.9 * before.size.array()).all();
+}
+
 /// Removes self-intersections: for a closed mesh first by autorefinement,
 /// which keeps the surface where it is and gives the solid it encloses (two
-/// overlapping parts become their union), then by CGAL's local repair.
+/// overlapping parts become their union), then by CGAL's local repair
+/// (remove the faces involved, refill, smooth). Each on a copy, kept only
+/// if plausible().
 void remove_self_intersections(SurfaceMesh& sm, RepairReport& r) {
   if (!PMP::does_self_intersect(sm)) return;
   r.self_intersections_found = true;
-  if (CGAL::is_closed(sm) && autorefine(sm)) sm.collect_garbage();
-  if (PMP::does_self_intersect(sm)) remove_self_intersections_locally(sm);
+  const Shape before = shape_of(sm);
+  if (CGAL::is_closed(sm)) {
+    SurfaceMesh trial = sm;
+    if (autorefine(trial) && plausible(trial, before)) sm = std::move(trial);
+  }
+  if (PMP::does_self_intersect(sm)) {
+    SurfaceMesh trial = sm;
+    remove_self_intersections_locally(trial);
+    if (plausible(trial, before)) sm = std::move(trial);
+  }
   r.self_intersections_removed = !PMP::does_self_intersect(sm);
 }
 
@@ -173,24 +219,6 @@ void orient_outward(SurfaceMesh& sm, bool self_intersecting) {
     PMP::orient(sm, CGAL::parameters::outward_orientation(true));
   else
     PMP::orient_to_bound_a_volume(sm, CGAL::parameters::outward_orientation(true));
-}
-
-Mesh mesh_of(const SurfaceMesh& sm) {
-  Mesh mesh;
-  std::vector<int> index(sm.number_of_vertices() + sm.number_of_removed_vertices(), -1);
-  for (SurfaceMesh::Vertex_index v : sm.vertices()) {
-    index[std::size_t(v)] = int(mesh.vertices.size());
-    const Point& p = sm.point(v);
-    mesh.vertices.emplace_back(p.x(), p.y(), p.z());
-  }
-  for (SurfaceMesh::Face_index f : sm.faces()) {
-    Face face{};
-    int k = 0;
-    for (SurfaceMesh::Vertex_index v : CGAL::vertices_around_face(sm.halfedge(f), sm))
-      if (k < 3) face[std::size_t(k++)] = index[std::size_t(v)];
-    mesh.faces.push_back(face);
-  }
-  return mesh;
 }
 
 // ---- the exact difference of output against input --------------------------
