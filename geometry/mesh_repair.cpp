@@ -350,8 +350,13 @@ Result<Mesh> repair_mesh(const Mesh& mesh, const std::string& name, const Repair
                           percent(r.hole_area_fraction) + " of the surface, more than the " +
                           percent(params.max_hole_area_fraction) +
                           " repair invents (too much of the part is missing)");
-  if (Status s = check_mesh(repaired, name, nullptr, nullptr); !s)
-    return make_error(s.error().kind, name + ": cannot be repaired: " + defect_of(s.error(), name));
+  if (Status s = check_mesh(repaired, name, nullptr, nullptr); !s) {
+    const std::string why = s.error().kind == ErrorKind::kOpenBoundary && r.holes_left > 0
+                                ? " (CGAL's hole filling found no patch for " + std::to_string(r.holes_left) +
+                                      (r.holes_left == 1 ? " hole)" : " holes)")
+                                : "";
+    return make_error(s.error().kind, name + ": cannot be repaired: " + defect_of(s.error(), name) + why);
+  }
   r.volume_after = signed_volume(repaired);
   return repaired;
 }
@@ -374,7 +379,8 @@ std::vector<std::string> describe_repair(const RepairReport& r) {
       lines.push_back("closed " + std::to_string(r.holes_closed) + (r.holes_closed == 1 ? " hole" : " holes") + " with " +
                       std::to_string(r.hole_faces_added) + " faces (" + percent(r.hole_area_fraction) +
                       " of the surface)");
-    add(r.holes_left, "could not triangulate # holes");
+    if (r.holes_left > 0)
+      lines.push_back("found no patch for " + std::to_string(r.holes_left) + (r.holes_left == 1 ? " hole" : " holes"));
     if (r.self_intersections_found)
       lines.push_back(r.self_intersections_removed ? "removed self-intersections" : "self-intersections remain");
     add(r.faces_reoriented, "reversed # faces to orient the surface outward");
