@@ -14,7 +14,8 @@ int run_pack(int argc, char** argv);
 int run_grow(int argc, char** argv);
 int run_simplify(int argc, char** argv);
 int run_render(int argc, char** argv);
-int run_view(int argc, char** argv);  // apps/cmd_view.cpp: layout -> self-contained HTML
+int run_view(int argc, char** argv);    // apps/cmd_view.cpp: layout -> self-contained HTML
+int run_repair(int argc, char** argv);  // apps/cmd_repair.cpp: mesh repair
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitViolations = 1;

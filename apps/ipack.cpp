@@ -22,6 +22,7 @@ constexpr Command kCommands[] = {
     {"render", ipack::apps::run_render, "draw a layout to a PNG picture"},
     {"view", ipack::apps::run_view, "write a layout as one HTML page to turn in a browser (WebGL)"},
     {"info", ipack::apps::run_info, "check meshes and print their size, volume and defects"},
+    {"repair", ipack::apps::run_repair, "make a broken mesh (scan, CAD export) a closed solid, or say why not"},
     {"simplify", ipack::apps::run_simplify, "decimate a mesh (Lindstrom-Turk) to a target vertex count"},
     {"shapes", ipack::apps::run_shapes, "write procedural test shapes (cube, sphere, torus, L-pieces ...)"},
 };
