@@ -10,9 +10,11 @@
 #include "engine/layout_io.h"
 #include "engine/object_geometry.h"
 #include "engine/pack.h"
+#include "engine/strip/strip_search.h"
 #include "engine/work_units.h"
 #include "geometry/mesh_check.h"
 #include "geometry/mesh_io.h"
+#include "geometry/shapes.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -67,7 +69,7 @@ class StopSignals {
 // The files pack writes into --out, removed before a run so that none is
 // left from an earlier one beside the new ones.
 constexpr const char* kOwnedFiles[] = {"layout.json", "packed.ply", "packed.3mf", "packed.stl", "grown.ply",
-                                       "report.json"};
+                                       "report.json", "strip_box.off"};
 
 // An `ipack validate --json` report: the README's workflow writes it as
 // certificate.json into the output directory, where it describes the layout
@@ -262,6 +264,183 @@ class PackObserver : public ProgressPrinter {
   const engine::Problem* problem_ = nullptr;
 };
 
+
+// ---- Strip packing (pack --minimize-height) ----
+
+// What a strip run needs besides the scene: the footprint, the bound, the
+// outputs and the budgets.
+struct StripRun {
+  engine::Footprint footprint;
+  double max_height = 0.0;  // 0: no bound
+  fs::path out_dir;
+  std::string unit;
+  bool write_stl = false;
+  bool quiet = false;
+  int threads = 0;
+  Budgets budgets;
+};
+
+// The footprint's box is the container: the objects start on shelves in a
+// box as tall as the shelves.
+Result<std::unique_ptr<engine::Problem>> load_strip_problem(const Scene& scene, const StripRun& run,
+                                                             const Params& params, engine::State* start) {
+  std::vector<std::string> warnings;
+  std::vector<engine::ShapeInput> shapes;
+  double smallest = std::numeric_limits<double>::infinity();
+  for (const SceneObject& o : scene.objects) {
+    auto mesh = geometry::load_checked_mesh(o.mesh, &warnings);
+    if (!mesh) return mesh.error();
+    const geometry::Box3 box = geometry::bounding_box(mesh.value());
+    smallest = std::min(smallest, 0.5 * box.size().minCoeff());
+    shapes.push_back({o.mesh, std::move(mesh.value()), o.count, o.rotation});
+  }
+  if (!run.quiet)
+    for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  // The shelves keep the asked gaps plus a share of the smallest object,
+  // far above the margin the written files need.
+  const double extra = 0.01 * smallest;
+  const double wall_gap = (params.wall_clearance >= 0.0 ? params.wall_clearance : params.clearance) + extra;
+  auto shelves = engine::shelf_layout(shapes, run.footprint, params.clearance + extra, wall_gap);
+  if (!shelves) return shelves.error();
+  const double top = std::max(shelves.value().height, run.max_height);
+  geometry::Mesh box = geometry::make_box(geometry::Vec3::Zero(), geometry::Vec3(run.footprint.width, run.footprint.depth, top));
+  auto problem = engine::build_problem((run.out_dir / "strip_box.off").string(), std::move(box), std::move(shapes), params);
+  if (!problem) return problem.error();
+  *start = engine::shelf_state(*problem.value(), shelves.value());
+  return problem;
+}
+
+nlohmann::json curve_json(const std::vector<engine::HeightPoint>& curve) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const engine::HeightPoint& p : curve) points.push_back({{"seconds", p.seconds}, {"height", p.height}});
+  return points;
+}
+
+nlohmann::json strip_report(const engine::Problem& problem, const engine::StripResult& result, const Params& p,
+                            const engine::Layout& layout, const StripRun& run, bool fits) {
+  nlohmann::json params_json;
+  Params copy = p;
+  for (const ParamField& f : param_fields(copy)) std::visit([&](auto* field) { params_json[json_key(f)] = *field; }, f.field);
+  const char* stopped = g_stop_signal != 0 ? "signal" : engine::stop_reason_name(result.stop_reason);
+  return {
+      {"format", "ipack.report/1"},
+      {"mode", "minimize-height"},
+      {"certified", result.certificate.certified},
+      {"footprint", {run.footprint.width, run.footprint.depth}},
+      {"height", result.height},  // max z of the written vertices; the floor is z = 0
+      {"density", result.density},  // Σ V / (W · D · height)
+      {"container_top", result.top},  // strip_box.off's top: height + certified wall gap
+      {"max_height", run.max_height > 0.0 ? nlohmann::json(run.max_height) : nlohmann::json(nullptr)},
+      {"fits_max_height", fits},
+      {"coverage", layout.stats.coverage},  // of strip_box.off
+      {"container_volume", layout.stats.container_volume},
+      {"packed_volume", layout.stats.packed_volume},
+      {"seconds", layout.stats.seconds},
+      {"seed", p.seed},
+      {"threads", run.threads},
+      {"stopped", *stopped ? nlohmann::json(stopped) : nlohmann::json(nullptr)},
+      {"time_limit", run.budgets.time_limit},
+      {"work_limit", run.budgets.work_limit},
+      {"work", result.work},
+      {"peak_rss_bytes", peak_rss_bytes()},
+      {"counts",
+       {{"candidates", problem.candidates.size()},
+        {"placed", result.state.objects.size()},
+        {"unplaced", result.state.unplaced.size()},
+        {"lowerings", result.lowerings},
+        {"relaxations", result.relaxations},
+        {"accepted", result.accepted}}},
+      {"clearance", problem.clearance},
+      {"wall_clearance", problem.wall_clearance},
+      {"written_margin", problem.written_margin},
+      {"height_curve", curve_json(result.curve)},
+      {"params", params_json},
+  };
+}
+
+// Writes strip_box.off, layout.json, packed.ply, packed.3mf (packed.stl) and report.json.
+Status write_strip_outputs(const engine::Problem& problem, const engine::StripResult& result, const Params& params,
+                           const StripRun& run, double seconds, bool fits) {
+  Status written = geometry::write_mesh((run.out_dir / "strip_box.off").string(), result.container);
+  engine::Layout layout = make_layout(problem, result.state, run.out_dir, seconds, params.seed);
+  layout.stats.container_volume = geometry::signed_volume(result.container);
+  layout.stats.coverage = layout.stats.packed_volume / layout.stats.container_volume;
+  if (written) written = engine::write_layout((run.out_dir / "layout.json").string(), layout);
+  const std::vector<geometry::Mesh> parts = placed_meshes(problem, result.state);
+  if (written) written = geometry::write_mesh((run.out_dir / "packed.ply").string(), geometry::merge_meshes(parts));
+  if (written)
+    written = geometry::write_3mf_build((run.out_dir / "packed.3mf").string(),
+                                        engine::build_of(problem, result.state, geometry::unit_3mf(run.unit)));
+  if (written && run.write_stl)
+    written = geometry::write_mesh((run.out_dir / "packed.stl").string(), geometry::merge_meshes(parts));
+  if (written)
+    written = engine::write_file_atomically((run.out_dir / "report.json").string(),
+                                            strip_report(problem, result, params, layout, run, fits).dump(2) + "\n");
+  return written;
+}
+
+// What is wrong with a strip request ("" when nothing): --footprint belongs
+// to --minimize-height, which a scene's "footprint" implies; a strip needs
+// two sides > 0 and no container; --max-height belongs to a strip.
+std::string strip_defect(const Scene& scene, bool minimize_height, bool footprint_flag, bool max_height_flag) {
+  if (footprint_flag && !minimize_height) return "--footprint needs --minimize-height (strip packing)";
+  const bool strip = minimize_height || !scene.footprint.empty();
+  if (!strip) return max_height_flag ? "--max-height needs --minimize-height (strip packing)" : "";
+  if (!scene.container.empty())
+    return "--minimize-height: the scene has a container; a strip has a footprint instead (\"footprint\": [W, D])";
+  if (scene.footprint.size() != 2)
+    return "--minimize-height needs --footprint W D (or \"footprint\": [W, D] in the scene file)";
+  if (!(scene.footprint[0] > 0.0) || !(scene.footprint[1] > 0.0))
+    return "--footprint: both sides must be > 0 (got " + std::to_string(scene.footprint[0]) + " x " +
+           std::to_string(scene.footprint[1]) + ")";
+  if (max_height_flag && !(scene.max_height > 0.0)) return "--max-height must be > 0";
+  return "";
+}
+
+// Every object at full size in the footprint, as low as the budget allows.
+int run_strip(const Scene& scene, const StripRun& run, const Params& params, PackObserver& observer) {
+  engine::State start;
+  auto problem = load_strip_problem(scene, run, params, &start);
+  if (!problem) {
+    std::fprintf(stderr, "ipack pack: %s\n", problem.error().message.c_str());
+    return exit_code_of(problem.error());
+  }
+  std::error_code ec;
+  fs::create_directories(run.out_dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "ipack pack: cannot create output directory %s: %s\n", run.out_dir.c_str(), ec.message().c_str());
+    return kExitBadInput;
+  }
+  if (Status cleared = clear_outputs(run.out_dir, run.quiet); !cleared) {
+    std::fprintf(stderr, "ipack pack: %s\n", cleared.error().message.c_str());
+    return kExitBadInput;
+  }
+  const engine::StripResult result = engine::minimize_height(*problem.value(), start, run.footprint, params, observer);
+  if (!result.certificate.certified || !result.state.unplaced.empty() ||
+      result.state.objects.size() != problem.value()->candidates.size()) {
+    std::fprintf(stderr, "ipack pack: internal error: the strip layout is not certified; nothing written\n");
+    return kExitInternal;
+  }
+  const bool fits = run.max_height <= 0.0 || result.height <= run.max_height;
+  if (Status written = write_strip_outputs(*problem.value(), result, params, run, observer.seconds(), fits); !written) {
+    std::fprintf(stderr, "ipack pack: %s\n", written.error().message.c_str());
+    return exit_code_of(written.error());
+  }
+  const char* stopped = g_stop_signal != 0 ? "signal" : engine::stop_reason_name(result.stop_reason);
+  std::printf("%s: all %zu objects at full size in %g x %g, height %.4f, density %.2f %%, certified (exact), %.1f s%s%s\n",
+              (run.out_dir / "layout.json").string().c_str(), result.state.objects.size(), run.footprint.width,
+              run.footprint.depth, result.height, 100.0 * result.density, observer.seconds(), *stopped ? " (stopped: " : "",
+              *stopped ? (std::string(stopped) + ")").c_str() : "");
+  if (g_stop_signal != 0) return 128 + g_stop_signal;
+  if (!fits) {
+    std::fprintf(stderr,
+                 "ipack pack: did not fit under --max-height %g: the lowest layout found is %.4f high (written, exit %d)\n",
+                 run.max_height, result.height, kExitDidNotFit);
+    return kExitDidNotFit;
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int run_pack(int argc, char** argv) {
@@ -329,6 +508,9 @@ int run_pack(int argc, char** argv) {
   bool verbose = false;
   std::string unit = "mm";
   bool write_stl = false;
+  bool minimize_height = false;
+  std::vector<double> footprint;
+  double max_height = 0.0;
   Params params;
   app.add_option("scene", scene_path, "scene file (JSON, see README 'Scene file') instead of --container/--object");
   app.add_option("--container,-c", container, "container mesh (OFF, OBJ, STL, PLY)");
@@ -360,6 +542,17 @@ int run_pack(int argc, char** argv) {
       ->capture_default_str()
       ->check([](const std::string& u) { return geometry::unit_3mf(u).empty() ? "unknown unit '" + u + "'" : ""; });
   app.add_flag("--stl", write_stl, "also write packed.stl, the placed items merged (binary STL, floats)");
+  app.add_flag("--minimize-height", minimize_height,
+               "strip packing: place every object at full size in the --footprint and minimize the height they "
+               "reach (no --container: the footprint's box is the container); with --time-limit or --work-limit "
+               "it searches until the budget ends");
+  app.add_option("--footprint", footprint, "W D: the strip's footprint [0, W] x [0, D] at z = 0 (--minimize-height)")
+      ->expected(2)
+      ->check(value_in(kNonNegative));
+  app.add_option("--max-height", max_height,
+                 "with --minimize-height: the height the objects must stay under; a lowest layout above it is "
+                 "still written, with \"did not fit\" on stderr and exit 1")
+      ->check(value_in(kNonNegative));
   app.add_flag("--quiet,-q", quiet, "no progress on stderr");
   app.add_flag("--verbose,-v", verbose, "also print where each growth iteration's time went");
   add_param_flags(app, params);
@@ -378,12 +571,21 @@ int run_pack(int argc, char** argv) {
     }
     scene = std::move(loaded.value());
   } else {
-    auto parsed = scene_from_arguments(container, objects);
+    auto parsed = scene_from_arguments(container, objects, minimize_height);
     if (!parsed) {
       std::fprintf(stderr, "ipack pack: %s\n", parsed.error().message.c_str());
       return kExitBadInput;
     }
     scene = std::move(parsed.value());
+  }
+
+  if (!footprint.empty()) scene.footprint = footprint;
+  if (app.count("--max-height") > 0) scene.max_height = max_height;
+  if (const std::string defect =
+          strip_defect(scene, minimize_height, !footprint.empty(), app.count("--max-height") > 0);
+      !defect.empty()) {
+    std::fprintf(stderr, "ipack pack: %s\n", defect.c_str());
+    return kExitBadInput;
   }
 
   // The process-wide bound covers what runs outside the engine's own arena
@@ -400,6 +602,12 @@ int run_pack(int argc, char** argv) {
   observer.set_time_limit(time_limit);
   observer.set_work_limit(work_limit);
   observer.watch_flag(&g_stop_signal);
+  if (!scene.footprint.empty()) {
+    const StripRun run{{scene.footprint[0], scene.footprint[1]}, scene.max_height, out_dir, unit, write_stl, quiet,
+                       threads, {time_limit, work_limit}};
+    engine::apply_strip_defaults(params);
+    return run_strip(scene, run, params, observer);
+  }
   auto problem = load_problem(scene, params, quiet);
   if (!problem) {
     std::fprintf(stderr, "ipack pack: %s\n", problem.error().message.c_str());

@@ -19,6 +19,9 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitViolations = 1;
 inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitInternal = 3;
+/// pack --max-height: the lowest layout found is higher than asked (it is
+/// written all the same); the code of validate's "fails the asked check".
+inline constexpr int kExitDidNotFit = kExitViolations;
 
 /// Exit code for an error: an internal failure (a library failing, a broken
 /// guarantee) is not the user's bad input.

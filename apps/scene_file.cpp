@@ -68,6 +68,20 @@ std::uint64_t seed_value(const json& value) {
   return value.get<std::uint64_t>();
 }
 
+// A finite number > 0: the footprint's sides, the height bound.
+double positive_number(const json& value, const std::string& key) {
+  const double v = number_in(value, {0.0, std::numeric_limits<double>::infinity(), false}, key);
+  if (!(v > 0.0)) throw SceneError{ErrorKind::kInvalidArgument, key, "must be a number > 0, not " + shown(value)};
+  return v;
+}
+
+// "footprint": [W, D], both > 0.
+std::vector<double> footprint_value(const json& value) {
+  if (!value.is_array() || value.size() != 2)
+    throw SceneError{ErrorKind::kParse, "\"footprint\"", "must be [W, D] (two numbers), not " + shown(value)};
+  return {positive_number(value[0], "\"footprint\"[0]"), positive_number(value[1], "\"footprint\"[1]")};
+}
+
 SceneObject object_entry(const json& o, std::size_t index,
                          const std::function<std::string(const std::string&)>& resolve) {
   const std::string where = "objects[" + std::to_string(index) + "]";
@@ -108,11 +122,24 @@ Scene parse_scene(const json& j, const fs::path& base, engine::Params& params, d
   auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (base / p).string(); };
   if (!j.is_object())
     throw SceneError{ErrorKind::kParse, "(root)", "must be an object {\"container\": ..., \"objects\": [...]}"};
-  only_keys(j, {"container", "objects", "seed", "time_limit", "params"}, "top-level");
+  only_keys(j, {"container", "objects", "seed", "time_limit", "params", "footprint", "max_height"}, "top-level");
   Scene scene;
-  if (!j.contains("container"))
-    throw SceneError{ErrorKind::kParse, "\"container\"", "is missing (\"container\": \"MESH\")"};
-  scene.container = resolve(string_value(j["container"], "\"container\""));
+  if (j.contains("footprint")) {
+    scene.footprint = footprint_value(j["footprint"]);
+    if (j.contains("container"))
+      throw SceneError{ErrorKind::kInvalidArgument, "\"container\"",
+                       "cannot be given with \"footprint\" (the footprint's box is the container)"};
+  } else if (!j.contains("container")) {
+    throw SceneError{ErrorKind::kParse, "\"container\"",
+                     "is missing (\"container\": \"MESH\", or \"footprint\": [W, D] for strip packing)"};
+  } else {
+    scene.container = resolve(string_value(j["container"], "\"container\""));
+  }
+  if (j.contains("max_height")) {
+    if (!j.contains("footprint"))
+      throw SceneError{ErrorKind::kInvalidArgument, "\"max_height\"", "needs \"footprint\" (strip packing)"};
+    scene.max_height = positive_number(j["max_height"], "\"max_height\"");
+  }
   if (!j.contains("objects") || !j["objects"].is_array() || j["objects"].empty())
     throw SceneError{ErrorKind::kParse, "\"objects\"",
                      "must be a non-empty array [{\"mesh\": ..., \"count\": N}, ...]"};
@@ -134,8 +161,13 @@ Scene parse_scene(const json& j, const fs::path& base, engine::Params& params, d
 
 }  // namespace
 
-Result<Scene> scene_from_arguments(const std::string& container, const std::vector<std::string>& objects) {
-  if (container.empty()) return make_error(ErrorKind::kInvalidArgument, "--container is required (or give a scene file)");
+Result<Scene> scene_from_arguments(const std::string& container, const std::vector<std::string>& objects,
+                                   bool strip) {
+  if (container.empty() && !strip)
+    return make_error(ErrorKind::kInvalidArgument, "--container is required (or give a scene file)");
+  if (!container.empty() && strip)
+    return make_error(ErrorKind::kInvalidArgument,
+                      "--container cannot be given with --minimize-height (the --footprint box is the container)");
   if (objects.empty()) return make_error(ErrorKind::kInvalidArgument, "at least one --object is required");
   Scene scene;
   scene.container = container;

@@ -5,6 +5,8 @@
 //    "objects": [{"mesh": "cube.off", "count": 40}, {"mesh": "bunny.off", "count": 5, "rotation": "z"}],
 //    "seed": 1, "time_limit": 120,
 //    "params": {"initial_coverage": 0.3, "iterations_per_barrier": 4}}
+// Strip packing: "footprint": [W, D] (and optionally "max_height": H) in
+// place of "container".
 // "params" keys are the long flag names with '_' for '-'; a flag given on the
 // command line wins over the scene's value.
 
@@ -25,13 +27,19 @@ struct SceneObject {
 };
 
 struct Scene {
-  std::string container;
+  std::string container;  ///< empty for strip packing
   std::vector<SceneObject> objects;
+  /// Strip packing (pack --minimize-height): "footprint": [W, D] instead of
+  /// "container", and optionally "max_height": H. Empty: a container run.
+  std::vector<double> footprint;
+  double max_height = 0.0;  ///< 0: no bound
 };
 
 /// Parses MESH[:COUNT][:rot=free|z|none] arguments (a Windows-style "C:\..."
-/// drive is not split).
-Result<Scene> scene_from_arguments(const std::string& container, const std::vector<std::string>& objects);
+/// drive is not split). With `strip` (pack --minimize-height) there is no
+/// container: `container` must be empty.
+Result<Scene> scene_from_arguments(const std::string& container, const std::vector<std::string>& objects,
+                                   bool strip = false);
 
 /// Reads a scene file. Settings it holds are applied to `params` and
 /// `time_limit` unless `given(flag)` says the flag was on the command line.

@@ -96,6 +96,14 @@ OverlapRelaxation::OverlapRelaxation(const Problem& problem, double voxels_per_r
     for (Vec3& s : samples) s -= shape.centroid;
     samples_.push_back(std::move(samples));
   }
+  // A box container (strip packing's) is measured exactly, without a grid:
+  // a grid of the whole box would take seconds to build.
+  const double box_volume = problem.container_box.size().prod();
+  if (std::abs(problem.container_volume - box_volume) <= 1e-12 * box_volume) {
+    box_ = problem.container_box;
+    ready_ = true;
+    return;
+  }
   // The container at the smallest shape's resolution, capped at about 300
   // points per axis (~100 MB of floats) for containers much larger than it.
   const Vec3 extent = problem.container_box.size();
@@ -104,6 +112,24 @@ OverlapRelaxation::OverlapRelaxation(const Problem& problem, double voxels_per_r
   container_grid_ = vdb::DistanceGrid(problem.container, h, largest + wall_margin,
                                       1.1 * largest + wall_margin + 2.0 * h, interrupted);
   ready_ = !container_grid_.empty();
+}
+
+double OverlapRelaxation::container_distance(const Vec3& p, Vec3* gradient) const {
+  if (!box_) return container_grid_.value(p, gradient);
+  const Vec3 below = box_->lo - p, above = p - box_->hi;  // > 0 outside that face
+  const Vec3 out = below.cwiseMax(above);
+  if ((out.array() > 0.0).any()) {  // outside: the distance to the nearest box point
+    const Vec3 d = out.cwiseMax(0.0).cwiseProduct((above.array() > below.array()).select(Vec3::Ones(), -Vec3::Ones()));
+    if (gradient) *gradient = d.normalized();
+    return d.norm();
+  }
+  int axis = 0;  // inside: the nearest face, whose outward normal is the gradient
+  out.maxCoeff(&axis);
+  if (gradient) {
+    *gradient = Vec3::Zero();
+    (*gradient)[axis] = above[axis] > below[axis] ? 1.0 : -1.0;
+  }
+  return out[axis];
 }
 
 std::vector<OverlapRelaxation::Body> OverlapRelaxation::bodies_of(const State& state) const {
@@ -117,7 +143,7 @@ std::vector<OverlapRelaxation::Body> OverlapRelaxation::bodies_of(const State& s
 
 double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_only, const Penalties* weights,
                                    std::vector<Vec3>* force, std::vector<Vec3>* torque, double* deepest,
-                                   Penalties* overlap) const {
+                                   Penalties* overlap, double ceiling) const {
   const int n = static_cast<int>(bodies.size());
   // The margin beyond the asked clearances: a shortfall of at most
   // kSettledShare of the margin still keeps them.
@@ -142,7 +168,8 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_
     Terms& t = terms[i];
     // Wall: only when the centre is within reach of it (the grid is exact
     // that deep inside).
-    const bool wall = container_grid_.value(a.position, nullptr) > -(a.reach + mw);
+    const bool wall = container_distance(a.position, nullptr) > -(a.reach + mw) ||
+                      a.position.z() + a.reach + mw > ceiling;
     std::vector<int> near;
     for (int j = 0; j < n; ++j)
       if (j != i && (bodies[j].position - a.position).norm() < a.reach + bodies[j].reach + m) {
@@ -160,7 +187,7 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_
       Vec3 de = Vec3::Zero();  // dE/dp of this sample
       if (wall) {
         Vec3 g;
-        const double inside = -container_grid_.value(p, &g);
+        const double inside = -container_distance(p, &g);
         if (inside < mw) {
           const double short_by = mw - inside;
           const double ww = weights ? w * weights->wall[i] : w;
@@ -168,6 +195,15 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_
           t.wall_energy += w * short_by * short_by;
           t.worst = std::max(t.worst, short_by);
           de += 2.0 * ww * short_by * g;
+        }
+        const double below = ceiling - p.z();
+        if (below < mw) {
+          const double short_by = mw - below;
+          const double ww = weights ? w * weights->wall[i] : w;
+          t.energy += ww * short_by * short_by;
+          t.wall_energy += w * short_by * short_by;
+          t.worst = std::max(t.worst, short_by);
+          de.z() += 2.0 * ww * short_by;
         }
       }
       for (std::size_t k = 0; k < near.size(); ++k) {
@@ -220,7 +256,9 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_
   return energy;
 }
 
-double OverlapRelaxation::energy(const State& state) const { return evaluate(bodies_of(state), false, nullptr, nullptr, nullptr, nullptr, nullptr); }
+double OverlapRelaxation::energy(const State& state, double ceiling) const {
+  return evaluate(bodies_of(state), false, nullptr, nullptr, nullptr, nullptr, nullptr, ceiling);
+}
 
 // NLopt's view of a relaxation. Variables per moving body: its translation
 // in units of its reach, then a rotation vector applied on the left of its
@@ -232,6 +270,7 @@ struct OverlapRelaxation::Run {
   std::vector<Body> bodies;  // at the last evaluated point
   std::vector<Vec3> force, torque;
   bool volume_only = false;
+  double ceiling = kNoCeiling;
   const Penalties* weights = nullptr;
   int evaluations = 0;
   // Settled: no sample deeper than this; the optimizer is stopped at the
@@ -256,7 +295,7 @@ struct OverlapRelaxation::Run {
     ++run.evaluations;
     double deepest = 0.0;
     const double e = run.self->evaluate(run.bodies, run.volume_only, run.weights, grad ? &run.force : nullptr,
-                                          grad ? &run.torque : nullptr, &deepest, nullptr);
+                                          grad ? &run.torque : nullptr, &deepest, nullptr, run.ceiling);
     if (deepest <= run.settled && run.settled_at.empty()) {
       run.settled_at.assign(x, x + 6 * run.moving.size());
       nlopt_force_stop(run.opt);
@@ -279,9 +318,10 @@ struct OverlapRelaxation::Run {
 };
 
 RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<char>& movable, int max_evaluations,
-                                          Observer* observer) const {
+                                          Observer* observer, double ceiling) const {
   Run run;
   run.self = this;
+  run.ceiling = ceiling;
   run.observer = observer;
   run.start = bodies_of(state);
   run.bodies = run.start;
@@ -330,7 +370,8 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
     run.place(x.data());
     Penalties overlap;
     double deepest = 0.0;
-    if (evaluate(run.bodies, false, nullptr, nullptr, nullptr, &deepest, &overlap) <= 0.0 || deepest <= settled) break;
+    if (evaluate(run.bodies, false, nullptr, nullptr, nullptr, &deepest, &overlap, ceiling) <= 0.0 || deepest <= settled)
+      break;
     const double worst = std::max(*std::max_element(overlap.pair.begin(), overlap.pair.end()),
                                   *std::max_element(overlap.wall.begin(), overlap.wall.end()));
     if (weights.pair.empty()) {
@@ -344,7 +385,7 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
   run.place(x.data());
   RelaxationResult result;
   result.state = state;
-  result.energy = evaluate(run.bodies, false, nullptr, nullptr, nullptr, &result.deepest, nullptr);
+  result.energy = evaluate(run.bodies, false, nullptr, nullptr, nullptr, &result.deepest, nullptr, ceiling);
   result.settled = result.deepest <= run.settled;
   result.evaluations = run.evaluations;
   for (int j : run.moving) {

@@ -19,6 +19,8 @@
 #include "engine/state.h"
 #include "vdb/distance_grid.h"
 
+#include <limits>
+#include <optional>
 #include <vector>
 
 namespace ipack::engine {
@@ -34,7 +36,8 @@ struct RelaxationResult {
 class OverlapRelaxation {
  public:
   /// Builds a distance grid and surface samples per shape and one for the
-  /// container: `voxels_per_radius` grid points per bounding radius,
+  /// container (none for an axis-aligned box container, whose distance is
+  /// exact): `voxels_per_radius` grid points per bounding radius,
   /// samples `sample_spacing` bounding radii apart; the margin is
   /// `margin` times the smallest shape's bounding radius.
   /// @param observer optional: at observer->interrupted() the construction
@@ -48,7 +51,9 @@ class OverlapRelaxation {
   bool ready() const { return ready_; }
 
   /// Σ weight · shortfall² of a state (nothing moves).
-  double energy(const State& state) const;
+  /// @param ceiling a plane z = ceiling that counts as a wall too (strip
+  ///        packing lowers it; infinity: none)
+  double energy(const State& state, double ceiling = kNoCeiling) const;
 
   /// Minimizes the energy over the rigid motions of the objects with
   /// movable[j] != 0 (the others hold still), up to `max_evaluations`
@@ -57,8 +62,11 @@ class OverlapRelaxation {
   /// once settled (RelaxationResult::settled).
   /// @param observer optional: counts kWorkPerRelaxEvaluation work per
   ///        evaluation (engine/work_units.h); the relaxation stops early at observer->should_stop()
+  /// @param ceiling as for energy(): samples keep the wall margin below it
   RelaxationResult relax(const State& state, const std::vector<char>& movable, int max_evaluations,
-                         Observer* observer = nullptr) const;
+                         Observer* observer = nullptr, double ceiling = kNoCeiling) const;
+
+  static constexpr double kNoCeiling = std::numeric_limits<double>::infinity();
 
   double margin() const { return margin_; }
 
@@ -73,15 +81,19 @@ class OverlapRelaxation {
   /// torque per body), the deepest shortfall and each pair's unweighted share.
   /// volume_only: interior points alone (a shape without any keeps its surface samples).
   /// weights: optional factors per pair and per wall term (1 when null).
+  /// ceiling: the plane z = ceiling is a wall too.
   double evaluate(const std::vector<Body>& bodies, bool volume_only, const Penalties* weights, std::vector<Vec3>* force,
-                  std::vector<Vec3>* torque, double* deepest, Penalties* overlap) const;
+                  std::vector<Vec3>* torque, double* deepest, Penalties* overlap, double ceiling) const;
   std::vector<Body> bodies_of(const State& state) const;
+  /// Signed distance to the container's surface (negative inside) and its gradient (may be null).
+  double container_distance(const Vec3& p, Vec3* gradient) const;
 
   const Problem& problem_;
   std::vector<vdb::DistanceGrid> grids_;          ///< per shape, rest coordinates
   std::vector<std::size_t> surface_counts_;       ///< per shape: how many of samples_ lie on the surface
   std::vector<std::vector<Vec3>> samples_;        ///< per shape: surface samples, then interior points; rest coordinates minus the centroid
   vdb::DistanceGrid container_grid_;             ///< exact to the largest radius inside, so a body's centre tells whether any sample can reach the wall
+  std::optional<geometry::Box3> box_;            ///< the container when it is an axis-aligned box (then no grid)
   double margin_ = 0.0;
   /// The asked clearances (Problem::asked_clearance, asked_wall_clearance):
   /// the margin is kept beyond them, so a settled state keeps them.
