@@ -571,7 +571,7 @@ int run_pack(int argc, char** argv) {
     }
     scene = std::move(loaded.value());
   } else {
-    auto parsed = scene_from_arguments(container, objects, minimize_height);
+    auto parsed = scene_from_arguments(container, objects, minimize_height || !footprint.empty());
     if (!parsed) {
       std::fprintf(stderr, "ipack pack: %s\n", parsed.error().message.c_str());
       return kExitBadInput;
