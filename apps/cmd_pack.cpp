@@ -468,6 +468,7 @@ int run_pack(int argc, char** argv) {
       "     rounds in a row without gain)\n"
       "  6. keep objects that reached full size, certify the layout exactly, write it\n\n"
       "Outputs in --out DIR: layout.json (ipack.layout/1), packed.ply (placed items merged),\n"
+      "strip_box.off (strip packing: the certified container),\n"
       "packed.3mf (the build for printers: one object per shape, named after its file, one build item\n"
       "per placed item with its transform, in --unit), packed.stl with --stl (placed items merged,\n"
       "binary), report.json (coverage, counts, stage times,\n"
@@ -486,8 +487,19 @@ int run_pack(int argc, char** argv) {
       "Repeatable runs: the same inputs, options, --seed and --threads give the same layout bit for bit\n"
       "(with the same library versions), but only without --time-limit: a time limit ends stages by\n"
       "the clock. --work-limit is the reproducible budget.\n\n"
-      "Exit codes: 0 done (also when --time-limit or --work-limit ended it), 2 bad input,\n"
-      "3 internal error, 130 / 143 stopped by SIGINT / SIGTERM.\n\n"
+      "Strip packing (--minimize-height --footprint W D, no --container): every object at full size in\n"
+      "the footprint [0, W] x [0, D] on the floor z = 0, as low as possible. The objects start on\n"
+      "shelves; then a ceiling is lowered over the best layout (5 % of its height, halved when it fails)\n"
+      "and the overlap relaxation pushes the objects apart under it, kept when the exact test passes.\n"
+      "It runs until --time-limit or --work-limit (without one, until the step is below 0.1 %). The\n"
+      "result is certified in strip_box.off (the footprint's box up to the height reached, which\n"
+      "layout.json names as its container); report.json and stdout give the height (max z of the\n"
+      "written vertices) and the density (volume / (W * D * height)), report.json also the height at\n"
+      "each improvement (height_curve). --max-height H: a lowest layout above H is still written, with\n"
+      "\"did not fit\" on stderr and exit 1. A scene file takes \"footprint\": [W, D] and \"max_height\": H\n"
+      "instead of \"container\".\n\n"
+      "Exit codes: 0 done (also when --time-limit or --work-limit ended it), 1 --max-height not met\n"
+      "(did not fit), 2 bad input, 3 internal error, 130 / 143 stopped by SIGINT / SIGTERM.\n\n"
       "Examples:\n"
       "  ipack pack --container data/scenes/box.off --object data/scenes/cube.off:40 --out out/cubes\n"
       "  ipack pack data/scenes/demo.json --out out/demo --time-limit 120\n"
@@ -495,7 +507,11 @@ int run_pack(int argc, char** argv) {
       "  ipack pack data/scenes/demo.json --out out/gap --clearance 0.01 --wall-clearance 0.02\n"
       "  ipack pack -c data/scenes/box.off -o data/scenes/cube.off:20:rot=z -o data/scenes/torus.off:5:rot=none \\\n"
       "      --out out/upright && ipack validate out/upright/layout.json --check-rotation\n"
-      "  ipack validate out/gap/layout.json --clearance 0.01 --wall-clearance 0.02\n",
+      "  ipack validate out/gap/layout.json --clearance 0.01 --wall-clearance 0.02\n"
+      "  ipack pack --minimize-height --footprint 1 1 -o data/scenes/cube.off:30 -o data/scenes/torus.off:4:rot=z \\\n"
+      "      --time-limit 60 --out out/strip          # lowest build of all 34 parts in a 1 x 1 footprint\n"
+      "  ipack pack --minimize-height --footprint 1 1 --max-height 0.2 -o data/scenes/cube.off:30 --out out/low \\\n"
+      "      --time-limit 10                          # exit 1, 'did not fit': 30 cubes of 0.008 need 0.24\n",
       "ipack pack"};
   std::string scene_path;
   std::string container;

@@ -13,6 +13,9 @@ packages=(
   # the tests (GMP above serves their brute-force exact check too)
   catch2 libopenmesh-dev
 )
+# Optional: PrusaSlicer, for the test that loads packed.3mf in a slicer
+# (tests/apps/slicer_test.cpp; skipped without it): 25 packages, 335 MB.
+[ "${IPACK_WITH_SLICER:-0}" = 1 ] && packages+=(prusa-slicer)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

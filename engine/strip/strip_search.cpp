@@ -191,6 +191,7 @@ void apply_strip_defaults(Params& params) {
   const RelaxParams defaults;
   if (params.relax.margin == defaults.margin) params.relax.margin = 0.06;
   if (params.relax.max_evaluations == defaults.max_evaluations) params.relax.max_evaluations = 500;
+  params.lod.edge_ratios.clear();  // only growth reads the coarser levels
 }
 
 double layout_height(const Problem& problem, const State& state) {

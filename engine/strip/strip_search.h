@@ -46,7 +46,9 @@ struct StripResult {
 /// relaxations that had settled, at 0.06 in 1 of 12, and the height reached
 /// in 30 s fell from 3.05 to 2.87 — and 500 evaluations per relaxation
 /// instead of 1500, so that a lowering that does not come apart gives way
-/// to the next sooner (2.70 against 2.87 in 40 s).
+/// to the next sooner (2.70 against 2.87 in 40 s). The meshes get no coarser
+/// levels of detail (params.lod.edge_ratios emptied): only growth reads them,
+/// and building them took about 0.5 s of strip21's start.
 void apply_strip_defaults(Params& params);
 
 /// Height of `state`'s highest vertex, each object placed as the layout

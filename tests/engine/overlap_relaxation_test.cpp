@@ -73,3 +73,34 @@ TEST_CASE("relaxation cannot separate cubes that do not fit: energy stays", "[re
   CHECK(r.energy < before);
   CHECK(r.deepest > relaxation.margin());
 }
+
+TEST_CASE("relaxation under a ceiling moves a cube below it (strip packing's lowered top)", "[relax]") {
+  const auto problem = cubes_in_unit_box(0.2, 1);
+  REQUIRE(problem);
+  State state;
+  state.objects = {cube_at(0, Vec3(0.5, 0.5, 0.5))};  // top at 0.6
+  const OverlapRelaxation relaxation(*problem, 24, 0.08, 0.01);
+  CHECK(relaxation.energy(state) == 0.0);
+  CHECK(relaxation.energy(state, 0.5) > 0.0);
+  const RelaxationResult r = relaxation.relax(state, {1}, 2000, nullptr, 0.5);
+  CHECK(r.settled);
+  CHECK(placed_object(*problem, r.state.objects[0]).box.hi.z() < 0.5);
+}
+
+TEST_CASE("relaxation measures a box container exactly: the wall margin holds to the sample", "[relax]") {
+  const auto problem = cubes_in_unit_box(0.2, 1);
+  REQUIRE(problem);
+  const OverlapRelaxation relaxation(*problem, 24, 0.08, 0.01);
+  const double m = relaxation.margin();
+  State state;
+  // The cube's face at x = 0.1 - 0.1 + gap from the wall x = 0.
+  state.objects = {cube_at(0, Vec3(0.1 + 0.5 * m, 0.5, 0.5))};
+  CHECK(relaxation.energy(state) > 0.0);
+  state.objects = {cube_at(0, Vec3(0.1 + 1.01 * m, 0.5, 0.5))};
+  CHECK(relaxation.energy(state) == 0.0);
+  // Outside the wall the energy grows with the depth.
+  state.objects = {cube_at(0, Vec3(0.05, 0.5, 0.5))};
+  const double shallow = relaxation.energy(state);
+  state.objects = {cube_at(0, Vec3(0.0, 0.5, 0.5))};
+  CHECK(relaxation.energy(state) > shallow);
+}
