@@ -85,6 +85,11 @@ struct Params {
   /// Gap kept between every item and the container's wall; negative: the
   /// same as `clearance`.
   double wall_clearance = -1.0;
+  /// Resolution of the overlap screen's level sets (Shape::level_set), in
+  /// voxels per shape's bounding radius; the container's field gets a quarter
+  /// of it per smallest shape radius. Coarser fields screen fewer close pairs
+  /// (more exact tests) but build faster (strip packing: 16).
+  double screen_voxels_per_radius = 48.0;
   std::uint64_t seed = 1;  ///< every random choice derives from it
   int threads = 0;         ///< pack() and grow_step() run their parallel loops in a task arena of this many threads (0 = TBB's default: all cores, or what a tbb::global_control allows)
 };

@@ -13,7 +13,9 @@ namespace ipack::engine {
 
 namespace {
 
-constexpr double kContainerVoxelsPerRadius = 12.0;
+// The container's field: this much coarser than the shapes' (12 voxels per
+// smallest radius at Params::screen_voxels_per_radius's default 48).
+constexpr double kContainerVoxelShare = 0.25;
 constexpr double kContainerVoxelBudget = 2e6;  // bounds build time and memory on large containers
 // Two parts written to a float file may each move by one shift toward the
 // other; a quarter more keeps them apart after that.
@@ -81,7 +83,7 @@ Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh 
     for (const geometry::LodLevel& level : shape.lods)
       shape.lod_samples.push_back(geometry::surface_samples(level.mesh, spacing));
 
-    shape.level_set = std::make_shared<vdb::LevelSet>(shape.mesh, shape.radius / vdb::kVoxelsPerRadius);
+    shape.level_set = std::make_shared<vdb::LevelSet>(shape.mesh, shape.radius / params.screen_voxels_per_radius);
 
     const int shape_index = int(problem->shapes.size());
     problem->shapes.push_back(std::move(shape));
@@ -101,7 +103,7 @@ Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh 
   double min_radius = std::numeric_limits<double>::infinity();
   for (const Shape& shape : problem->shapes) min_radius = std::min(min_radius, shape.radius);
   const double area = geometry::surface_area(problem->container);
-  const double voxel = std::max(min_radius / kContainerVoxelsPerRadius, std::sqrt(2.0 * vdb::kHalfWidth * area / kContainerVoxelBudget));
+  const double voxel = std::max(min_radius / (kContainerVoxelShare * params.screen_voxels_per_radius), std::sqrt(2.0 * vdb::kHalfWidth * area / kContainerVoxelBudget));
   problem->container_level_set = std::make_unique<vdb::LevelSet>(problem->container, voxel);
   return problem;
 }

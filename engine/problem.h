@@ -34,7 +34,7 @@ struct Shape {
   /// One vertex per connected component of `mesh` (every placement shares it).
   std::shared_ptr<const std::vector<int>> components;
   /// Signed distance field of the original mesh in rest coordinates (voxel
-  /// radius / vdb::kVoxelsPerRadius), for the guard's overlap screen.
+  /// radius / Params::screen_voxels_per_radius), for the guard's overlap screen.
   std::shared_ptr<const vdb::LevelSet> level_set;
   /// How every stage may turn objects of this shape (restrict_rotation).
   RotationMode rotation = RotationMode::kFree;

@@ -192,6 +192,7 @@ void apply_strip_defaults(Params& params) {
   if (params.relax.margin == defaults.margin) params.relax.margin = 0.06;
   if (params.relax.max_evaluations == defaults.max_evaluations) params.relax.max_evaluations = 500;
   params.lod.edge_ratios.clear();  // only growth reads the coarser levels
+  if (params.screen_voxels_per_radius == Params{}.screen_voxels_per_radius) params.screen_voxels_per_radius = 16.0;
 }
 
 double layout_height(const Problem& problem, const State& state) {

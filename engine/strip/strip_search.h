@@ -48,7 +48,10 @@ struct StripResult {
 /// instead of 1500, so that a lowering that does not come apart gives way
 /// to the next sooner (2.70 against 2.87 in 40 s). The meshes get no coarser
 /// levels of detail (params.lod.edge_ratios emptied): only growth reads them,
-/// and building them took about 0.5 s of strip21's start.
+/// and building them took about 0.5 s of strip21's start. The overlap
+/// screen's level sets get 16 voxels per radius instead of 48: at 48 they
+/// took 4.2 s of strip21's 4.6-s start (OpenVDB meshToLevelSet), at 16 the
+/// search starts after 1.0-1.5 s, and 5-s runs reach 3.26 instead of 4.69.
 void apply_strip_defaults(Params& params);
 
 /// Height of `state`'s highest vertex, each object placed as the layout
