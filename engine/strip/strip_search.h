@@ -51,7 +51,8 @@ struct StripResult {
 /// and building them took about 0.5 s of strip21's start. The overlap
 /// screen's level sets get 16 voxels per radius instead of 48: at 48 they
 /// took 4.2 s of strip21's 4.6-s start (OpenVDB meshToLevelSet), at 16 the
-/// search starts after 1.0-1.5 s, and 5-s runs reach 3.26 instead of 4.69.
+/// search starts after 1.0-1.6 s (strip21's 5-s median: 3.06 against the
+/// shelf start's 4.98, BENCHMARKS.md).
 void apply_strip_defaults(Params& params);
 
 /// Height of `state`'s highest vertex, each object placed as the layout
