@@ -11,9 +11,11 @@
 #include "engine/layout_io.h"
 #include "engine/object_geometry.h"
 #include "engine/pack.h"
+#include "engine/strip/strip_search.h"
 #include "engine/work_units.h"
 #include "geometry/mesh_check.h"
 #include "geometry/mesh_io.h"
+#include "geometry/shapes.h"
 
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
@@ -68,7 +70,7 @@ class StopSignals {
 // The files pack writes into --out, removed before a run so that none is
 // left from an earlier one beside the new ones.
 constexpr const char* kOwnedFiles[] = {"layout.json", "packed.ply", "packed.3mf", "packed.stl", "grown.ply",
-                                       "report.json"};
+                                       "report.json", "strip_box.off"};
 
 // An `ipack validate --json` report: the README's workflow writes it as
 // certificate.json into the output directory, where it describes the layout
@@ -269,6 +271,183 @@ class PackObserver : public ProgressPrinter {
   const engine::Problem* problem_ = nullptr;
 };
 
+
+// ---- Strip packing (pack --minimize-height) ----
+
+// What a strip run needs besides the scene: the footprint, the bound, the
+// outputs and the budgets.
+struct StripRun {
+  engine::Footprint footprint;
+  double max_height = 0.0;  // 0: no bound
+  fs::path out_dir;
+  std::string unit;
+  bool write_stl = false;
+  bool quiet = false;
+  int threads = 0;
+  Budgets budgets;
+};
+
+// The footprint's box is the container: the objects start on shelves in a
+// box as tall as the shelves.
+Result<std::unique_ptr<engine::Problem>> load_strip_problem(const Scene& scene, const StripRun& run,
+                                                             const Params& params, engine::State* start) {
+  std::vector<std::string> warnings;
+  std::vector<engine::ShapeInput> shapes;
+  double smallest = std::numeric_limits<double>::infinity();
+  for (const SceneObject& o : scene.objects) {
+    auto mesh = geometry::load_checked_mesh(o.mesh, &warnings);
+    if (!mesh) return mesh.error();
+    const geometry::Box3 box = geometry::bounding_box(mesh.value());
+    smallest = std::min(smallest, 0.5 * box.size().minCoeff());
+    shapes.push_back({o.mesh, std::move(mesh.value()), o.count, o.rotation});
+  }
+  if (!run.quiet)
+    for (const std::string& w : warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
+  // The shelves keep the asked gaps plus a share of the smallest object,
+  // far above the margin the written files need.
+  const double extra = 0.01 * smallest;
+  const double wall_gap = (params.wall_clearance >= 0.0 ? params.wall_clearance : params.clearance) + extra;
+  auto shelves = engine::shelf_layout(shapes, run.footprint, params.clearance + extra, wall_gap);
+  if (!shelves) return shelves.error();
+  const double top = std::max(shelves.value().height, run.max_height);
+  geometry::Mesh box = geometry::make_box(geometry::Vec3::Zero(), geometry::Vec3(run.footprint.width, run.footprint.depth, top));
+  auto problem = engine::build_problem((run.out_dir / "strip_box.off").string(), std::move(box), std::move(shapes), params);
+  if (!problem) return problem.error();
+  *start = engine::shelf_state(*problem.value(), shelves.value());
+  return problem;
+}
+
+nlohmann::json curve_json(const std::vector<engine::HeightPoint>& curve) {
+  nlohmann::json points = nlohmann::json::array();
+  for (const engine::HeightPoint& p : curve) points.push_back({{"seconds", p.seconds}, {"height", p.height}});
+  return points;
+}
+
+nlohmann::json strip_report(const engine::Problem& problem, const engine::StripResult& result, const Params& p,
+                            const engine::Layout& layout, const StripRun& run, bool fits) {
+  nlohmann::json params_json;
+  Params copy = p;
+  for (const ParamField& f : param_fields(copy)) std::visit([&](auto* field) { params_json[json_key(f)] = *field; }, f.field);
+  const char* stopped = g_stop_signal != 0 ? "signal" : engine::stop_reason_name(result.stop_reason);
+  return {
+      {"format", "ipack.report/1"},
+      {"mode", "minimize-height"},
+      {"certified", result.certificate.certified},
+      {"footprint", {run.footprint.width, run.footprint.depth}},
+      {"height", result.height},  // max z of the written vertices; the floor is z = 0
+      {"density", result.density},  // Σ V / (W · D · height)
+      {"container_top", result.top},  // strip_box.off's top: height + certified wall gap
+      {"max_height", run.max_height > 0.0 ? nlohmann::json(run.max_height) : nlohmann::json(nullptr)},
+      {"fits_max_height", fits},
+      {"coverage", layout.stats.coverage},  // of strip_box.off
+      {"container_volume", layout.stats.container_volume},
+      {"packed_volume", layout.stats.packed_volume},
+      {"seconds", layout.stats.seconds},
+      {"seed", p.seed},
+      {"threads", run.threads},
+      {"stopped", *stopped ? nlohmann::json(stopped) : nlohmann::json(nullptr)},
+      {"time_limit", run.budgets.time_limit},
+      {"work_limit", run.budgets.work_limit},
+      {"work", result.work},
+      {"peak_rss_bytes", peak_rss_bytes()},
+      {"counts",
+       {{"candidates", problem.candidates.size()},
+        {"placed", result.state.objects.size()},
+        {"unplaced", result.state.unplaced.size()},
+        {"lowerings", result.lowerings},
+        {"relaxations", result.relaxations},
+        {"accepted", result.accepted}}},
+      {"clearance", problem.clearance},
+      {"wall_clearance", problem.wall_clearance},
+      {"written_margin", problem.written_margin},
+      {"height_curve", curve_json(result.curve)},
+      {"params", params_json},
+  };
+}
+
+// Writes strip_box.off, layout.json, packed.ply, packed.3mf (packed.stl) and report.json.
+Status write_strip_outputs(const engine::Problem& problem, const engine::StripResult& result, const Params& params,
+                           const StripRun& run, double seconds, bool fits) {
+  Status written = geometry::write_mesh((run.out_dir / "strip_box.off").string(), result.container);
+  engine::Layout layout = make_layout(problem, result.state, run.out_dir, seconds, params.seed);
+  layout.stats.container_volume = geometry::signed_volume(result.container);
+  layout.stats.coverage = layout.stats.packed_volume / layout.stats.container_volume;
+  if (written) written = engine::write_layout((run.out_dir / "layout.json").string(), layout);
+  const std::vector<geometry::Mesh> parts = placed_meshes(problem, result.state);
+  if (written) written = geometry::write_mesh((run.out_dir / "packed.ply").string(), geometry::merge_meshes(parts));
+  if (written)
+    written = geometry::write_3mf_build((run.out_dir / "packed.3mf").string(),
+                                        engine::build_of(problem, result.state, geometry::unit_3mf(run.unit)));
+  if (written && run.write_stl)
+    written = geometry::write_mesh((run.out_dir / "packed.stl").string(), geometry::merge_meshes(parts));
+  if (written)
+    written = engine::write_file_atomically((run.out_dir / "report.json").string(),
+                                            strip_report(problem, result, params, layout, run, fits).dump(2) + "\n");
+  return written;
+}
+
+// What is wrong with a strip request ("" when nothing): --footprint belongs
+// to --minimize-height, which a scene's "footprint" implies; a strip needs
+// two sides > 0 and no container; --max-height belongs to a strip.
+std::string strip_defect(const Scene& scene, bool minimize_height, bool footprint_flag, bool max_height_flag) {
+  if (footprint_flag && !minimize_height) return "--footprint needs --minimize-height (strip packing)";
+  const bool strip = minimize_height || !scene.footprint.empty();
+  if (!strip) return max_height_flag ? "--max-height needs --minimize-height (strip packing)" : "";
+  if (!scene.container.empty())
+    return "--minimize-height: the scene has a container; a strip has a footprint instead (\"footprint\": [W, D])";
+  if (scene.footprint.size() != 2)
+    return "--minimize-height needs --footprint W D (or \"footprint\": [W, D] in the scene file)";
+  if (!(scene.footprint[0] > 0.0) || !(scene.footprint[1] > 0.0))
+    return "--footprint: both sides must be > 0 (got " + std::to_string(scene.footprint[0]) + " x " +
+           std::to_string(scene.footprint[1]) + ")";
+  if (max_height_flag && !(scene.max_height > 0.0)) return "--max-height must be > 0";
+  return "";
+}
+
+// Every object at full size in the footprint, as low as the budget allows.
+int run_strip(const Scene& scene, const StripRun& run, const Params& params, PackObserver& observer) {
+  engine::State start;
+  auto problem = load_strip_problem(scene, run, params, &start);
+  if (!problem) {
+    std::fprintf(stderr, "ipack pack: %s\n", problem.error().message.c_str());
+    return exit_code_of(problem.error());
+  }
+  std::error_code ec;
+  fs::create_directories(run.out_dir, ec);
+  if (ec) {
+    std::fprintf(stderr, "ipack pack: cannot create output directory %s: %s\n", run.out_dir.c_str(), ec.message().c_str());
+    return kExitBadInput;
+  }
+  if (Status cleared = clear_outputs(run.out_dir, run.quiet); !cleared) {
+    std::fprintf(stderr, "ipack pack: %s\n", cleared.error().message.c_str());
+    return kExitBadInput;
+  }
+  const engine::StripResult result = engine::minimize_height(*problem.value(), start, run.footprint, params, observer);
+  if (!result.certificate.certified || !result.state.unplaced.empty() ||
+      result.state.objects.size() != problem.value()->candidates.size()) {
+    std::fprintf(stderr, "ipack pack: internal error: the strip layout is not certified; nothing written\n");
+    return kExitInternal;
+  }
+  const bool fits = run.max_height <= 0.0 || result.height <= run.max_height;
+  if (Status written = write_strip_outputs(*problem.value(), result, params, run, observer.seconds(), fits); !written) {
+    std::fprintf(stderr, "ipack pack: %s\n", written.error().message.c_str());
+    return exit_code_of(written.error());
+  }
+  const char* stopped = g_stop_signal != 0 ? "signal" : engine::stop_reason_name(result.stop_reason);
+  std::printf("%s: all %zu objects at full size in %g x %g, height %.4f, density %.2f %%, certified (exact), %.1f s%s%s\n",
+              (run.out_dir / "layout.json").string().c_str(), result.state.objects.size(), run.footprint.width,
+              run.footprint.depth, result.height, 100.0 * result.density, observer.seconds(), *stopped ? " (stopped: " : "",
+              *stopped ? (std::string(stopped) + ")").c_str() : "");
+  if (g_stop_signal != 0) return 128 + g_stop_signal;
+  if (!fits) {
+    std::fprintf(stderr,
+                 "ipack pack: did not fit under --max-height %g: the lowest layout found is %.4f high (written, exit %d)\n",
+                 run.max_height, result.height, kExitDidNotFit);
+    return kExitDidNotFit;
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int run_pack(int argc, char** argv) {
@@ -296,6 +475,7 @@ int run_pack(int argc, char** argv) {
       "     rounds in a row without gain)\n"
       "  6. keep objects that reached full size, certify the layout exactly, write it\n\n"
       "Outputs in --out DIR: layout.json (ipack.layout/1), packed.ply (placed items merged),\n"
+      "strip_box.off (strip packing: the certified container),\n"
       "packed.3mf (the build for printers: one object per shape, named after its file, one build item\n"
       "per placed item with its transform, in --unit), packed.stl with --stl (placed items merged,\n"
       "binary), report.json (coverage, counts, stage times,\n"
@@ -314,8 +494,20 @@ int run_pack(int argc, char** argv) {
       "Repeatable runs: the same inputs, options, --seed and --threads give the same layout bit for bit\n"
       "(with the same library versions), but only without --time-limit: a time limit ends stages by\n"
       "the clock. --work-limit is the reproducible budget.\n\n"
-      "Exit codes: 0 done (also when --time-limit or --work-limit ended it), 2 bad input,\n"
-      "3 internal error, 130 / 143 stopped by SIGINT / SIGTERM.\n\n"
+      "Strip packing (--minimize-height --footprint W D, no --container): every object at full size in\n"
+      "the footprint [0, W] x [0, D] on the floor z = 0, as low as possible. The objects start on\n"
+      "shelves; then a ceiling is lowered over the best layout (5 % of its height, halved when it fails)\n"
+      "and the overlap relaxation pushes the objects apart under it, kept when the exact test passes.\n"
+      "It runs until --time-limit or --work-limit (without one, until the step is below 0.1 %). The\n"
+      "result is certified in strip_box.off (the footprint's box up to the height reached, which\n"
+      "layout.json names as its container); report.json and stdout give the height (max z of the\n"
+      "written vertices) and the density (volume / (W * D * height)), report.json also the height at\n"
+      "each improvement (height_curve). --max-height H: a lowest layout above H is still written, with\n"
+      "\"did not fit\" on stderr and exit 1. A scene file takes \"footprint\": [W, D] and \"max_height\": H\n"
+      "instead of \"container\". Here --relax-margin and --relax-evaluations default to 0.06 and 500\n"
+      "(sharp parts cross between samples at 0.01; a failed lowering gives way sooner).\n\n"
+      "Exit codes: 0 done (also when --time-limit or --work-limit ended it), 1 --max-height not met\n"
+      "(did not fit), 2 bad input, 3 internal error, 130 / 143 stopped by SIGINT / SIGTERM.\n\n"
       "Examples:\n"
       "  ipack pack --container data/scenes/box.off --object data/scenes/cube.off:40 --out out/cubes\n"
       "  ipack pack data/scenes/demo.json --out out/demo --time-limit 120\n"
@@ -323,7 +515,11 @@ int run_pack(int argc, char** argv) {
       "  ipack pack data/scenes/demo.json --out out/gap --clearance 0.01 --wall-clearance 0.02\n"
       "  ipack pack -c data/scenes/box.off -o data/scenes/cube.off:20:rot=z -o data/scenes/torus.off:5:rot=none \\\n"
       "      --out out/upright && ipack validate out/upright/layout.json --check-rotation\n"
-      "  ipack validate out/gap/layout.json --clearance 0.01 --wall-clearance 0.02\n",
+      "  ipack validate out/gap/layout.json --clearance 0.01 --wall-clearance 0.02\n"
+      "  ipack pack --minimize-height --footprint 1 1 -o data/scenes/cube.off:30 -o data/scenes/torus.off:4:rot=z \\\n"
+      "      --time-limit 60 --out out/strip          # lowest build of all 34 parts in a 1 x 1 footprint\n"
+      "  ipack pack --minimize-height --footprint 1 1 --max-height 0.2 -o data/scenes/cube.off:30 --out out/low \\\n"
+      "      --time-limit 10                          # exit 1, 'did not fit': 30 cubes of 0.008 need 0.24\n",
       "ipack pack"};
   std::string scene_path;
   std::string container;
@@ -337,6 +533,9 @@ int run_pack(int argc, char** argv) {
   std::string unit = "mm";
   bool write_stl = false;
   bool repair = false;
+  bool minimize_height = false;
+  std::vector<double> footprint;
+  double max_height = 0.0;
   Params params;
   app.add_option("scene", scene_path, "scene file (JSON, see README 'Scene file') instead of --container/--object");
   app.add_option("--container,-c", container, "container mesh (OFF, OBJ, STL, PLY)");
@@ -371,6 +570,17 @@ int run_pack(int argc, char** argv) {
   app.add_flag("--repair", repair,
                "repair meshes that `ipack info` refuses, in memory (as `ipack repair`); each repaired mesh is "
                "written into --out as STEM.repaired.off, and the layout refers to it");
+  app.add_flag("--minimize-height", minimize_height,
+               "strip packing: place every object at full size in the --footprint and minimize the height they "
+               "reach (no --container: the footprint's box is the container); with --time-limit or --work-limit "
+               "it searches until the budget ends");
+  app.add_option("--footprint", footprint, "W D: the strip's footprint [0, W] x [0, D] at z = 0 (--minimize-height)")
+      ->expected(2)
+      ->check(value_in(kNonNegative));
+  app.add_option("--max-height", max_height,
+                 "with --minimize-height: the height the objects must stay under; a lowest layout above it is "
+                 "still written, with \"did not fit\" on stderr and exit 1")
+      ->check(value_in(kNonNegative));
   app.add_flag("--quiet,-q", quiet, "no progress on stderr");
   app.add_flag("--verbose,-v", verbose, "also print where each growth iteration's time went");
   add_param_flags(app, params);
@@ -389,12 +599,21 @@ int run_pack(int argc, char** argv) {
     }
     scene = std::move(loaded.value());
   } else {
-    auto parsed = scene_from_arguments(container, objects);
+    auto parsed = scene_from_arguments(container, objects, minimize_height || !footprint.empty());
     if (!parsed) {
       std::fprintf(stderr, "ipack pack: %s\n", parsed.error().message.c_str());
       return kExitBadInput;
     }
     scene = std::move(parsed.value());
+  }
+
+  if (!footprint.empty()) scene.footprint = footprint;
+  if (app.count("--max-height") > 0) scene.max_height = max_height;
+  if (const std::string defect =
+          strip_defect(scene, minimize_height, !footprint.empty(), app.count("--max-height") > 0);
+      !defect.empty()) {
+    std::fprintf(stderr, "ipack pack: %s\n", defect.c_str());
+    return kExitBadInput;
   }
 
   // The process-wide bound covers what runs outside the engine's own arena
@@ -411,6 +630,17 @@ int run_pack(int argc, char** argv) {
   observer.set_time_limit(time_limit);
   observer.set_work_limit(work_limit);
   observer.watch_flag(&g_stop_signal);
+  if (!scene.footprint.empty()) {
+    if (repair) {
+      std::fprintf(stderr, "ipack pack: --repair is not supported with --minimize-height yet: repair the meshes "
+                           "first with `ipack repair IN OUT`\n");
+      return kExitBadInput;
+    }
+    const StripRun run{{scene.footprint[0], scene.footprint[1]}, scene.max_height, out_dir, unit, write_stl, quiet,
+                       threads, {time_limit, work_limit}};
+    engine::apply_strip_defaults(params);
+    return run_strip(scene, run, params, observer);
+  }
   std::vector<RepairedFile> repaired;
   auto problem = load_problem(scene, params, quiet, repair, out_dir, &repaired);
   if (!problem) {
