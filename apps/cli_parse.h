@@ -16,6 +16,12 @@
 
 namespace ipack::apps {
 
+/// Makes --help show each option as `--name TYPE` and its accepted values and
+/// default after the description, "(a whole number from 1 to 1000; default 6)",
+/// instead of CLI11's `--name INT:a whole number from 1 to 1000=6`.
+/// @param app the subcommand's parser
+void use_help_format(CLI::App& app);
+
 /// Parses the command line into the options declared on `app`; on --help or a
 /// usage error CLI11 prints the help text or the error itself.
 /// @param app the subcommand's parser, all options already declared
@@ -25,6 +31,7 @@ namespace ipack::apps {
 ///         otherwise the exit code to return at once: kExitOk after --help,
 ///         kExitBadInput after a usage error
 [[nodiscard]] inline std::optional<int> parse_arguments(CLI::App& app, int argc, char** argv) {
+  use_help_format(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -44,6 +51,8 @@ inline const ValueRange kAnyFinite{-std::numeric_limits<double>::infinity(), std
                                    false};
 /// A finite number >= 0 (times, clearances).
 inline const ValueRange kNonNegative{0.0, std::numeric_limits<double>::infinity(), false};
+/// A whole number >= 0 (work units).
+inline const ValueRange kWholeNonNegative{0.0, std::numeric_limits<double>::infinity(), true};
 /// --threads: 0 (all cores) to 4096.
 inline const ValueRange kThreadCount{0.0, 4096.0, true};
 

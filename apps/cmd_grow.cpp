@@ -77,15 +77,15 @@ int run_grow(int argc, char** argv) {
   params.lod.edge_ratios = {};
   int iterations = 100;
   double tolerance = 1e-4;
-  app.add_option("--container", container_path, "container mesh (closed)")->required();
+  app.add_option("--container,-c", container_path, "container mesh (closed)")->required();
   app.add_option("--object", object_path, "object mesh (closed)")->required();
-  app.add_option("--out", out_dir, "directory for grown.off, container.off and layout.json");
+  app.add_option("--out,-o", out_dir, "directory for grown.off, container.off and layout.json");
   // The settings pack also has are checked against pack's ranges.
   const std::vector<ParamField> fields = param_fields(params);
   app.add_option("--seed", params.seed, "seed of the tetrahedralization jitter")
       ->capture_default_str()
       ->check(unsigned_64());
-  app.add_option("--max-rotation", params.growth.max_rotation, "rotation bound per step, radians (pi/12)")
+  app.add_option("--max-rotation", params.growth.max_rotation, "rotation bound per step, radians")
       ->capture_default_str()
       ->check(value_in(value_range(*find_param(fields, "max-rotation"))));
   app.add_option("--iterations", iterations, "iteration limit")

@@ -42,7 +42,7 @@ int run_info(int argc, char** argv) {
                "code is 2 if any mesh is defective (unreadable, open, non-manifold, ...).",
                "ipack info"};
   std::vector<std::string> files;
-  app.add_option("meshes", files, "mesh files (.off .obj .stl .ply)")->required();
+  app.add_option("meshes", files, "mesh files (.off .obj .stl .ply .3mf; a 3MF build is checked as one mesh of its placed items)")->required();
   app.footer(
       "examples:\n"
       "  ipack info data/scenes/box.off data/scenes/l_piece_0.off\n"

@@ -20,7 +20,9 @@
 #include <tbb/global_control.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -262,6 +264,24 @@ class PackObserver : public ProgressPrinter {
   const engine::Problem* problem_ = nullptr;
 };
 
+// `-o` was --object in pack before it became --out, as in every command: a
+// mesh after -o is that old use, refused with a pointer to --object rather
+// than taken as an output directory named after the mesh.
+std::string old_object_flag(int argc, char** argv) {
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::strcmp(argv[i], "-o") != 0) continue;
+    const std::string value = argv[i + 1];
+    const std::string mesh = value.substr(0, value.find(':', value.size() > 2 && value[1] == ':' ? 2 : 0));
+    std::string ext = fs::path(mesh).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    std::error_code ec;
+    if (ext == ".off" || ext == ".obj" || ext == ".stl" || ext == ".ply" || ext == ".3mf" ||
+        fs::is_regular_file(mesh, ec))
+      return "-o is --out (the output directory) in every ipack command; give object meshes with --object " + value;
+  }
+  return "";
+}
+
 }  // namespace
 
 int run_pack(int argc, char** argv) {
@@ -307,6 +327,8 @@ int run_pack(int argc, char** argv) {
       "Repeatable runs: the same inputs, options, --seed and --threads give the same layout bit for bit\n"
       "(with the same library versions), but only without --time-limit: a time limit ends stages by\n"
       "the clock. --work-limit is the reproducible budget.\n\n"
+      "Units: lengths (clearances, mesh coordinates) are in the meshes' own units, times in seconds,\n"
+      "angles in radians. -o is --out, as in every ipack command (objects: --object).\n\n"
       "Exit codes: 0 done (also when --time-limit or --work-limit ended it), 2 bad input,\n"
       "3 internal error, 130 / 143 stopped by SIGINT / SIGTERM.\n\n"
       "Examples:\n"
@@ -314,8 +336,8 @@ int run_pack(int argc, char** argv) {
       "  ipack pack data/scenes/demo.json --out out/demo --time-limit 120\n"
       "  ipack pack data/scenes/demo.json --out out/demo --unit inch --stl   # 3MF in inches, and an STL\n"
       "  ipack pack data/scenes/demo.json --out out/gap --clearance 0.01 --wall-clearance 0.02\n"
-      "  ipack pack -c data/scenes/box.off -o data/scenes/cube.off:20:rot=z -o data/scenes/torus.off:5:rot=none \\\n"
-      "      --out out/upright && ipack validate out/upright/layout.json --check-rotation\n"
+      "  ipack pack -c data/scenes/box.off --object data/scenes/cube.off:20:rot=z \\\n"
+      "      --object data/scenes/torus.off:5:rot=none -o out/upright && ipack validate out/upright/layout.json --check-rotation\n"
       "  ipack validate out/gap/layout.json --clearance 0.01 --wall-clearance 0.02\n",
       "ipack pack"};
   std::string scene_path;
@@ -331,18 +353,20 @@ int run_pack(int argc, char** argv) {
   bool write_stl = false;
   Params params;
   app.add_option("scene", scene_path, "scene file (JSON, see README 'Scene file') instead of --container/--object");
-  app.add_option("--container,-c", container, "container mesh (OFF, OBJ, STL, PLY)");
-  app.add_option("--object,-o", objects,
-                 "object mesh with optional copy count and rotation, MESH[:COUNT][:rot=free|z|none] (repeatable): "
-                 "z turns it about the container's z axis only (keeps its print orientation), none not at all");
-  app.add_option("--out", out_dir, "output directory (created)")->required();
+  app.add_option("--container,-c", container, "container mesh (OFF, OBJ, STL, PLY, 3MF)");
+  app.add_option("--object", objects,
+                 "object mesh with optional copy count and rotation, MESH[:COUNT][:rot=free|z|none] (repeatable; "
+                 "COUNT default 1, rot default free): z turns it about the container's z axis only (keeps its print "
+                 "orientation), none not at all");
+  app.add_option("--out,-o", out_dir, "output directory (created)")->required();
   app.add_option("--seed", params.seed,
                  "random seed; same seed and thread count give the same layout (unless --time-limit ends a stage)")
       ->capture_default_str()
       ->check(unsigned_64());
   app.add_option("--time-limit", time_limit,
-                 "stop at the next safe point after this many seconds (0 = none); stages share the time by the "
-                 "clock, so the layout then depends on the machine's speed and load")
+                 "seconds after which the run stops at its next safe point (0 = none); stages share the time by the "
+                 "clock, so the layout then depends on the machine's speed and load; progress shows the time left")
+      ->capture_default_str()
       ->check(value_in(kNonNegative));
   app.add_option("--work-limit", work_limit,
                  "stop at the next safe point after this much work (0 = none): a budget that, unlike "
@@ -351,8 +375,10 @@ int run_pack(int argc, char** argv) {
                      std::to_string(engine::kWorkPerGrowthStep) +
                      " per growth step of any stage or search for holes (a unit is about 10 ms on 2 cores); "
                      "report.json gives the work a run used. Stages share it as they share a time limit")
-      ->check(value_in(kNonNegative));
+      ->capture_default_str()
+      ->check(value_in(kWholeNonNegative));
   app.add_option("--threads", threads, "worker threads, bounding every parallel loop (0 = all cores)")
+      ->capture_default_str()
       ->check(value_in(kThreadCount));
   app.add_option("--unit", unit,
                  "unit of the meshes' numbers, written into packed.3mf (meshes carry none; slicers scale by it): "
@@ -363,6 +389,10 @@ int run_pack(int argc, char** argv) {
   app.add_flag("--quiet,-q", quiet, "no progress on stderr");
   app.add_flag("--verbose,-v", verbose, "also print where each growth iteration's time went");
   add_param_flags(app, params);
+  if (const std::string old = old_object_flag(argc, argv); !old.empty()) {
+    std::fprintf(stderr, "ipack pack: %s\n", old.c_str());
+    return kExitBadInput;
+  }
   if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
 
   Scene scene;

@@ -10,7 +10,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include <cctype>
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <optional>
 
@@ -52,6 +54,14 @@ std::vector<geometry::Mesh> split_components(const geometry::Mesh& mesh) {
   return parts;
 }
 
+// ipack links libpng and no JPEG or other image encoder: any other
+// extension would get PNG bytes under a misleading name.
+bool is_png_name(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".png";
+}
+
 }  // namespace
 
 int run_render(int argc, char** argv) {
@@ -66,9 +76,9 @@ int run_render(int argc, char** argv) {
   std::vector<double> view;
   RenderOptions options;
   app.add_option("layout", layout_path, "layout file (ipack.layout/1)");
-  app.add_option("--container", container_path, "instead of a layout: container mesh ...");
+  app.add_option("--container,-c", container_path, "instead of a layout: container mesh ...");
   app.add_option("--items", items_path, "... and one mesh of all items (e.g. pack's grown.ply); components get colours");
-  app.add_option("--out", out, "PNG file to write")->required();
+  app.add_option("--out,-o", out, "PNG file to write (.png; other formats are refused)")->required();
   app.add_option("--width", options.width, "image width in pixels")
       ->capture_default_str()
       ->check(value_in({16, 8000, true}));
@@ -82,6 +92,10 @@ int run_render(int argc, char** argv) {
   bool no_container = false;
   app.add_flag("--no-container", no_container, "do not draw the container's walls");
   if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
+  if (!is_png_name(out)) {
+    std::fprintf(stderr, "ipack render: %s: render writes PNG only; give --out a name ending in .png\n", out.c_str());
+    return kExitBadInput;
+  }
   if (view.size() == 3) options.view_direction = geometry::Vec3(view[0], view[1], view[2]);
   if (options.view_direction.norm() == 0) {
     std::fprintf(stderr, "ipack render: --view must not be zero\n");

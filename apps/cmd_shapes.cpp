@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -38,11 +39,63 @@ int emit(const geometry::Mesh& mesh_in, const std::string& path) {
   return kExitOk;
 }
 
+// The options each kind takes; any other shape option given is an error
+// naming it, not silently ignored (--radius means nothing to a cube).
+struct KindOptions {
+  const char* kind;
+  std::vector<const char*> options;
+};
+
+const std::vector<KindOptions>& kind_options() {
+  static const std::vector<KindOptions> table = {
+      {"cube", {"--size"}},
+      {"box", {"--size"}},
+      {"sphere", {"--radius", "--segments", "--rings"}},
+      {"ellipsoid", {"--radii", "--segments", "--rings"}},
+      {"torus", {"--major", "--minor", "--segments", "--tube-segments"}},
+      {"cylinder", {"--radius", "--height", "--segments"}},
+      {"tetrahedron", {"--size"}},
+      {"l-piece", {"--size", "--index"}},
+      {"cube-pieces", {"--size", "--n", "--format"}},
+  };
+  return table;
+}
+
+// Every shape option, for the check below (--out and --center apply to all kinds).
+constexpr const char* kShapeOptions[] = {"--size",  "--radius", "--radii",         "--height", "--major", "--minor",
+                                         "--segments", "--rings", "--tube-segments", "--index", "--n",     "--format"};
+
+std::string kind_names() {
+  std::string names;
+  for (const KindOptions& k : kind_options()) names += (names.empty() ? "" : " ") + std::string(k.kind);
+  return names;
+}
+
+// "" when every given option applies to `kind`, else the error naming the first that does not.
+std::string inapplicable_option(const CLI::App& app, const std::string& kind) {
+  for (const KindOptions& k : kind_options()) {
+    if (kind != k.kind) continue;
+    for (const char* option : kShapeOptions) {
+      if (app.count(option) == 0) continue;
+      const bool applies = std::find_if(k.options.begin(), k.options.end(), [&](const char* o) {
+                             return std::string(o) == option;
+                           }) != k.options.end();
+      if (applies) continue;
+      std::string takes;
+      for (const char* o : k.options) takes += (takes.empty() ? "" : ", ") + std::string(o);
+      return std::string(option) + " does not apply to a " + kind + " (a " + kind + " takes " + takes +
+             ", --center and --out)";
+    }
+  }
+  return "";
+}
+
 }  // namespace
 
 int run_shapes(int argc, char** argv) {
   CLI::App app{"Write a procedural closed, outward-oriented triangle mesh (checked before writing).\n"
-               "kinds: cube box sphere ellipsoid torus cylinder tetrahedron l-piece cube-pieces",
+               "kinds: " + kind_names() + "\n"
+               "Lengths are in mesh units (a mesh file carries none; pack's --unit says what they are).",
                "ipack shapes"};
   std::string kind, out, format = "off";
   std::vector<double> size;
@@ -50,25 +103,33 @@ int run_shapes(int argc, char** argv) {
   std::vector<double> center = {0, 0, 0};
   double radius = 0.5, height = 1.0, major = 1.0, minor = 0.25;
   int segments = 0, rings = 0, tube_segments = 0, index = 0, n = 4;
+  const ValueRange kTessellation{3, 4096, true};
   app.add_option("kind", kind, "shape kind (see above)")->required();
   app.add_option("--out,-o", out, "output file (.off .obj .ply .stl .3mf); a directory for cube-pieces")->required();
   app.add_option("--size", size,
-                 "cube/tetrahedron/l-piece/cube-pieces: one edge length (default 1)->check(value_in(kAnyFinite)); box: "
-                 "X Y Z (default 1 1 1)")
-      ->expected(1, 3);
-  app.add_option("--radius", radius, "sphere, cylinder radius (default 0.5)")->check(value_in(kAnyFinite));
+                 "cube/tetrahedron/l-piece/cube-pieces: one edge length (default 1); box: X Y Z (default 1 1 1)")
+      ->expected(1, 3)
+      ->check(value_in(kAnyFinite));
+  app.add_option("--radius", radius, "sphere, cylinder radius")->capture_default_str()->check(value_in(kAnyFinite));
   app.add_option("--radii", radii, "ellipsoid semi-axes A B C (default 1 0.5 0.25)")
       ->expected(3)
       ->check(value_in(kAnyFinite));
-  app.add_option("--height", height, "cylinder height (default 1)")->check(value_in(kAnyFinite));
-  app.add_option("--major", major, "torus ring radius R (default 1)")->check(value_in(kAnyFinite));
-  app.add_option("--minor", minor, "torus tube radius r < R (default 0.25)")->check(value_in(kAnyFinite));
-  app.add_option("--segments", segments, "sphere/ellipsoid/torus/cylinder segments around z (>= 3)");
-  app.add_option("--rings", rings, "sphere/ellipsoid latitude rings (>= 2)");
-  app.add_option("--tube-segments", tube_segments, "torus segments around the tube (>= 3)");
-  app.add_option("--index", index, "l-piece: which half, 0 or 1 (1 is 0 turned 180 deg about the cube's z axis)");
-  app.add_option("--n", n, "cube-pieces: pieces per axis (default 4: the 64 cubes of Fig. 12)");
-  app.add_option("--format", format, "cube-pieces: file extension of the pieces (default off)");
+  app.add_option("--height", height, "cylinder height")->capture_default_str()->check(value_in(kAnyFinite));
+  app.add_option("--major", major, "torus ring radius R")->capture_default_str()->check(value_in(kAnyFinite));
+  app.add_option("--minor", minor, "torus tube radius r < R")->capture_default_str()->check(value_in(kAnyFinite));
+  app.add_option("--segments", segments,
+                 "sphere/ellipsoid/torus/cylinder segments around z (default 24; torus 32)")
+      ->check(value_in(kTessellation));
+  app.add_option("--rings", rings, "sphere/ellipsoid latitude rings (default 12)")->check(value_in({2, 4096, true}));
+  app.add_option("--tube-segments", tube_segments, "torus segments around the tube (default 16)")
+      ->check(value_in(kTessellation));
+  app.add_option("--index", index, "l-piece: which half (1 is 0 turned 180 deg about the cube's z axis)")
+      ->capture_default_str()
+      ->check(value_in({0, 1, true}));
+  app.add_option("--n", n, "cube-pieces: pieces per axis (4: the 64 cubes of Fig. 12)")
+      ->capture_default_str()
+      ->check(value_in({1, 32, true}));
+  app.add_option("--format", format, "cube-pieces: file extension of the pieces")->capture_default_str();
   app.add_option("--center", center, "translate the shape so its origin lands here (default 0 0 0)")
       ->expected(3)
       ->check(value_in(kAnyFinite));
@@ -82,8 +143,12 @@ int run_shapes(int argc, char** argv) {
       "  ipack shapes cube-pieces --size 1 --n 4 --out pieces/     # Fig. 12, 64 files\n"
       "the cube, box, sphere, ellipsoid, torus, cylinder and tetrahedron are centred at the\n"
       "origin; l-piece and cube-pieces sit in place inside their parent cube ([0,s]^3 and\n"
-      "[-s/2,s/2]^3). Exit codes: 0 written, 2 bad arguments or unwritable output.");
+      "[-s/2,s/2]^3). An option the kind does not take (cube --radius) is an error.\n"
+      "Exit codes: 0 written, 2 bad arguments or unwritable output.");
   if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
+  if (std::none_of(kind_options().begin(), kind_options().end(), [&](const KindOptions& k) { return kind == k.kind; }))
+    return bad("unknown kind '" + kind + "' (kinds: " + kind_names() + ")");
+  if (const std::string wrong = inapplicable_option(app, kind); !wrong.empty()) return bad(wrong);
 
   for (double x : size)
     if (!positive(x)) return bad("--size values must be positive");
@@ -92,10 +157,6 @@ int run_shapes(int argc, char** argv) {
   for (double c : center)
     if (!std::isfinite(c)) return bad("--center must be finite");
   const double edge = size.empty() ? 1.0 : size[0];
-  if (segments != 0 && segments < 3) return bad("--segments must be at least 3");
-  if (rings != 0 && rings < 2) return bad("--rings must be at least 2");
-  if (tube_segments != 0 && tube_segments < 3) return bad("--tube-segments must be at least 3");
-  if (segments > 4096 || rings > 4096 || tube_segments > 4096) return bad("tessellation above 4096 is not supported");
 
   const geometry::Vec3 shift(center[0], center[1], center[2]);
   auto moved = [&](geometry::Mesh m) {
@@ -130,11 +191,9 @@ int run_shapes(int argc, char** argv) {
   }
   if (kind == "tetrahedron") return emit(moved(geometry::make_tetrahedron(edge)), out);
   if (kind == "l-piece") {
-    if (index != 0 && index != 1) return bad("--index must be 0 or 1");
     return emit(moved(geometry::make_l_piece(edge, index)), out);
   }
   if (kind == "cube-pieces") {
-    if (n < 1 || n > 32) return bad("--n must be between 1 and 32");
     std::error_code ec;
     std::filesystem::create_directories(out, ec);
     if (ec || !std::filesystem::is_directory(out)) return bad(out + ": cannot create output directory");

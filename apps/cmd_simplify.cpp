@@ -26,7 +26,7 @@ int run_simplify(int argc, char** argv) {
   std::string in, out;
   int vertices = 0;
   double ratio = 0.0;
-  app.add_option("input", in, "mesh to simplify (.off .obj .stl .ply)")->required();
+  app.add_option("input", in, "mesh to simplify (.off .obj .stl .ply .3mf)")->required();
   app.add_option("output", out, "mesh to write (.off .obj .stl .ply .3mf)")->required();
   auto* by_count =
       app.add_option("--vertices", vertices, "target number of vertices (>= 4)")->check(value_in({4, 1 << 30, true}));

@@ -162,7 +162,7 @@ int run_validate(int argc, char** argv) {
   bool check_rotation = false;
   app.add_option("input", input_path, "layout file (ipack.layout/1), or a 3MF build (.3mf) with --container")
       ->required();
-  app.add_option("--container", container_path, "container mesh of a 3MF build (a layout names its own)");
+  app.add_option("--container,-c", container_path, "container mesh of a 3MF build (a layout names its own)");
   app.add_option("--clearance", clearance, "required gap between items and to the container wall (mesh units)")
       ->check(value_in(kNonNegative));
   app.add_option("--wall-clearance", wall_clearance,
@@ -172,7 +172,9 @@ int run_validate(int argc, char** argv) {
               "also refuse an item whose rotation is not of its layout's rotation_mode (z: about the z axis only, "
               "third row and column (0, 0, 1); none: the identity), as pack's MESH:rot=z|none asked");
   app.add_option("--json", json_path, "also write a machine-readable report here");
-  app.add_option("--threads", threads, "worker threads (0 = all cores)")->check(value_in(kThreadCount));
+  app.add_option("--threads", threads, "worker threads (0 = all cores)")
+      ->capture_default_str()
+      ->check(value_in(kThreadCount));
   app.footer(
       "examples:\n"
       "  ipack validate result/layout.json --clearance 0.001 --json result/validate.json\n"

@@ -686,13 +686,29 @@ Status validate_indices(const std::string& path, const Mesh& m) {
   return Ok{};
 }
 
+// A 3MF file as one mesh: its build items placed (world coordinates), or
+// its objects as they are when the build places none.
+Result<Mesh> read_3mf_as_mesh(const std::string& path) {
+  Result<Build3mf> build = read_3mf_build(path);
+  if (!build) return build.error();
+  if (build->items.empty()) return merge_meshes(build->objects);
+  std::vector<Mesh> placed;
+  for (const Build3mfItem& item : build->items) {
+    Mesh mesh = build->objects[std::size_t(item.object)];
+    for (Vec3& v : mesh.vertices) v = item.linear * v + item.translation;
+    placed.push_back(std::move(mesh));
+  }
+  return merge_meshes(placed);
+}
+
 }  // namespace
 
 Result<Mesh> read_mesh(const std::string& path) {
   const std::string ext = lower_extension(path);
+  if (ext == ".3mf") return read_3mf_as_mesh(path);
   if (ext != ".off" && ext != ".obj" && ext != ".stl" && ext != ".ply")
     return err(ErrorKind::kUnsupportedFormat, path,
-               "unsupported mesh extension '" + ext + "' (use .off .obj .stl .ply)");
+               "unsupported mesh extension '" + ext + "' (use .off .obj .stl .ply .3mf)");
   Result<std::string> data = slurp(path);
   if (!data) return data.error();
   const std::string_view text = *data;

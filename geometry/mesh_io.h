@@ -1,5 +1,5 @@
 #pragma once
-// Mesh files: OFF (also COFF/NOFF), OBJ, STL (ASCII and binary), PLY in;
+// Mesh files: OFF (also COFF/NOFF), OBJ, STL (ASCII and binary), PLY, 3MF in;
 // OFF, OBJ, STL, PLY and 3MF out. 3MF builds (objects and transforms) are in
 // mesh_io_3mf.h, included here.
 
@@ -12,9 +12,11 @@
 
 namespace ipack::geometry {
 
-/// Reads a triangle mesh by extension (.off .obj .stl .ply, case-insensitive).
-/// Polygons are fan-triangulated; an ASCII STL with several solids gives one
-/// mesh of all their facets. No topological checks (see mesh_check.h), but
+/// Reads a triangle mesh by extension (.off .obj .stl .ply .3mf,
+/// case-insensitive). Polygons are fan-triangulated; an ASCII STL with several
+/// solids gives one mesh of all their facets; a 3MF file gives one mesh of its
+/// build items at their transforms (its objects as they are if the build
+/// places none), coordinates as floats as 3MF stores them. No topological checks (see mesh_check.h), but
 /// unreadable/truncated files, headers declaring more than the file holds, bad
 /// indices and non-finite coordinates are errors that name the file and the
 /// defect. Only regular files of at most kMaxMeshFileBytes (2 GiB) are read:

@@ -340,6 +340,32 @@ TEST_CASE("PLY elements without properties are skipped however large their count
   CHECK(seconds < 1.0);
 }
 
+TEST_CASE("read_mesh takes a 3MF file as one mesh of its build items at their transforms", "[mesh_io]") {
+  const test::TempDir dir("io_3mf_mesh");
+  Build3mf build;
+  build.objects = {make_cube(1.0)};
+  Build3mfItem left, right;
+  left.translation = Vec3(-2, 0, 0);
+  right.linear << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  right.translation = Vec3(2, 0, 0.5);
+  build.items = {left, right};
+  REQUIRE(write_3mf_build(dir.file("two.3mf"), build).ok());
+  Result<Mesh> two = read_mesh(dir.file("two.3mf"));
+  INFO((two ? "" : two.error().message));
+  REQUIRE(two.ok());
+  CHECK(two->vertices.size() == 16);
+  CHECK(two->faces.size() == 24);
+  const Box3 box = bounding_box(*two);
+  CHECK(box.lo == Vec3(-2.5, -0.5, -0.5));
+  CHECK(box.hi == Vec3(2.5, 0.5, 1.0));
+  // What write_mesh writes as .3mf reads back as the same mesh (coordinates as floats).
+  REQUIRE(write_mesh(dir.file("cube.3mf"), make_cube(0.5)).ok());
+  Result<Mesh> cube = read_mesh(dir.file("cube.3mf"));
+  REQUIRE(cube.ok());
+  CHECK(cube->vertices == make_cube(0.5).vertices);
+  CHECK(cube->faces == make_cube(0.5).faces);
+}
+
 TEST_CASE("a 3MF build's objects and item transforms read back as written", "[mesh_io]") {
   const test::TempDir dir("io_3mf_build");
   Build3mf build;

@@ -1,0 +1,131 @@
+// What a new user runs into first (issue 14, section 1): options that do not
+// apply are refused by name, --help gives types, ranges, defaults and units,
+// -o is --out everywhere, formats are what their names say.
+
+#include "support/fixtures.h"
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <string>
+
+namespace fs = std::filesystem;
+using ipack::test::run_ipack;
+using ipack::test::TempDir;
+
+namespace {
+
+const std::string kScenes = std::string(IPACK_SOURCE_DIR) + "/data/scenes/";
+
+bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
+}  // namespace
+
+TEST_CASE("ipack shapes refuses an option its kind does not take, naming both", "[usability]") {
+  const TempDir dir("shapes_options");
+  const std::string out = dir.file("x.off");
+  const std::pair<const char*, const char*> cases[] = {{"cube --radius 3", "--radius"},
+                                                       {"sphere --size 1", "--size"},
+                                                       {"torus --height 2", "--height"},
+                                                       {"box --index 1", "--index"},
+                                                       {"cylinder --rings 5", "--rings"}};
+  for (const auto& [args, option] : cases) {
+    const auto run = run_ipack(std::string("shapes ") + args + " --out " + out);
+    INFO(args << "\n" << run.output);
+    CHECK(run.exit_code == 2);
+    const std::string kind = std::string(args).substr(0, std::string(args).find(' '));
+    CHECK(has(run.output, std::string(option) + " does not apply to a " + kind));
+    CHECK_FALSE(fs::exists(out));
+  }
+  // What does apply still works, with -o as --out.
+  CHECK(run_ipack("shapes cylinder --radius 0.2 --height 1 --segments 12 -o " + out).exit_code == 0);
+  CHECK(fs::exists(out));
+}
+
+TEST_CASE("--help shows integer options as integers with their range and default, and the units", "[usability]") {
+  const auto pack = run_ipack("pack --help");
+  REQUIRE(pack.exit_code == 0);
+  CHECK(has(pack.output, "--iterations INT "));
+  CHECK(has(pack.output, "(a whole number from 1 to 1000; default 6)"));
+  CHECK(has(pack.output, "--work-limit INT "));
+  CHECK(has(pack.output, "(a whole number >= 0; default 0)"));
+  CHECK(has(pack.output, "--threads INT "));
+  CHECK(has(pack.output, "(a whole number from 0 to 4096; default 0)"));
+  CHECK(has(pack.output, "--time-limit FLOAT "));
+  CHECK(has(pack.output, "seconds after which"));
+  CHECK(has(pack.output, "(a number >= 0; default 0)"));
+  CHECK(has(pack.output, "COUNT default 1"));
+  CHECK(has(pack.output, "in the meshes' own units"));
+  // CLI11's own rendering ("INT:a whole number ...=6") is gone everywhere.
+  for (const char* command : {"pack", "shapes", "grow", "render", "validate", "info", "simplify"}) {
+    const auto help = run_ipack(std::string(command) + " --help");
+    INFO(command << "\n" << help.output);
+    CHECK(help.exit_code == 0);
+    CHECK_FALSE(has(help.output, "INT:"));
+    CHECK_FALSE(has(help.output, "FLOAT:"));
+    CHECK_FALSE(has(help.output, "->check"));
+  }
+  const auto shapes = run_ipack("shapes --help");
+  CHECK(has(shapes.output, "--segments INT "));
+  CHECK(has(shapes.output, "(a whole number from 3 to 4096)"));
+  CHECK(has(shapes.output, "Lengths are in mesh units"));
+}
+
+TEST_CASE("-o is --out in every command; pack's old -o MESH points to --object", "[usability]") {
+  const TempDir dir("o_is_out");
+  const auto old = run_ipack("pack -c " + kScenes + "box.off -o " + kScenes + "cube.off:3 --out " + dir.file("p"));
+  INFO(old.output);
+  CHECK(old.exit_code == 2);
+  CHECK(has(old.output, "-o is --out"));
+  CHECK(has(old.output, "--object " + kScenes + "cube.off:3"));
+  CHECK_FALSE(fs::exists(dir.file("p")));
+
+  const auto pack = run_ipack("pack -c " + kScenes + "box.off --object " + kScenes +
+                              "cube.off:2 --iterations 1 --regrow-rounds 0 --relax-attempts 0 --fill-failures 0 "
+                              "--quiet -o " + dir.file("p"));
+  INFO(pack.output);
+  CHECK(pack.exit_code == 0);
+  CHECK(fs::exists(dir.file("p/layout.json")));
+  const auto render = run_ipack("render " + dir.file("p/layout.json") + " --width 64 --height 48 -o " + dir.file("p.png"));
+  CHECK(render.exit_code == 0);
+  CHECK(fs::exists(dir.file("p.png")));
+  const auto grow = run_ipack("grow -c " + kScenes + "box.off --object " + kScenes + "cube.off --iterations 2 -o " +
+                              dir.file("g"));
+  INFO(grow.output);
+  CHECK(grow.exit_code == 0);
+  CHECK(fs::exists(dir.file("g/layout.json")));
+}
+
+TEST_CASE("ipack render refuses an output name that is not .png instead of writing PNG bytes under it",
+          "[usability]") {
+  const TempDir dir("render_ext");
+  for (const char* name : {"x.jpg", "x.jpeg", "x", "x.PNG.bmp"}) {
+    const auto run = run_ipack("render --container " + kScenes + "box.off --items " + kScenes + "cube.off --out " +
+                               dir.file(name));
+    INFO(name << "\n" << run.output);
+    CHECK(run.exit_code == 2);
+    CHECK(has(run.output, "PNG only"));
+    CHECK_FALSE(fs::exists(dir.file(name)));
+  }
+  CHECK(run_ipack("render --container " + kScenes + "box.off --items " + kScenes + "cube.off --width 32 --height 32 "
+                  "--out " + dir.file("x.PNG")).exit_code == 0);
+}
+
+TEST_CASE("ipack info and pack read the .3mf files shapes and simplify write", "[usability]") {
+  const TempDir dir("info_3mf");
+  REQUIRE(run_ipack("shapes cube --size 0.5 --out " + dir.file("c.3mf")).exit_code == 0);
+  const auto info = run_ipack("info " + dir.file("c.3mf"));
+  INFO(info.output);
+  CHECK(info.exit_code == 0);
+  CHECK(has(info.output, "volume        0.125"));
+  CHECK(has(info.output, "self-intersections no"));
+  REQUIRE(run_ipack("simplify " + kScenes + "sphere.off " + dir.file("s.3mf") + " --ratio 0.5").exit_code == 0);
+  CHECK(run_ipack("info " + dir.file("s.3mf")).exit_code == 0);
+  REQUIRE(run_ipack("shapes cube --size 0.2 --out " + dir.file("small.3mf")).exit_code == 0);
+  const auto pack = run_ipack("pack -c " + kScenes + "box.off --object " + dir.file("small.3mf") +
+                              ":2 --iterations 1 --regrow-rounds 0 --relax-attempts 0 --fill-failures 0 --quiet -o " +
+                              dir.file("p"));
+  INFO(pack.output);
+  CHECK(pack.exit_code == 0);
+  CHECK(run_ipack("validate " + dir.file("p/layout.json")).exit_code == 0);
+}
