@@ -7,6 +7,7 @@
 #include "apps/param_table.h"
 #include "engine/continuous/growth.h"
 #include "engine/continuous/overlap_guard.h"
+#include "engine/fit_check.h"
 #include "engine/object_geometry.h"
 #include "engine/layout_io.h"
 #include "geometry/mesh_check.h"
@@ -23,40 +24,7 @@
 #include <optional>
 
 namespace ipack::apps {
-namespace {
-
 using geometry::Vec3;
-
-// The container's deepest interior point, approximately: the interior point
-// of a grid farthest from the surface, refined by shrinking grids around the best.
-Vec3 deepest_point(const engine::Problem& problem, double* depth) {
-  const geometry::MeshQuery& q = *problem.container_query;
-  const geometry::Box3& box = problem.container_box;
-  Vec3 best = box.center();
-  double best_d = -1.0;
-  auto scan = [&](const Vec3& lo, const Vec3& step, int n) {
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j)
-        for (int k = 0; k < n; ++k) {
-          const Vec3 p = lo + Vec3((i + 0.5) * step.x(), (j + 0.5) * step.y(), (k + 0.5) * step.z());
-          if (q.side(p) != geometry::Side::kInside) continue;
-          const double d = q.distance(p);
-          if (d > best_d) best_d = d, best = p;
-        }
-  };
-  const int n = 16;
-  Vec3 step = box.size() / n;
-  scan(box.lo, step, n);
-  for (int round = 0; round < 4 && best_d > 0.0; ++round) {
-    const Vec3 centre = best;
-    step *= 0.4;
-    scan(centre - step * 3.5, step, 7);
-  }
-  *depth = best_d;
-  return best;
-}
-
-}  // namespace
 
 int run_grow(int argc, char** argv) {
   CLI::App app{
@@ -138,7 +106,7 @@ int run_grow(int argc, char** argv) {
   const engine::Shape& shape = problem.shapes[0];
 
   double depth = 0.0;
-  const Vec3 start = deepest_point(problem, &depth);
+  const Vec3 start = engine::deepest_point(*problem.container_query, problem.container_box, &depth);
   if (!(depth > 0.0)) {
     std::fprintf(stderr, "ipack grow: %s: no interior point found on a 16^3 grid (container too thin?)\n",
                  container_path.c_str());

@@ -3,6 +3,7 @@
 
 #include "apps/cli_parse.h"
 #include "apps/commands.h"
+#include "apps/fit_report.h"
 #include "apps/param_table.h"
 #include "apps/progress_printer.h"
 #include "apps/scene_file.h"
@@ -166,6 +167,7 @@ engine::Layout make_layout(const engine::Problem& problem, const engine::State& 
   for (int c : state.unplaced) ++unplaced_per_shape[problem.candidates[c]];
   for (size_t s = 0; s < problem.shapes.size(); ++s)
     if (unplaced_per_shape[s] > 0) layout.unplaced.push_back({relative_to_out(problem.shapes[s].source), unplaced_per_shape[s]});
+  for (const engine::Misfit& m : problem.misfits) layout.unplaced.push_back({relative_to_out(m.source), m.count});
   layout.stats = {packed / problem.container_volume, problem.container_volume, packed, seconds, seed};
   return layout;
 }
@@ -216,7 +218,9 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
       {"checkpoints", result.checkpoints},
       {"peak_rss_bytes", peak_rss_bytes()},
       {"counts",
-       {{"candidates", problem.candidates.size()},
+       {{"requested", problem.requested()},
+        {"cannot_fit", problem.requested() - int(problem.candidates.size())},
+        {"candidates", problem.candidates.size()},
         {"selected", result.placement.selected},
         {"placed", result.state.objects.size()},
         {"unplaced", result.state.unplaced.size()},
@@ -231,6 +235,9 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
        {{"initial_coverage", result.placement.coverage_target},
         {"measure", result.placement.hull_measure ? "convex hull volume" : "volume"},
         {"chosen_by", p.placement.initial_coverage > 0.0 ? "--initial-coverage" : "scene"}}},
+      {"cannot_fit", misfits_json(problem)},  // parts left out: no pose fits them at full size
+      {"reachable_coverage", reachable_coverage(problem)},  // every candidate at full size
+      {"live_coverage", engine::coverage(problem, result.grown)},  // before the finish dropped objects below full size
       {"stages", stages},
       {"params", params_json},
   };
@@ -329,6 +336,14 @@ int run_pack(int argc, char** argv) {
       "the clock. --work-limit is the reproducible budget.\n\n"
       "Units: lengths (clearances, mesh coordinates) are in the meshes' own units, times in seconds,\n"
       "angles in radians. -o is --out, as in every ipack command (objects: --object).\n\n"
+      "Parts that cannot fit: a shape that no pose fits at full size (more volume than the container,\n"
+      "longer than any two of its points are apart, or with rot=z|none taller or wider than it) is left\n"
+      "out at once with a warning naming it, why, and the scales at which it could and would fit;\n"
+      "report.json lists it under \"cannot_fit\" and the layout under \"unplaced\". The run goes on with\n"
+      "the others (exit 0); when no shape fits, pack exits 2. When the objects asked for could fill less\n"
+      "than 5 % of the container even all placed, pack warns: coverage cannot exceed that.\n"
+      "Live coverage (progress) counts objects at the scale they reached; the finish keeps those at full\n"
+      "size, and says so when that lowers the coverage.\n\n"
       "Exit codes: 0 done (also when --time-limit or --work-limit ended it), 2 bad input,\n"
       "3 internal error, 130 / 143 stopped by SIGINT / SIGTERM.\n\n"
       "Examples:\n"
@@ -435,6 +450,7 @@ int run_pack(int argc, char** argv) {
     std::fprintf(stderr, "ipack pack: %s\n", problem.error().message.c_str());
     return exit_code_of(problem.error());
   }
+  for (const std::string& w : fit_warnings(*problem.value())) std::fprintf(stderr, "warning: %s\n", w.c_str());
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) {
@@ -475,11 +491,15 @@ int run_pack(int argc, char** argv) {
     std::fprintf(stderr, "ipack pack: %s\n", written.error().message.c_str());
     return exit_code_of(written.error());
   }
+  if (const std::string note = finish_note(*problem.value(), result); !note.empty() && !quiet)
+    std::fprintf(stderr, "%s\n", note.c_str());
   const nlohmann::json stopped = stopped_by(result);
   const std::string why = stopped.is_null() ? "" : " (stopped: " + stopped.get<std::string>() + ")";
-  std::printf("%s: %zu of %zu candidates placed at full size, coverage %.2f %%, certified (exact), %.1f s%s\n",
-              (dir / "layout.json").string().c_str(), result.state.objects.size(), problem.value()->candidates.size(),
-              100.0 * layout.stats.coverage, observer.seconds(), why.c_str());
+  const int misfit_count = problem.value()->requested() - int(problem.value()->candidates.size());
+  const std::string left_out = misfit_count > 0 ? " (" + std::to_string(misfit_count) + " cannot fit, see the warnings)" : "";
+  std::printf("%s: %zu of %d requested placed at full size%s, coverage %.2f %%, certified (exact), %.1f s%s\n",
+              (dir / "layout.json").string().c_str(), result.state.objects.size(), problem.value()->requested(),
+              left_out.c_str(), 100.0 * layout.stats.coverage, observer.seconds(), why.c_str());
   // A stopped run is told apart from a finished one by the shell's 128 + signal convention.
   if (g_stop_signal != 0) return 128 + g_stop_signal;
   return kExitOk;

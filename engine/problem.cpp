@@ -7,7 +7,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <sstream>
+#include <cstdio>
+#include <optional>
 
 namespace ipack::engine {
 
@@ -42,7 +43,7 @@ Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh 
       geometry::make_placed_mesh(problem->container, problem->container.vertices));
   problem->container_query = std::make_unique<geometry::MeshQuery>(*problem->container_placed);
 
-  const geometry::Vec3 container_size = problem->container_box.size();
+  ContainerReach reach = container_reach(problem->container, nullptr, problem->container_volume);
   for (ShapeInput& input : shapes) {
     if (input.count < 1)
       return make_error(ErrorKind::kInvalidArgument,
@@ -58,20 +59,16 @@ Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh 
     shape.components = std::make_shared<const std::vector<int>>(geometry::component_representatives(shape.mesh));
     if (!(shape.volume > 0.0))
       return make_error(ErrorKind::kZeroVolume, shape.source + ": object encloses no volume");
-    if (shape.volume >= problem->container_volume) {
-      std::ostringstream msg;
-      msg << shape.source << ": object volume " << shape.volume << " is not smaller than the container's "
-          << problem->container_volume;
-      return make_error(ErrorKind::kInvalidArgument, msg.str());
-    }
-    // Even the shortest axis of the object must fit the container's longest
-    // extent: a cheap test that catches unit mix-ups (mm vs m) early.
-    const geometry::Vec3 shape_size = geometry::bounding_box(shape.mesh).size();
-    if (shape_size.minCoeff() > container_size.norm()) {
-      std::ostringstream msg;
-      msg << shape.source << ": object (" << shape_size.transpose() << ") cannot fit in the container ("
-          << container_size.transpose() << "); check the units";
-      return make_error(ErrorKind::kInvalidArgument, msg.str());
+    const double wall_gap = params.wall_clearance >= 0.0 ? params.wall_clearance : params.clearance;
+    if (std::optional<Misfit> misfit = cannot_fit(shape.mesh, shape.volume, shape.radius, shape.rotation, reach, wall_gap)) {
+      if (!(reach.depth > 0.0)) {  // the deepest point only for a misfit's fit_scale: it costs thousands of queries
+        reach = container_reach(problem->container, problem->container_query.get(), problem->container_volume);
+        misfit = cannot_fit(shape.mesh, shape.volume, shape.radius, shape.rotation, reach, wall_gap);
+      }
+      misfit->source = shape.source;
+      misfit->count = input.count;
+      problem->misfits.push_back(std::move(*misfit));
+      continue;
     }
 
     auto lods = geometry::build_lod_chain(shape.mesh, params.lod.edge_ratios);
@@ -86,6 +83,16 @@ Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh 
     const int shape_index = int(problem->shapes.size());
     problem->shapes.push_back(std::move(shape));
     for (int k = 0; k < input.count; ++k) problem->candidates.push_back(shape_index);
+  }
+  if (problem->shapes.empty()) {
+    std::string all;
+    for (const Misfit& m : problem->misfits) {
+      char scale[64];
+      std::snprintf(scale, sizeof scale, " (it could fit only scaled below %.3g)", m.max_scale);
+      all += (all.empty() ? "" : "; ") + m.source + ": " + m.reason + scale;
+    }
+    return make_error(ErrorKind::kInvalidArgument, "no object can fit the container " + problem->container_source +
+                                                       " at full size: " + all);
   }
   // Every item's centroid, the translation of its build item, is inside the container's box.
   const geometry::Box3& box = problem->container_box;

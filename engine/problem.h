@@ -2,6 +2,7 @@
 // The packing problem: checked container and shapes, built once and read by
 // every stage.
 
+#include "engine/fit_check.h"
 #include "engine/params.h"
 #include "engine/rotation_mode.h"
 #include "geometry/exact_intersect.h"
@@ -50,6 +51,15 @@ struct Problem {
   std::unique_ptr<vdb::LevelSet> container_level_set;       ///< for the guard's inside screen
   std::vector<Shape> shapes;
   std::vector<int> candidates;  ///< shape index of every candidate object
+  /// Shapes asked for that cannot fit at full size (fit_check.h): they are
+  /// not among `shapes` and have no candidates; reports name them.
+  std::vector<Misfit> misfits;
+  /// Copies asked for in all: the candidates and the misfits' copies.
+  int requested() const {
+    int n = int(candidates.size());
+    for (const Misfit& m : misfits) n += m.count;
+    return n;
+  }
   /// What the float files written from the layout (STL, and the 3MF build of
   /// build_file.h, whose transforms get 6 significant digits) need on top of
   /// the asked gaps to certify as written: 2.5 times
@@ -81,8 +91,10 @@ struct ShapeInput {
   RotationMode rotation = RotationMode::kFree;
 };
 
-/// Builds LOD chains and samples. Fails on a container or shape that the
-/// solver cannot use (zero volume, shape larger than the container).
+/// Builds LOD chains and samples. A shape that cannot fit the container at
+/// full size (cannot_fit) is left out and listed in Problem::misfits. Fails on
+/// a container or shape the solver cannot use (zero volume), and when no
+/// shape can fit (kInvalidArgument naming each with its reason).
 Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh container,
                                                std::vector<ShapeInput> shapes, const Params& params);
 

@@ -5,6 +5,9 @@
 #include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
 
 #include <filesystem>
 #include <string>
@@ -128,4 +131,57 @@ TEST_CASE("ipack info and pack read the .3mf files shapes and simplify write", "
   INFO(pack.output);
   CHECK(pack.exit_code == 0);
   CHECK(run_ipack("validate " + dir.file("p/layout.json")).exit_code == 0);
+}
+
+TEST_CASE("pack names a part that can never fit, says why and at what scale, and packs the rest", "[usability]") {
+  const TempDir dir("misfit_cli");
+  REQUIRE(run_ipack("shapes box --size 3 0.1 0.1 --out " + dir.file("rod.off")).exit_code == 0);
+  const auto run = run_ipack("pack -c " + kScenes + "box.off --object " + kScenes + "cube.off:3 --object " +
+                             dir.file("rod.off") + ":2 --iterations 2 --quiet -o " + dir.file("p"));
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  CHECK(has(run.output, "rod.off (2 copies) left out: it cannot fit the container at full size: it is 3 long"));
+  CHECK(has(run.output, "scaled below 0.577"));
+  CHECK(has(run.output, "of 5 requested placed at full size (2 cannot fit"));
+  const auto report = nlohmann::json::parse(ipack::test::read_text(dir.file("p/report.json")));
+  REQUIRE(report["cannot_fit"].size() == 1);
+  CHECK(report["cannot_fit"][0]["count"] == 2);
+  CHECK(report["cannot_fit"][0]["max_scale"].get<double>() == Approx(std::sqrt(3.0) / 3.0));
+  CHECK(report["cannot_fit"][0]["fit_scale"].get<double>() > 0.0);
+  CHECK(report["counts"]["requested"] == 5);
+  CHECK(report["counts"]["cannot_fit"] == 2);
+  CHECK(report["counts"]["candidates"] == 3);
+  // The layout lists the rod as unplaced, and certifies.
+  const auto layout = nlohmann::json::parse(ipack::test::read_text(dir.file("p/layout.json")));
+  bool rod_unplaced = false;
+  for (const auto& u : layout["unplaced"]) rod_unplaced |= has(u["mesh"].get<std::string>(), "rod.off") && u["count"] == 2;
+  CHECK(rod_unplaced);
+  CHECK(run_ipack("validate " + dir.file("p/layout.json")).exit_code == 0);
+
+  // Nothing that fits: bad input, naming the part.
+  const auto none = run_ipack("pack -c " + kScenes + "box.off --object " + dir.file("rod.off") + " -o " + dir.file("q"));
+  INFO(none.output);
+  CHECK(none.exit_code == 2);
+  CHECK(has(none.output, "no object can fit the container"));
+  CHECK(has(none.output, "rod.off: it is 3 long"));
+}
+
+TEST_CASE("pack warns when the container is far too large for the objects asked for", "[usability]") {
+  const TempDir dir("huge_container");
+  REQUIRE(run_ipack("shapes cube --size 1000 --out " + dir.file("hall.off")).exit_code == 0);
+  const auto run = run_ipack("pack -c " + dir.file("hall.off") + " --object " + kScenes +
+                             "cube.off:2 --iterations 1 --regrow-rounds 0 --relax-attempts 0 --fill-failures 0 --quiet "
+                             "-o " + dir.file("p"));
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  CHECK(has(run.output, "warning: the 2 objects asked for fill at most 1.6e-09 % of the container"));
+  CHECK(has(run.output, "check the units"));
+  const auto report = nlohmann::json::parse(ipack::test::read_text(dir.file("p/report.json")));
+  CHECK(report["reachable_coverage"].get<double>() == Approx(0.016 / 1e9));
+  // An ordinary scene gets no such warning.
+  const auto fine = run_ipack("pack -c " + kScenes + "box.off --object " + kScenes +
+                              "cube.off:10 --iterations 1 --regrow-rounds 0 --relax-attempts 0 --fill-failures 0 --quiet "
+                              "-o " + dir.file("f"));
+  CHECK(fine.exit_code == 0);
+  CHECK_FALSE(has(fine.output, "warning"));
 }
