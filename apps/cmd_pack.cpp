@@ -445,6 +445,7 @@ int run_pack(int argc, char** argv) {
   observer.set_time_limit(time_limit);
   observer.set_work_limit(work_limit);
   observer.watch_flag(&g_stop_signal);
+  observer.enter_stage("loading meshes");
   auto problem = load_problem(scene, params, quiet);
   if (!problem) {
     std::fprintf(stderr, "ipack pack: %s\n", problem.error().message.c_str());
@@ -464,6 +465,7 @@ int run_pack(int argc, char** argv) {
 
   observer.set_problem(problem.value().get());
   const engine::PackResult result = engine::pack(*problem.value(), params, observer);
+  observer.enter_stage("writing files");
 
   if (!result.certificate.certified) {  // pack() only returns certified states; this guards the guarantee
     std::fprintf(stderr, "ipack pack: internal error: final layout not certified; nothing written\n");

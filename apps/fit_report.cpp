@@ -39,8 +39,10 @@ std::vector<std::string> fit_warnings(const engine::Problem& problem) {
     double largest = 0.0;
     for (const engine::Shape& s : problem.shapes) largest = std::max(largest, bounding_box(s.mesh).size().norm());
     const double across = problem.container_box.size().norm() / largest;
-    std::string line = "the " + std::to_string(problem.candidates.size()) +
-                       (problem.misfits.empty() ? " objects asked for" : " objects that can fit") + " fill at most " +
+    const std::size_t n = problem.candidates.size();
+    std::string line = (n == 1 ? std::string("the object") : "the " + std::to_string(n) + " objects") +
+                       (problem.misfits.empty() ? " asked for" : " that can fit") + (n == 1 ? " fills" : " fill") +
+                       " at most " +
                        format("%.3g", 100.0 * reach) + " % of the container, so the coverage cannot exceed that " +
                        "(the container is " + format("%.3g", across) +
                        " times the largest object's size across): give more copies (MESH:COUNT) or a smaller container";
@@ -67,10 +69,11 @@ std::string finish_note(const engine::Problem& problem, const engine::PackResult
   std::string note = "finish: the live coverage " + format("%.2f", 100.0 * live) + " %";
   if (result.below_full_size > 0)
     note += " counted " + std::to_string(result.below_full_size) +
-            " objects stalled below full size at the scale they reached; only objects at full size are kept";
+            (result.below_full_size == 1 ? " object" : " objects") +
+            " stalled below full size at the scale reached; the finish keeps objects at full size only";
   if (result.dropped_by_certificate > 0)
     note += std::string(result.below_full_size > 0 ? ", and " : " included ") +
-            std::to_string(result.dropped_by_certificate) + " the exact certificate refused were dropped";
+            std::to_string(result.dropped_by_certificate) + " the exact certificate refused, dropped";
   return note + ": the layout's coverage is " + format("%.2f", 100.0 * engine::full_size_coverage(problem, result.state)) +
          " %";
 }

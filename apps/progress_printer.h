@@ -1,28 +1,54 @@
 #pragma once
-// Progress of long runs on stderr: one line per growth iteration.
+// Progress of long runs on stderr: one line per growth iteration or stage
+// step, with the time left under a time limit, and a line at least every
+// kHeartbeatSeconds while a step is under way (a relaxation attempt or the
+// exact certificate can take longer than that without reporting).
 
 #include "engine/observer.h"
 
-#include <cstdio>
+#include <condition_variable>
+#include <mutex>
+#include <string>
+#include <thread>
 
 namespace ipack::apps {
 
+/// Longest silence on stderr while a run goes on.
+inline constexpr double kHeartbeatSeconds = 2.0;
+
+/// The words of a progress line after its clock: what reports and where,
+/// e.g. "regrow round 3: growth barrier 1.00 iter 2", "hole filling round 4",
+/// "hole filling: compaction step 3", "relaxation attempt 7".
+std::string progress_label(const engine::Progress& p);
+
 class ProgressPrinter : public engine::Observer {
  public:
-  explicit ProgressPrinter(bool quiet, bool verbose = false) : quiet_(quiet), verbose_(verbose) {}
-  void on_progress(const engine::Progress& p) override {
-    if (quiet_) return;
-    std::fprintf(stderr, "[%7.1f s] %-18s barrier %.2f  iter %2d  full size %4d/%-4d  coverage %6.2f %%\n", p.seconds,
-                 p.stage.c_str(), p.barrier, p.iteration, p.full_size, p.objects, 100.0 * p.coverage);
-    if (verbose_ && !p.detail.empty()) std::fprintf(stderr, "           %s\n", p.detail.c_str());
-  }
-  void on_message(const std::string& m) override {
-    if (!quiet_) std::fprintf(stderr, "%s\n", m.c_str());
-  }
+  /// @param quiet   print nothing (and start no heartbeat)
+  /// @param verbose also print where each iteration's time went
+  explicit ProgressPrinter(bool quiet, bool verbose = false);
+  ~ProgressPrinter() override;
+  ProgressPrinter(const ProgressPrinter&) = delete;
+  ProgressPrinter& operator=(const ProgressPrinter&) = delete;
+
+  void on_progress(const engine::Progress& p) override;
+  void on_message(const std::string& m) override;
+  void on_stage(const std::string& name) override;
 
  private:
+  // "[  12.3 s, 107.7 s left]": the clock, and what is left of a time or work limit.
+  std::string clock() const;
+  void print_line(const std::string& line);  // holds mutex_
+  void heartbeat();
+
   bool quiet_;
   bool verbose_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  bool done_ = false;
+  double last_line_ = 0.0;   // observer clock of the last line printed
+  std::string stage_name_;   // the driver's stage under way (on_stage), for the heartbeat
+  std::string last_label_;   // the last progress line's label in that stage
+  std::thread heartbeat_;
 };
 
 }  // namespace ipack::apps

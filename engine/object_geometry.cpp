@@ -46,10 +46,13 @@ Progress progress_of(const Problem& problem, const State& state, const char* sta
                      const Observer& observer) {
   Progress pg;
   pg.stage = stage;
+  pg.within = observer.stage();
+  pg.round = observer.round();
   pg.barrier = barrier;
   pg.iteration = iteration;
   pg.full_size = count_full_size(state);
   pg.objects = static_cast<int>(state.objects.size());
+  pg.requested = problem.requested();
   pg.coverage = coverage(problem, state);
   pg.seconds = observer.seconds();
   return pg;

@@ -31,8 +31,9 @@ double full_size_coverage(const Problem& problem, const State& state);
 /// Number of objects at full size (scale 1).
 int count_full_size(const State& state);
 
-/// A progress report of `state`: stage, barrier, iteration, objects at
-/// full size, objects placed, coverage and the observer's clock.
+/// A progress report of `state`: stage, barrier (0 for a stage without
+/// barriers), iteration, objects at full size, placed and requested,
+/// coverage, and from the observer its clock, driver stage and round.
 Progress progress_of(const Problem& problem, const State& state, const char* stage, double barrier, int iteration,
                      const Observer& observer);
 

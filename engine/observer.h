@@ -14,11 +14,14 @@ struct State;
 
 /// A snapshot of solver progress.
 struct Progress {
-  std::string stage;       ///< e.g. "growth"
-  double barrier = 0.0;    ///< current scale barrier (growth)
-  int iteration = 0;       ///< iteration within the barrier
+  std::string stage;       ///< what reports: "growth", "compaction", "hole filling", "relaxation", "replacement", ...
+  std::string within;      ///< the driver's stage it runs in (Observer::stage()): "regrow" for a regrow round's growth
+  int round = 0;           ///< the round of a stage run in rounds (regrow), from 1; 0 outside rounds
+  double barrier = 0.0;    ///< growth: the current scale barrier; 0 for stages without barriers
+  int iteration = 0;       ///< growth: iteration within the barrier; other stages: their round, step or attempt
   int full_size = 0;       ///< objects at scale 1
   int objects = 0;         ///< objects placed (any scale)
+  int requested = 0;       ///< copies asked for in all, those that cannot fit included (Problem::requested)
   double coverage = 0.0;   ///< Σ s³·V(object) / V(container)
   double seconds = 0.0;    ///< since the run started
   std::string detail;      ///< where the iteration's time went, for --verbose
@@ -42,6 +45,21 @@ class Observer {
   virtual void on_progress(const Progress&) {}
   /// A free-form note ("dropped 3 objects below full size").
   virtual void on_message(const std::string&) {}
+  /// A driver stage begins (enter_stage); default does nothing.
+  virtual void on_stage(const std::string&) {}
+
+  /// The driver calls this as each of its stages begins; every Progress
+  /// reported until the next call carries `name` as its `within`.
+  void enter_stage(const std::string& name) {
+    stage_ = name;
+    round_ = 0;
+    on_stage(name);
+  }
+  /// The driver's stage now running ("" before the first).
+  const std::string& stage() const { return stage_; }
+  /// A stage run in rounds (regrow) numbers them from 1; enter_stage resets it to 0.
+  void set_round(int round) { round_ = round; }
+  int round() const { return round_; }
 
   /// Checkpoints: when this returns true, the driver certifies the
   /// full-size objects at the end of each stage (when they changed) and
@@ -109,6 +127,8 @@ class Observer {
   std::atomic<long long> work_{0};
   std::atomic<bool> cancelled_{false};
   const volatile std::sig_atomic_t* flag_ = nullptr;
+  std::string stage_;
+  int round_ = 0;
 };
 
 /// Names for reports: "cancelled", "time-limit", "work-limit"; "" for none.

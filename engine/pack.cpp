@@ -22,6 +22,7 @@ namespace {
 template <class F>
 State run_stage(const Problem& problem, std::vector<StageRecord>& records, const char* name, const State& before,
                 Observer& observer, F&& stage) {
+  observer.enter_stage(name);
   StageRecord r;
   r.name = name;
   r.full_size_before = count_full_size(before);
@@ -188,7 +189,7 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
   });
   if (result.checkpoints > 0) result.stages.push_back({"checkpoints", result.checkpoint_seconds});
   result.state = std::move(state);
-  const Progress done = progress_of(problem, result.state, "done", 1.0, 0, observer);
+  const Progress done = progress_of(problem, result.state, "done", 0.0, 0, observer);
   observer.on_progress(done);
   return result;
 }

@@ -30,7 +30,7 @@ State compact(const Problem& problem, const State& state, const Vec3& direction,
       moved = std::max(moved, (next.objects[j].pose.position - cur.objects[j].pose.position).norm() / r);
     }
     cur = std::move(next);
-    Progress pg = progress_of(problem, cur, "compaction", 1.0, it + 1, observer);
+    Progress pg = progress_of(problem, cur, "compaction", 0.0, it + 1, observer);
     char detail[96];
     std::snprintf(detail, sizeof detail, "largest move %.3f radii, %d backed off", moved, gs.backed_off);
     pg.detail = detail;

@@ -60,7 +60,7 @@ State enlarge_group(const Problem& problem, const State& state, const std::vecto
       all_full &= next.objects[j].pose.scale >= 1.0;
     }
     cur = std::move(next);
-    Progress pg = progress_of(problem, cur, stage, 1.0, it + 1, observer);
+    Progress pg = progress_of(problem, cur, stage, 0.0, it + 1, observer);
     pg.detail = std::to_string(group.size()) + " objects enlarged, " + std::to_string(gs.grown) + " grown, " +
                 std::to_string(gs.reverted) + " reverted";
     observer.on_progress(pg);

@@ -333,7 +333,7 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
       kept = more_full_size_volume(problem, settled, cur);
       if (kept) cur = std::move(settled);
     }
-    Progress pg = progress_of(problem, cur, "hole filling", 1.0, round + 1, observer);
+    Progress pg = progress_of(problem, cur, "hole filling", 0.0, round + 1, observer);
     char detail[320];
     if (short_alone)
       std::snprintf(detail, sizeof detail,

@@ -44,7 +44,7 @@ std::optional<State> relax_and_check(const Problem& problem, const State& before
   // Interrupted (signal, time limit): the exact test is skipped and the attempt fails.
   const bool kept =
       relaxed.settled && !observer.interrupted() && conflicting_objects(problem, relaxed.state, movable).empty();
-  Progress pg = progress_of(problem, kept ? relaxed.state : before, "relaxation", 1.0, attempt, observer);
+  Progress pg = progress_of(problem, kept ? relaxed.state : before, "relaxation", 0.0, attempt, observer);
   char detail[240];
   std::snprintf(detail, sizeof detail, "%s, start energy %.3g, after %d evaluations %.3g (deepest %.3g)%s",
                 what.c_str(), start_energy, relaxed.evaluations, relaxed.energy, relaxed.deepest,

@@ -123,7 +123,7 @@ State replace_stalled(const Problem& problem, const State& state, const Params& 
           cur = continuous_growth(problem, cur, params, observer, -1.0, active);
       }
     }
-    Progress pg = progress_of(problem, cur, "replacement", 1.0, round, observer);
+    Progress pg = progress_of(problem, cur, "replacement", 0.0, round, observer);
     char detail[160];
     std::snprintf(detail, sizeof detail, "object at scale %.3f: ", old_scale);
     pg.detail = detail + outcome;

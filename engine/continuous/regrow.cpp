@@ -38,6 +38,7 @@ State regrow_stalled(const Problem& problem, const State& state, const Params& p
     if (params.growth.regrow_rounds <= 0 || count_full_size(current) == int(current.objects.size())) break;
     if (observer.has_budget() ? since_best >= params.growth.regrow_rounds : round >= params.growth.regrow_rounds)
       break;
+    observer.set_round(round + 1);
     current = regrow_round(problem, current, params, observer);
     ++since_best;
     const bool gained = more_full_size_volume(problem, current, best);
@@ -47,6 +48,7 @@ State regrow_stalled(const Problem& problem, const State& state, const Params& p
       break;
     }
   }
+  observer.set_round(0);
   return best;
 }
 

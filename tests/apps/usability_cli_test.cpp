@@ -7,7 +7,9 @@
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include <filesystem>
 #include <string>
@@ -184,4 +186,93 @@ TEST_CASE("pack warns when the container is far too large for the objects asked 
                               "-o " + dir.file("f"));
   CHECK(fine.exit_code == 0);
   CHECK_FALSE(has(fine.output, "warning"));
+}
+
+namespace {
+
+// The clock of every progress line ("[   12.3 s, ...]"), in order.
+std::vector<double> line_clocks(const std::string& log) {
+  std::vector<double> clocks;
+  std::size_t at = 0;
+  while ((at = log.find("\n[", at)) != std::string::npos) {
+    ++at;
+    clocks.push_back(std::stod(log.substr(at + 1, 10)));
+  }
+  return clocks;
+}
+
+double longest_silence(const std::vector<double>& clocks) {
+  double longest = 0.0;
+  for (std::size_t k = 1; k < clocks.size(); ++k) longest = std::max(longest, clocks[k] - clocks[k - 1]);
+  return longest;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::size_t start = 0;
+  for (std::size_t end; (end = text.find('\n', start)) != std::string::npos; start = end + 1)
+    lines.push_back(text.substr(start, end - start));
+  return lines;
+}
+
+}  // namespace
+
+TEST_CASE("progress shows the time left, labels regrow rounds, counts out of the requested total", "[usability]") {
+  const TempDir dir("progress_cli");
+  REQUIRE(run_ipack("shapes cube --size 0.3 --out " + dir.file("c3.off")).exit_code == 0);
+  // 16 cubes of 0.3 at 43 % stall in one growth iteration per barrier: regrow rounds follow.
+  const auto run = run_ipack("pack -c " + kScenes + "box.off --object " + dir.file("c3.off") +
+                             ":18 --initial-coverage 0.45 --iterations 1 --final-iterations 2 --time-limit 6 -o " +
+                             dir.file("p"));
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  CHECK(has(run.output, " s left] "));
+  CHECK(has(run.output, "regrow round 1: growth barrier 1.00 iter 1"));
+  int progress_lines = 0;
+  for (const std::string& line : lines_of(run.output)) {
+    if (line.rfind("[", 0) != 0 || !has(line, "full size")) continue;
+    INFO(line);
+    ++progress_lines;
+    CHECK(has(line, "/18 "));  // out of what was asked for, not of the 16 selected
+    // Only growth has barriers.
+    if (has(line, "barrier")) CHECK(has(line, "growth barrier"));
+    CHECK_FALSE(has(line, "iter 0"));
+  }
+  CHECK(progress_lines > 10);
+  CHECK(longest_silence(line_clocks("\n" + run.output)) < 2.6);
+}
+
+TEST_CASE("a long step still prints a line every two seconds", "[usability]") {
+  const TempDir dir("heartbeat_cli");
+  // A 48,000-face ball takes seconds to check and simplify before any stage reports.
+  REQUIRE(run_ipack("shapes sphere --radius 0.2 --segments 220 --rings 110 --out " + dir.file("ball.off")).exit_code == 0);
+  const auto run = run_ipack("pack -c " + kScenes + "box.off --object " + dir.file("ball.off") +
+                             " --iterations 1 --regrow-rounds 0 --relax-attempts 0 --fill-failures 0 -o " + dir.file("p"));
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  CHECK(has(run.output, "loading meshes: still working"));
+  CHECK(longest_silence(line_clocks("\n" + run.output)) < 2.6);
+}
+
+TEST_CASE("when the finish drops objects below full size, pack says why the coverage fell", "[usability]") {
+  const TempDir dir("finish_note_cli");
+  REQUIRE(run_ipack("shapes cube --size 0.3 --out " + dir.file("c3.off")).exit_code == 0);
+  // No stage after growth: the stalled cubes stay below full size until the finish drops them.
+  const auto run = run_ipack("pack -c " + kScenes + "box.off --object " + dir.file("c3.off") +
+                             ":16 --initial-coverage 0.45 --iterations 1 --final-iterations 2 --regrow-rounds 0 "
+                             "--replace-trials 0 --relax-attempts 0 --fill-failures 0 -o " + dir.file("p"));
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  const auto report = nlohmann::json::parse(ipack::test::read_text(dir.file("p/report.json")));
+  const int dropped = report["counts"]["dropped_below_full_size"].get<int>();
+  REQUIRE(dropped > 0);
+  CHECK(has(run.output, "finish: the live coverage "));
+  CHECK(has(run.output, "counted " + std::to_string(dropped) + " object"));
+  CHECK(has(run.output, "the finish keeps objects at full size only"));
+  CHECK(report["live_coverage"].get<double>() > report["coverage"].get<double>());
+  // Nothing dropped, nothing to explain.
+  const auto plain = run_ipack("pack -c " + kScenes + "box.off --object " + kScenes +
+                               "cube.off:3 --iterations 2 -o " + dir.file("q"));
+  CHECK(plain.exit_code == 0);
+  CHECK_FALSE(has(plain.output, "finish: the live coverage"));
 }
