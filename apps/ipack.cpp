@@ -35,6 +35,7 @@ void print_usage() {
       "  ipack shapes cube --size 0.2 --out cube.off\n"
       "  ipack pack --container data/scenes/box.off --object cube.off:20 --out result\n"
       "  ipack validate result/layout.json\n\n"
+      "conventions: -o is --out in every command; lengths are in the meshes' own units, times in seconds\n"
       "exit codes: 0 success, 1 layout has violations, 2 bad input, 3 internal error\n");
 }
 

@@ -95,7 +95,7 @@ for scene in "${scenes[@]}"; do
     wall+=("$(elapsed "$start")")
     # Coverage of the selected objects at the scales growth reached (before the drop of those
     # below full size): shows how far growth got when few objects end at full size.
-    grown+=("$(awk '$4 == "growth" { c = $(NF-1) } END { print (c == "") ? "nan" : c }' "$dir/stderr.txt")")
+    grown+=("$(awk '/\] (.*: )?growth barrier/ { c = $(NF-1) } END { print (c == "") ? "nan" : c }' "$dir/stderr.txt")")
     if [ "$rc" != 0 ] || [ ! -f "$dir/result/report.json" ]; then
       echo "pack_bench: $scene seed $seed: ipack pack exited $rc (log $dir/stderr.txt)" >&2
       notes+="seed $seed: pack exit $rc; "
