@@ -13,6 +13,7 @@ const char* counter_of(const std::string& stage) {
   if (stage == "hole filling" || stage == "replacement") return "round";
   if (stage == "compaction" || stage == "enlargement") return "step";
   if (stage == "relaxation") return "attempt";
+  if (stage == "swapping") return "group";
   return "";
 }
 
@@ -30,8 +31,11 @@ std::string progress_label(const engine::Progress& p) {
   if (!p.within.empty() && p.within != p.stage && p.stage != "done" &&
       !(p.stage == "growth" && p.within == "continuous growth"))
     where = p.within;
-  if (p.round > 0) where += " round " + std::to_string(p.round);
   std::string what = p.stage;
+  if (p.round > 0) {
+    if (where.empty()) what += " round " + std::to_string(p.round);  // the stage reports its own round's steps
+    else where += " round " + std::to_string(p.round);
+  }
   if (p.barrier > 0.0) what += " barrier " + format("%.2f", p.barrier);
   const std::string counter = p.barrier > 0.0 ? "iter" : counter_of(p.stage);
   if (!counter.empty() && p.iteration > 0) what += " " + counter + " " + std::to_string(p.iteration);

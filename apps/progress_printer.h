@@ -18,7 +18,7 @@ inline constexpr double kHeartbeatSeconds = 2.0;
 
 /// The words of a progress line after its clock: what reports and where,
 /// e.g. "regrow round 3: growth barrier 1.00 iter 2", "hole filling round 4",
-/// "hole filling: compaction step 3", "relaxation attempt 7".
+/// "hole filling: compaction step 3", "relaxation attempt 7", "swapping round 2 group 3".
 std::string progress_label(const engine::Progress& p);
 
 class ProgressPrinter : public engine::Observer {
