@@ -159,21 +159,30 @@ TEST_CASE("a second SIGINT exits at once, the last checkpoint certified on disk"
   CHECK(read_json(layout)["items"].size() > 0);
 }
 
-TEST_CASE("the time limit is honoured when a part can never fit", "[pack_cli]") {
+TEST_CASE("a part that can never fit is refused at once, not tried until the time limit", "[pack_cli]") {
   TempDir dir("pack_rod");
   // A 4 x 0.1 x 0.1 rod cannot fit a box of side 2 (diagonal 3.46) in any pose.
   REQUIRE(run_ipack("shapes box --size 2 2 2 --out " + dir.file("box.off")).exit_code == 0);
   REQUIRE(run_ipack("shapes box --size 4 0.1 0.1 --out " + dir.file("rod.off")).exit_code == 0);
-  const auto start = Clock::now();
+  REQUIRE(run_ipack("shapes cube --size 0.5 --out " + dir.file("cube.off")).exit_code == 0);
+  auto start = Clock::now();
+  const auto alone = run_ipack("pack --container " + dir.file("box.off") + " --object " + dir.file("rod.off") +
+                               " --time-limit 4 --quiet --out " + dir.file("out"));
+  INFO(alone.output);
+  CHECK(alone.exit_code == 2);  // nothing to pack
+  CHECK(alone.output.find("rod.off: it is 4 long") != std::string::npos);
+  CHECK(seconds_since(start) < 2.0);
+  // Beside a part that fits, the rod is left out and the run ends long before the limit.
+  start = Clock::now();
   const auto run = run_ipack("pack --container " + dir.file("box.off") + " --object " + dir.file("rod.off") +
-                             " --time-limit 4 --quiet --out " + dir.file("out"));
+                             " --object " + dir.file("cube.off") + " --time-limit 20 --quiet --out " + dir.file("out"));
   const double took = seconds_since(start);
   INFO(run.output);
   CHECK(run.exit_code == 0);
-  CHECK(took < 4.0 + 2.0);
+  CHECK(took < 10.0);
   const auto report = read_json(dir.file("out") + "/report.json");
-  CHECK(report["counts"]["placed"] == 0);
-  if (took > 4.0) CHECK(report["stopped"] == "time-limit");  // it may also end on its own before the limit
+  CHECK(report["counts"]["placed"] == 1);
+  CHECK(report["counts"]["cannot_fit"] == 1);
 }
 
 TEST_CASE("a work limit gives the same layout.json twice, byte for byte but the seconds", "[pack_cli]") {
