@@ -76,7 +76,7 @@ TEST_CASE("--help shows integer options as integers with their range and default
   CHECK(has(shapes.output, "Lengths are in mesh units"));
 }
 
-TEST_CASE("-o is --out in every command; pack's old -o MESH points to --object", "[usability]") {
+TEST_CASE("every command takes -o for --out, and pack's old -o MESH points to --object", "[usability]") {
   const TempDir dir("o_is_out");
   const auto old = run_ipack("pack -c " + kScenes + "box.off -o " + kScenes + "cube.off:3 --out " + dir.file("p"));
   INFO(old.output);

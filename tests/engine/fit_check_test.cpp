@@ -31,7 +31,7 @@ geometry::Mesh scaled(geometry::Mesh mesh, double s) {
 
 }  // namespace
 
-TEST_CASE("a part longer than the container's diameter cannot fit; one that fits diagonally can", "[fit_check]") {
+TEST_CASE("a part longer than the container's diameter cannot fit, one that fits diagonally can", "[fit_check]") {
   // 1.6 long fits along the unit box's space diagonal (1.732) when free to turn.
   const geometry::Mesh rod = geometry::make_box(Vec3::Zero(), Vec3(1.6, 0.05, 0.05));
   CHECK_FALSE(misfit_of(rod, RotationMode::kFree));
