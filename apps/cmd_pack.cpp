@@ -3,6 +3,7 @@
 
 #include "apps/cli_parse.h"
 #include "apps/commands.h"
+#include "apps/fit_report.h"
 #include "apps/param_table.h"
 #include "apps/progress_printer.h"
 #include "apps/repair_inputs.h"
@@ -23,7 +24,9 @@
 #include <tbb/global_control.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <csignal>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -173,6 +176,7 @@ engine::Layout make_layout(const engine::Problem& problem, const engine::State& 
   for (int c : state.unplaced) ++unplaced_per_shape[problem.candidates[c]];
   for (size_t s = 0; s < problem.shapes.size(); ++s)
     if (unplaced_per_shape[s] > 0) layout.unplaced.push_back({relative_to_out(problem.shapes[s].source), unplaced_per_shape[s]});
+  for (const engine::Misfit& m : problem.misfits) layout.unplaced.push_back({relative_to_out(m.source), m.count});
   layout.stats = {packed / problem.container_volume, problem.container_volume, packed, seconds, seed};
   return layout;
 }
@@ -223,7 +227,9 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
       {"checkpoints", result.checkpoints},
       {"peak_rss_bytes", peak_rss_bytes()},
       {"counts",
-       {{"candidates", problem.candidates.size()},
+       {{"requested", problem.requested()},
+        {"cannot_fit", problem.requested() - int(problem.candidates.size())},
+        {"candidates", problem.candidates.size()},
         {"selected", result.placement.selected},
         {"placed", result.state.objects.size()},
         {"unplaced", result.state.unplaced.size()},
@@ -238,6 +244,9 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
        {{"initial_coverage", result.placement.coverage_target},
         {"measure", result.placement.hull_measure ? "convex hull volume" : "volume"},
         {"chosen_by", p.placement.initial_coverage > 0.0 ? "--initial-coverage" : "scene"}}},
+      {"cannot_fit", misfits_json(problem)},  // parts left out: no pose fits them at full size
+      {"reachable_coverage", reachable_coverage(problem)},  // every candidate at full size
+      {"live_coverage", engine::coverage(problem, result.grown)},  // before the finish dropped objects below full size
       {"stages", stages},
       {"params", params_json},
   };
@@ -448,6 +457,24 @@ int run_strip(const Scene& scene, const StripRun& run, const Params& params, Pac
   return kExitOk;
 }
 
+// `-o` was --object in pack before it became --out, as in every command: a
+// mesh after -o is that old use, refused with a pointer to --object rather
+// than taken as an output directory named after the mesh.
+std::string old_object_flag(int argc, char** argv) {
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (std::strcmp(argv[i], "-o") != 0) continue;
+    const std::string value = argv[i + 1];
+    const std::string mesh = value.substr(0, value.find(':', value.size() > 2 && value[1] == ':' ? 2 : 0));
+    std::string ext = fs::path(mesh).extension().string();
+    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+    std::error_code ec;
+    if (ext == ".off" || ext == ".obj" || ext == ".stl" || ext == ".ply" || ext == ".3mf" ||
+        fs::is_regular_file(mesh, ec))
+      return "-o is --out (the output directory) in every ipack command; give object meshes with --object " + value;
+  }
+  return "";
+}
+
 }  // namespace
 
 int run_pack(int argc, char** argv) {
@@ -506,6 +533,16 @@ int run_pack(int argc, char** argv) {
       "\"did not fit\" on stderr and exit 1. A scene file takes \"footprint\": [W, D] and \"max_height\": H\n"
       "instead of \"container\". Here --relax-margin and --relax-evaluations default to 0.06 and 500\n"
       "(sharp parts cross between samples at 0.01; a failed lowering gives way sooner).\n\n"
+      "Units: lengths (clearances, mesh coordinates) are in the meshes' own units, times in seconds,\n"
+      "angles in radians. -o is --out, as in every ipack command (objects: --object).\n\n"
+      "Parts that cannot fit: a shape that no pose fits at full size (more volume than the container,\n"
+      "longer than any two of its points are apart, or with rot=z|none taller or wider than it) is left\n"
+      "out at once with a warning naming it, why, and the scales at which it could and would fit;\n"
+      "report.json lists it under \"cannot_fit\" and the layout under \"unplaced\". The run goes on with\n"
+      "the others (exit 0); when no shape fits, pack exits 2. When the objects asked for could fill less\n"
+      "than 5 % of the container even all placed, pack warns: coverage cannot exceed that.\n"
+      "Live coverage (progress) counts objects at the scale they reached; the finish keeps those at full\n"
+      "size, and says so when that lowers the coverage.\n\n"
       "Exit codes: 0 done (also when --time-limit or --work-limit ended it), 1 --max-height not met\n"
       "(did not fit), 2 bad input, 3 internal error, 130 / 143 stopped by SIGINT / SIGTERM.\n\n"
       "Examples:\n"
@@ -513,13 +550,13 @@ int run_pack(int argc, char** argv) {
       "  ipack pack data/scenes/demo.json --out out/demo --time-limit 120\n"
       "  ipack pack data/scenes/demo.json --out out/demo --unit inch --stl   # 3MF in inches, and an STL\n"
       "  ipack pack data/scenes/demo.json --out out/gap --clearance 0.01 --wall-clearance 0.02\n"
-      "  ipack pack -c data/scenes/box.off -o data/scenes/cube.off:20:rot=z -o data/scenes/torus.off:5:rot=none \\\n"
-      "      --out out/upright && ipack validate out/upright/layout.json --check-rotation\n"
+      "  ipack pack -c data/scenes/box.off --object data/scenes/cube.off:20:rot=z \\\n"
+      "      --object data/scenes/torus.off:5:rot=none -o out/upright && ipack validate out/upright/layout.json --check-rotation\n"
       "  ipack validate out/gap/layout.json --clearance 0.01 --wall-clearance 0.02\n"
-      "  ipack pack --minimize-height --footprint 1 1 -o data/scenes/cube.off:30 -o data/scenes/torus.off:4:rot=z \\\n"
-      "      --time-limit 60 --out out/strip          # lowest build of all 34 parts in a 1 x 1 footprint\n"
-      "  ipack pack --minimize-height --footprint 1 1 --max-height 0.2 -o data/scenes/cube.off:30 --out out/low \\\n"
-      "      --time-limit 10                          # exit 1, 'did not fit': 30 cubes of 0.008 need 0.24\n",
+      "  ipack pack --minimize-height --footprint 1 1 --object data/scenes/cube.off:30 \\\n"
+      "      --object data/scenes/torus.off:4:rot=z --time-limit 60 -o out/strip   # lowest build of all 34 parts\n"
+      "  ipack pack --minimize-height --footprint 1 1 --max-height 0.2 --object data/scenes/cube.off:30 \\\n"
+      "      -o out/low --time-limit 10               # exit 1, 'did not fit': 30 cubes of 0.008 need 0.24\n",
       "ipack pack"};
   std::string scene_path;
   std::string container;
@@ -538,18 +575,20 @@ int run_pack(int argc, char** argv) {
   double max_height = 0.0;
   Params params;
   app.add_option("scene", scene_path, "scene file (JSON, see README 'Scene file') instead of --container/--object");
-  app.add_option("--container,-c", container, "container mesh (OFF, OBJ, STL, PLY)");
-  app.add_option("--object,-o", objects,
-                 "object mesh with optional copy count and rotation, MESH[:COUNT][:rot=free|z|none] (repeatable): "
-                 "z turns it about the container's z axis only (keeps its print orientation), none not at all");
-  app.add_option("--out", out_dir, "output directory (created)")->required();
+  app.add_option("--container,-c", container, "container mesh (OFF, OBJ, STL, PLY, 3MF)");
+  app.add_option("--object", objects,
+                 "object mesh with optional copy count and rotation, MESH[:COUNT][:rot=free|z|none] (repeatable; "
+                 "COUNT default 1, rot default free): z turns it about the container's z axis only (keeps its print "
+                 "orientation), none not at all");
+  app.add_option("--out,-o", out_dir, "output directory (created)")->required();
   app.add_option("--seed", params.seed,
                  "random seed; same seed and thread count give the same layout (unless --time-limit ends a stage)")
       ->capture_default_str()
       ->check(unsigned_64());
   app.add_option("--time-limit", time_limit,
-                 "stop at the next safe point after this many seconds (0 = none); stages share the time by the "
-                 "clock, so the layout then depends on the machine's speed and load")
+                 "seconds after which the run stops at its next safe point (0 = none); stages share the time by the "
+                 "clock, so the layout then depends on the machine's speed and load; progress shows the time left")
+      ->capture_default_str()
       ->check(value_in(kNonNegative));
   app.add_option("--work-limit", work_limit,
                  "stop at the next safe point after this much work (0 = none): a budget that, unlike "
@@ -558,8 +597,10 @@ int run_pack(int argc, char** argv) {
                      std::to_string(engine::kWorkPerGrowthStep) +
                      " per growth step of any stage or search for holes (a unit is about 10 ms on 2 cores); "
                      "report.json gives the work a run used. Stages share it as they share a time limit")
-      ->check(value_in(kNonNegative));
+      ->capture_default_str()
+      ->check(value_in(kWholeNonNegative));
   app.add_option("--threads", threads, "worker threads, bounding every parallel loop (0 = all cores)")
+      ->capture_default_str()
       ->check(value_in(kThreadCount));
   app.add_option("--unit", unit,
                  "unit of the meshes' numbers, written into packed.3mf (meshes carry none; slicers scale by it): "
@@ -584,6 +625,10 @@ int run_pack(int argc, char** argv) {
   app.add_flag("--quiet,-q", quiet, "no progress on stderr");
   app.add_flag("--verbose,-v", verbose, "also print where each growth iteration's time went");
   add_param_flags(app, params);
+  if (const std::string old = old_object_flag(argc, argv); !old.empty()) {
+    std::fprintf(stderr, "ipack pack: %s\n", old.c_str());
+    return kExitBadInput;
+  }
   if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
 
   Scene scene;
@@ -641,12 +686,14 @@ int run_pack(int argc, char** argv) {
     engine::apply_strip_defaults(params);
     return run_strip(scene, run, params, observer);
   }
+  observer.enter_stage("loading meshes");
   std::vector<RepairedFile> repaired;
   auto problem = load_problem(scene, params, quiet, repair, out_dir, &repaired);
   if (!problem) {
     std::fprintf(stderr, "ipack pack: %s\n", problem.error().message.c_str());
     return exit_code_of(problem.error());
   }
+  for (const std::string& w : fit_warnings(*problem.value())) std::fprintf(stderr, "warning: %s\n", w.c_str());
   std::error_code ec;
   fs::create_directories(out_dir, ec);
   if (ec) {
@@ -664,6 +711,7 @@ int run_pack(int argc, char** argv) {
 
   observer.set_problem(problem.value().get());
   const engine::PackResult result = engine::pack(*problem.value(), params, observer);
+  observer.enter_stage("writing files");
 
   if (!result.certificate.certified) {  // pack() only returns certified states; this guards the guarantee
     std::fprintf(stderr, "ipack pack: internal error: final layout not certified; nothing written\n");
@@ -691,11 +739,15 @@ int run_pack(int argc, char** argv) {
     std::fprintf(stderr, "ipack pack: %s\n", written.error().message.c_str());
     return exit_code_of(written.error());
   }
+  if (const std::string note = finish_note(*problem.value(), result); !note.empty() && !quiet)
+    std::fprintf(stderr, "%s\n", note.c_str());
   const nlohmann::json stopped = stopped_by(result);
   const std::string why = stopped.is_null() ? "" : " (stopped: " + stopped.get<std::string>() + ")";
-  std::printf("%s: %zu of %zu candidates placed at full size, coverage %.2f %%, certified (exact), %.1f s%s\n",
-              (dir / "layout.json").string().c_str(), result.state.objects.size(), problem.value()->candidates.size(),
-              100.0 * layout.stats.coverage, observer.seconds(), why.c_str());
+  const int misfit_count = problem.value()->requested() - int(problem.value()->candidates.size());
+  const std::string left_out = misfit_count > 0 ? " (" + std::to_string(misfit_count) + " cannot fit, see the warnings)" : "";
+  std::printf("%s: %zu of %d requested placed at full size%s, coverage %.2f %%, certified (exact), %.1f s%s\n",
+              (dir / "layout.json").string().c_str(), result.state.objects.size(), problem.value()->requested(),
+              left_out.c_str(), 100.0 * layout.stats.coverage, observer.seconds(), why.c_str());
   // A stopped run is told apart from a finished one by the shell's 128 + signal convention.
   if (g_stop_signal != 0) return 128 + g_stop_signal;
   return kExitOk;

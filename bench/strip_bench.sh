@@ -19,7 +19,7 @@ out=${OUT:-$root/out/bench/strip}
 mkdir -p "$out"
 python3 "$root/bench/strip21_scene.py" "$out/meshes" > /dev/null
 objects=()
-for shape in box tetra octa hexprism lshape sphere torus; do objects+=(-o "$out/meshes/$shape.off:3"); done
+for shape in box tetra octa hexprism lshape sphere torus; do objects+=(--object "$out/meshes/$shape.off:3"); done
 
 declare -A peer=([5]=4.12 [20]=3.56 [60]=3.24)
 echo "strip21, footprint 4 x 4, --threads $threads, $state, $(date -u +%FT%TZ), load $(cut -d' ' -f1-3 /proc/loadavg)"
@@ -38,7 +38,7 @@ for limit in $limits; do
     d=$(json_get "$dir/report.json" density)
     heights+=("$h")
     printf '%-8s %-6s %-8.4f %-8.4f %-9s %s\n' "$limit" "$seed" "$h" "$d" "$([ "$rc" = 0 ] && echo yes || echo NO)" \
-      "ipack pack --minimize-height --footprint 4 4 -o MESHES/{box,tetra,octa,hexprism,lshape,sphere,torus}.off:3 --threads $threads --time-limit $limit --seed $seed"
+      "ipack pack --minimize-height --footprint 4 4 --object MESHES/{box,tetra,octa,hexprism,lshape,sphere,torus}.off:3 --threads $threads --time-limit $limit --seed $seed"
   done
   m=$(printf '%s\n' "${heights[@]}" | median)
   printf 'median at %s s: height %.4f, density %.4f (peer sparrow-3d: %s)\n' "$limit" "$m" \

@@ -160,7 +160,7 @@ State swap_objects(const Problem& problem, const State& state, const Params& par
     }
     cur = std::move(next);
     st.moved += moved;
-    Progress pg = progress_of(problem, cur, "swapping", 1.0, group, observer);
+    Progress pg = progress_of(problem, cur, "swapping", 0.0, group + 1, observer);
     char detail[128];
     std::snprintf(detail, sizeof detail, "group %d of %d: %d objects changed cells", group + 1, st.groups, moved);
     pg.detail = detail;
@@ -175,6 +175,7 @@ State swap_rounds(const Problem& problem, const State& state, const Params& para
   for (int round = 0; round < params.swap.rounds && !observer.should_stop() && !observer.exhausted(share); ++round) {
     if (count_full_size(best) == static_cast<int>(best.objects.size())) break;
     SwapStats st;
+    observer.set_round(round + 1);
     const State swapped = swap_objects(problem, best, params, observer, &st);
     char line[160];
     std::snprintf(line, sizeof line, "swapping round %d: %d groups, %d trials, %d objects changed cells, %d groups refused",
@@ -188,6 +189,7 @@ State swap_rounds(const Problem& problem, const State& state, const Params& para
     }
     best = grown;
   }
+  observer.set_round(0);
   return best;
 }
 

@@ -31,7 +31,7 @@ TEST_CASE("packed.3mf loads in PrusaSlicer: one manifold part per placed item, i
   }
   TempDir dir("slicer");
   const std::string out = dir.file("out");
-  const auto run = run_ipack("pack --minimize-height --footprint 0.5 0.5 -o " + kScenes + "cube.off:6 -o " + kScenes +
+  const auto run = run_ipack("pack --minimize-height --footprint 0.5 0.5 --object " + kScenes + "cube.off:6 --object " + kScenes +
                              "tetrahedron.off:3 --work-limit 50 --unit cm --quiet --out " + out);
   INFO(run.output);
   REQUIRE(run.exit_code == 0);

@@ -22,7 +22,7 @@ namespace {
 const std::string kScenes = std::string(IPACK_SOURCE_DIR) + "/data/scenes/";
 // 6 cubes of side 0.2 and 3 tetrahedra in a 0.5 x 0.5 footprint; a small
 // work limit keeps the run to a few seconds.
-const std::string kStripObjects = "-o " + kScenes + "cube.off:6 -o " + kScenes + "tetrahedron.off:3";
+const std::string kStripObjects = "--object " + kScenes + "cube.off:6 --object " + kScenes + "tetrahedron.off:3";
 const std::string kStripRun = "pack --minimize-height --footprint 0.5 0.5 " + kStripObjects + " --work-limit 1000 --quiet";
 
 // Highest z of the layout's vertices, each item placed as the file writes it.

@@ -139,7 +139,7 @@ TEST_CASE("pack returns a certified layout of full-size objects", "[pack]") {
   CHECK_FALSE(exact_check_of_file(bad).clean());
   CHECK(test::run_ipack("validate " + bad).exit_code == 1);
 
-  const std::vector<std::string> names = {"initial placement", "continuous growth", "regrow", "enlargement", "replacement", "relaxation", "hole filling", "finish"};
+  const std::vector<std::string> names = {"initial placement", "continuous growth", "regrow", "swapping", "enlargement", "replacement", "relaxation", "hole filling", "finish"};
   REQUIRE(result.stages.size() == names.size());
   for (size_t i = 0; i < names.size(); ++i) CHECK(result.stages[i].name == names[i]);
   // Each stage starts where the one before ended, and the finish ends with
