@@ -77,9 +77,14 @@ bool wait_for_file(const std::string& path, double timeout) {
 
 // Six cubes grow to full size within a second or two; then insertion by
 // relaxation places the other 24 one by one for ten seconds or more.
+// More cubes than the box holds (200 of side 0.2 in the unit box, where at
+// most 125 fit), with a time limit: insertion goes on until the limit, so the
+// run is still busy when the signal comes, however fast the machine. (30
+// cubes without a limit, the scene before, finished in 1.7 s once growth and
+// relaxation got faster, before the signal was sent.)
 std::vector<std::string> long_scene(const std::string& out) {
-  return {"pack", "--container", kScenes + "box.off", "--object", kScenes + "cube.off:30", "--initial-coverage",
-          "0.05", "--seed", "1", "--out", out};
+  return {"pack", "--container", kScenes + "box.off", "--object", kScenes + "cube.off:200", "--initial-coverage",
+          "0.05", "--time-limit", "120", "--seed", "1", "--out", out};
 }
 
 nlohmann::json read_json(const std::string& path) { return nlohmann::json::parse(ipack::test::read_text(path)); }
