@@ -48,12 +48,16 @@ std::vector<int> shapes_to_try(const State& state, const std::vector<int>& slots
   return shapes;
 }
 
+bool out_of_budget(const Observer& observer, const StageBudget* budget) {
+  return observer.should_stop() || (budget && observer.exhausted(*budget));
+}
+
 GroupScores score_group(const Problem& problem, const State& state, const std::vector<int>& slots, int group,
-                        const Params& params, Observer& observer, SwapStats& st) {
+                        const Params& params, Observer& observer, SwapStats& st, const StageBudget* budget) {
   GroupScores g;
   g.slots = slots;
   g.fits.resize(slots.size());
-  for (std::size_t i = 0; i < slots.size() && !observer.should_stop(); ++i) {
+  for (std::size_t i = 0; i < slots.size() && !out_of_budget(observer, budget); ++i) {
     for (int shape : shapes_to_try(state, slots, slots[i])) {
       // Any candidate of that shape stands for it: suitability reads only its shape.
       const auto who = std::find_if(slots.begin(), slots.end(), [&](int s) { return state.objects[s].shape == shape; });
@@ -61,7 +65,7 @@ GroupScores score_group(const Problem& problem, const State& state, const std::v
       const std::uint64_t seed = params.seed + 7919ull * group + 104729ull * slots[i] + static_cast<std::uint64_t>(shape);
       g.fits[i][shape] = suitability(problem, state, slots[i], candidate, params.swap.trials, seed, params, observer);
       ++st.scored;
-      if (observer.should_stop()) break;
+      if (out_of_budget(observer, budget)) break;
     }
   }
   return g;
@@ -117,7 +121,7 @@ std::vector<int> independent_groups(const Problem& problem, const State& state) 
 }
 
 State swap_objects(const Problem& problem, const State& state, const Params& params, Observer& observer,
-                   SwapStats* stats) {
+                   SwapStats* stats, const StageBudget* budget) {
   SwapStats local;
   SwapStats& st = stats ? *stats : local;
   st = {};
@@ -125,7 +129,7 @@ State swap_objects(const Problem& problem, const State& state, const Params& par
   if (params.swap.trials <= 0 || cur.objects.size() < 2) return cur;
   const std::vector<int> colour = independent_groups(problem, cur);
   st.groups = colour.empty() ? 0 : *std::max_element(colour.begin(), colour.end()) + 1;
-  for (int group = 0; group < st.groups && !observer.should_stop(); ++group) {
+  for (int group = 0; group < st.groups && !out_of_budget(observer, budget); ++group) {
     std::vector<int> slots;
     for (int j = 0; j < static_cast<int>(colour.size()); ++j)
       if (colour[j] == group) slots.push_back(j);
@@ -134,8 +138,8 @@ State swap_objects(const Problem& problem, const State& state, const Params& par
                                    [&](int s) { return cur.objects[s].shape != cur.objects[slots[0]].shape; });
     if (!stalled || !mixed) continue;
 
-    const GroupScores scores = score_group(problem, cur, slots, group, params, observer, st);
-    if (observer.should_stop()) break;
+    const GroupScores scores = score_group(problem, cur, slots, group, params, observer, st, budget);
+    if (out_of_budget(observer, budget)) break;  // a group scored in part is not assigned
     const std::vector<int> to = max_weight_assignment(weights(problem, cur, scores));
     State next = cur;
     std::vector<char> changed(cur.objects.size(), 0);
@@ -176,12 +180,14 @@ State swap_rounds(const Problem& problem, const State& state, const Params& para
     if (count_full_size(best) == static_cast<int>(best.objects.size())) break;
     SwapStats st;
     observer.set_round(round + 1);
-    const State swapped = swap_objects(problem, best, params, observer, &st);
+    const State swapped = swap_objects(problem, best, params, observer, &st, &share);
     char line[160];
     std::snprintf(line, sizeof line, "swapping round %d: %d groups, %d trials, %d objects changed cells, %d groups refused",
                   round + 1, st.groups, st.scored, st.moved, st.rejected);
     observer.on_message(line);
     if (st.moved == 0 || observer.should_stop()) break;
+    // Growth after a pass is part of the round even past the share: the moved
+    // objects sit at their trial scale until they grow.
     const State grown = continuous_growth(problem, swapped, params, observer);
     if (!more_full_size_volume(problem, grown, best)) {
       observer.on_message("swapping: the round brought no full-size volume; kept the layout before it");

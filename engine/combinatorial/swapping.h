@@ -36,8 +36,10 @@ std::vector<int> independent_groups(const Problem& problem, const State& state);
 /// trial reached; the caller grows them on.
 /// @param state an intersection-free state
 /// @return an intersection-free state with the same objects (candidates), possibly in other cells
+/// Scoring stops when observer.exhausted(*budget) (when given): a pass that
+/// cannot finish in its share returns what its finished groups gained.
 State swap_objects(const Problem& problem, const State& state, const Params& params, Observer& observer,
-                   SwapStats* stats = nullptr);
+                   SwapStats* stats = nullptr, const StageBudget* budget = nullptr);
 
 /// The outer loop (paper §4.3, N = params.swap.rounds): a swapping pass,
 /// then continuous growth of every object, kept while it adds full-size

@@ -92,3 +92,20 @@ TEST_CASE("swapping: nothing moves when every object is at full size", "[swappin
   CHECK(st.scored == 0);
   CHECK(st.moved == 0);
 }
+
+TEST_CASE("swapping: a pass whose budget share is used scores nothing and moves nothing", "[swapping]") {
+  Params params = test::box_scene_params();
+  params.swap.trials = 4;
+  TwoCells t = two_cells(params);
+  Observer observer;
+  StageBudget used;
+  used.work = 0;  // the share is used up before the first trial
+  SwapStats st;
+  const State out = swap_objects(*t.problem, t.state, params, observer, &st, &used);
+  CHECK(st.scored == 0);
+  CHECK(st.moved == 0);
+  CHECK(out.objects[0].pose.position == t.state.objects[0].pose.position);
+  // The same pass with its budget left swaps (the test above): the budget is what stopped it.
+  const State free_run = swap_objects(*t.problem, t.state, params, observer, &st);
+  CHECK(st.moved == 2);
+}
