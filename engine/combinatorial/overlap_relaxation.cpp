@@ -186,25 +186,21 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_
       const Vec3 p = a.position + ra * samples[q];
       Vec3 de = Vec3::Zero();  // dE/dp of this sample
       if (wall) {
+        // A wall term: the sample is `room` from a boundary whose distance
+        // grows along -`outward` (the container's wall, the strip's ceiling).
+        auto wall_term = [&](double room, const Vec3& outward) {
+          if (room >= mw) return;
+          const double short_by = mw - room;
+          const double ww = weights ? w * weights->wall[i] : w;
+          t.energy += ww * short_by * short_by;
+          t.wall_energy += w * short_by * short_by;
+          t.worst = std::max(t.worst, short_by);
+          de += 2.0 * ww * short_by * outward;
+        };
         Vec3 g;
         const double inside = -container_distance(p, &g);
-        if (inside < mw) {
-          const double short_by = mw - inside;
-          const double ww = weights ? w * weights->wall[i] : w;
-          t.energy += ww * short_by * short_by;
-          t.wall_energy += w * short_by * short_by;
-          t.worst = std::max(t.worst, short_by);
-          de += 2.0 * ww * short_by * g;
-        }
-        const double below = ceiling - p.z();
-        if (below < mw) {
-          const double short_by = mw - below;
-          const double ww = weights ? w * weights->wall[i] : w;
-          t.energy += ww * short_by * short_by;
-          t.wall_energy += w * short_by * short_by;
-          t.worst = std::max(t.worst, short_by);
-          de.z() += 2.0 * ww * short_by;
-        }
+        wall_term(inside, g);
+        wall_term(ceiling - p.z(), Vec3::UnitZ());
       }
       for (std::size_t k = 0; k < near.size(); ++k) {
         const Body& b = bodies[near[k]];
