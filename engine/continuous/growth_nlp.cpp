@@ -364,8 +364,10 @@ GrowthNlpResult solve_growth_nlp(const GrowthNlpProblem& pr) {
     std::copy(answer.x, answer.x + kVars, x);
     if (pr.observer && pr.observer->interrupted()) break;
     if (working.size() == pr.constraints.size()) break;
-    const bool added_at_answer = extend_working_set(pr, x, working);
-    if (!extend_working_set(pr, answer.last, working) && !added_at_answer) break;
+    bool added = extend_working_set(pr, x, working);
+    // The rejected iterate, when there was one, shows what the set lacks too.
+    if (!std::equal(x, x + kVars, answer.last)) added = extend_working_set(pr, answer.last, working) || added;
+    if (!added) break;
   }
   out.solver_ok = any;
   if (!any) return out;
