@@ -48,7 +48,10 @@ mixed_scenes() {
 # Arguments of `ipack pack` for a scene, one per line.
 scene_args() {
   case $1 in
-    fig12) printf '%s\n' --container "$scenes_dir/fig12_container.off" --object "$scenes_dir/fig12_cube.off:64" \
+    # Default flags (random start rotations, the scene's own selection): since
+    # session 8 they reach 64/64, better than the old bench flags (fig12-r03).
+    fig12) printf '%s\n' --container "$scenes_dir/fig12_container.off" --object "$scenes_dir/fig12_cube.off:64" ;;
+    fig12-r03) printf '%s\n' --container "$scenes_dir/fig12_container.off" --object "$scenes_dir/fig12_cube.off:64" \
              --initial-coverage 1.0 --initial-rotation 0.3 ;;
     fig10a) printf '%s\n' --container "$out/fig10a_container.off" --object "$root/data/cgal/bunny00.off:40" ;;
     # The same with r = 0.45 (25 bunnies selected): 38 % needs 22 of them at
@@ -60,12 +63,12 @@ scene_args() {
     # Default flags: a user's scene file and nothing else.
     mixed-torus) printf '%s\n' "$out/mixed/mixed_torus.json" ;;
     mixed-box) printf '%s\n' "$out/mixed/mixed_box.json" ;;
-    *) echo "pack_bench: unknown scene '$1' (fig12, fig10a, fig10a-r45, fig14, mixed-torus, mixed-box)" >&2; exit 2 ;;
+    *) echo "pack_bench: unknown scene '$1' (fig12, fig12-r03, fig10a, fig10a-r45, fig14, mixed-torus, mixed-box)" >&2; exit 2 ;;
   esac
 }
 paper() {
   case $1 in
-    fig12) echo "64/64 in 50 min; target ≥ 60/64 in ≤ 5 min" ;;
+    fig12 | fig12-r03) echo "64/64 in 50 min; target 64/64 on every seed in ≤ 3 min" ;;
     fig10a | fig10a-r45) echo "45 % in 28 min; target ≥ 38 % in ≤ 5 min" ;;
     mixed-torus) echo "target ≥ 30 % in 300 s" ;;
     mixed-box) echo "target ≥ 35 % in 300 s" ;;
