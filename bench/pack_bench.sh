@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Issue-3 paper scenes through `ipack pack`, each result re-checked by `ipack validate`.
-#   bench/pack_bench.sh [IPACK_OR_BUILD_DIR] [fig12|fig10a|fig10a-r45|fig14|mixed-torus|mixed-box ...]   (default build/bin/ipack, all scenes)
+#   bench/pack_bench.sh [IPACK_OR_BUILD_DIR] [fig12|fig12-r03|fig10a|fig10a-r45|fig14|mixed-torus|mixed-box ...]   (default build/bin/ipack, all scenes)
 # Environment: RUNS=N repeats per scene with seeds SEED..SEED+N-1 (default 1; the table shows
 # medians), SEED (default 1), TIME_LIMIT seconds per run (default 300), OUT (default out/bench/pack),
 # EXTRA_ARGS further `ipack pack` flags appended to every scene (e.g. "--initial-coverage 0.45").
