@@ -245,6 +245,7 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
         {"measure", result.placement.hull_measure ? "convex hull volume" : "volume"},
         {"chosen_by", p.placement.initial_coverage > 0.0 ? "--initial-coverage" : "scene"}}},
       {"cannot_fit", misfits_json(problem)},  // parts left out: no pose fits them at full size
+      {"solver_proxies", solver_proxies_json(problem)},  // high-resolution shapes the solver approximates
       {"reachable_coverage", reachable_coverage(problem)},  // every candidate at full size
       {"live_coverage", engine::coverage(problem, result.grown)},  // before the finish dropped objects below full size
       {"stages", stages},

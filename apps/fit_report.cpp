@@ -63,6 +63,16 @@ nlohmann::json misfits_json(const engine::Problem& problem) {
   return list;
 }
 
+nlohmann::json solver_proxies_json(const engine::Problem& problem) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const engine::Shape& shape : problem.shapes) {
+    const std::size_t solver = shape.lods.back().mesh.vertices.size();
+    if (solver == shape.mesh.vertices.size()) continue;
+    list.push_back({{"mesh", shape.source}, {"vertices", shape.mesh.vertices.size()}, {"solver_vertices", solver}});
+  }
+  return list;
+}
+
 std::string finish_note(const engine::Problem& problem, const engine::PackResult& result) {
   if (result.below_full_size == 0 && result.dropped_by_certificate == 0) return "";
   const double live = engine::coverage(problem, result.grown);

@@ -29,6 +29,10 @@ std::vector<std::string> fit_warnings(const engine::Problem& problem);
 /// max_scale, fit_scale).
 nlohmann::json misfits_json(const engine::Problem& problem);
 
+/// report.json's "solver_proxies": the shapes the solver works on through a
+/// decimated proxy (LodParams::max_solver_vertices), with both vertex counts.
+nlohmann::json solver_proxies_json(const engine::Problem& problem);
+
 /// Why the final coverage is below the live coverage the progress showed, or
 /// "" when the finish dropped nothing: objects stalled below full size, and
 /// objects the exact certificate refused.

@@ -106,6 +106,9 @@ std::vector<ParamField> param_fields(engine::Params& p) {
        &p.wall_clearance, -1.0, kInfinity},
       {"lod-alpha", "alpha of the level-of-detail curve rho(k) (paper: 0.05)", &p.lod.alpha, 1e-4, 1.0},
       {"lod-beta", "beta of rho(k), in (0,1) (paper: 0.5)", &p.lod.beta, 0.01, 0.99},
+      {"solver-vertices", "an input mesh with more vertices is replaced in the solver's approximations by a "
+       "decimated proxy of this many; the exact checks and the certificate use the original (0 = never)",
+       &p.lod.max_solver_vertices, 0, 100000000},
   };
 }
 

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Issue-3 paper scenes through `ipack pack`, each result re-checked by `ipack validate`.
-#   bench/pack_bench.sh [IPACK_OR_BUILD_DIR] [fig12|fig12-r03|fig10a|fig10a-r45|fig14|mixed-torus|mixed-box ...]   (default build/bin/ipack, all scenes)
+#   bench/pack_bench.sh [IPACK_OR_BUILD_DIR] [fig12|fig12-r03|fig10a|fig10a-r45|fig14|mixed-torus|mixed-box|bunny-full|bunny-2k ...]   (default build/bin/ipack, all scenes)
 # Environment: RUNS=N repeats per scene with seeds SEED..SEED+N-1 (default 1; the table shows
 # medians), SEED (default 1), TIME_LIMIT seconds per run (default 300), OUT (default out/bench/pack),
 # EXTRA_ARGS further `ipack pack` flags appended to every scene (e.g. "--initial-coverage 0.45").
@@ -34,6 +34,29 @@ bunny_box() {
   echo "bunny volume $v, box side $side" > "$out/fig10a_container.txt"
 }
 
+# Issue-11 §5 high-resolution input: CGAL's bunny as shipped (37,706 vertices,
+# 75,408 triangles; data/cgal/ keeps a 2,000-vertex decimation), 12 copies in
+# a cube where the 12 make 35 %. Extracted from Debian's libcgal-demo package.
+hires_bunny() {
+  local full=$out/hires/bunny_full.off
+  mkdir -p "$out/hires"
+  if [ ! -f "$full" ]; then
+    local work
+    work=$(mktemp -d)
+    (cd "$work" && apt-get download libcgal-demo > /dev/null 2>&1) ||
+      { echo "pack_bench: 'apt-get download libcgal-demo' failed" >&2; rm -rf "$work"; exit 2; }
+    dpkg -x "$work"/libcgal-demo_*.deb "$work/pkg"
+    tar xzf "$work/pkg/usr/share/doc/libcgal-dev/data.tar.gz" -C "$work" data/meshes/bunny00.off
+    mv "$work/data/meshes/bunny00.off" "$full"
+    rm -rf "$work"
+  fi
+  [ -f "$root/data/cgal/bunny00.off" ] || "$root/data/fetch_cgal_meshes.sh" "$ipack" >&2
+  local v side
+  v=$("$ipack" info "$full" | awk '$1 == "volume" { print $2 }')
+  side=$(python3 -c "print(repr((12 * $v / 0.35) ** (1 / 3)))")
+  "$ipack" shapes box --size "$side" "$side" "$side" --out "$out/hires/box.off" > /dev/null
+}
+
 # Issue-11 mixed scenes: 7 real CGAL meshes x 25, one bounding-box diagonal
 # (bench/make_mixed_scene.py), in the torus container and in a box.
 mixed_scenes() {
@@ -60,10 +83,12 @@ scene_args() {
              --initial-coverage 0.45 ;;
     fig14) printf '%s\n' --container "$scenes_dir/fig14_container.off" --object "$scenes_dir/l_piece_0.off:4" \
              --object "$scenes_dir/l_piece_1.off:4" --initial-coverage 1.0 --initial-rotation 0.3 ;;
+    bunny-full) printf '%s\n' --container "$out/hires/box.off" --object "$out/hires/bunny_full.off:12" ;;
+    bunny-2k) printf '%s\n' --container "$out/hires/box.off" --object "$root/data/cgal/bunny00.off:12" ;;
     # Default flags: a user's scene file and nothing else.
     mixed-torus) printf '%s\n' "$out/mixed/mixed_torus.json" ;;
     mixed-box) printf '%s\n' "$out/mixed/mixed_box.json" ;;
-    *) echo "pack_bench: unknown scene '$1' (fig12, fig12-r03, fig10a, fig10a-r45, fig14, mixed-torus, mixed-box)" >&2; exit 2 ;;
+    *) echo "pack_bench: unknown scene '$1' (fig12, fig12-r03, fig10a, fig10a-r45, fig14, mixed-torus, mixed-box, bunny-full, bunny-2k)" >&2; exit 2 ;;
   esac
 }
 paper() {
@@ -72,6 +97,8 @@ paper() {
     fig10a | fig10a-r45) echo "45 % in 28 min; target ≥ 38 % in ≤ 5 min" ;;
     mixed-torus) echo "target ≥ 30 % in 300 s" ;;
     mixed-box) echo "target ≥ 35 % in 300 s" ;;
+    bunny-full) echo "target: within 2 points of bunny-2k, in the limit (120 s)" ;;
+    bunny-2k) echo "the 2,000-vertex decimation of the same bunny" ;;
     fig14) echo "69.9 % in 21 min" ;;
   esac
 }
@@ -80,7 +107,7 @@ failed=0
 rows=()
 for scene in "${scenes[@]}"; do
   scene_args "$scene" > /dev/null
-  case $scene in fig10a*) bunny_box ;; mixed*) mixed_scenes ;; esac
+  case $scene in fig10a*) bunny_box ;; mixed*) mixed_scenes ;; bunny-*) hires_bunny ;; esac
   mapfile -t args < <(scene_args "$scene")
   cov=() placed=() wall=() grown=() certified=0 early=0 selected="" candidates="" notes=""
   for ((i = 0; i < runs; ++i)); do

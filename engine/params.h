@@ -74,7 +74,12 @@ struct SwapParams {
 struct LodParams {
   double alpha = 0.05;   ///< α of ρ(k) (§4.2.3)
   double beta = 0.5;     ///< β of ρ(k)
-  std::vector<double> edge_ratios = {0.05, 0.07, 0.1, 0.16, 0.22, 0.35, 0.5, 0.75};  ///< precomputed levels besides the original
+  std::vector<double> edge_ratios = {0.05, 0.07, 0.1, 0.16, 0.22, 0.35, 0.5, 0.75};  ///< precomputed levels besides the finest
+  /// The finest level the solver works on (growth samples, relaxation
+  /// samples) has at most this many vertices: a finer input is replaced there
+  /// by a Lindstrom–Turk proxy, and only the exact checks (guard, hole
+  /// distances, certificate) read the original (0 = always the original).
+  int max_solver_vertices = 2000;
 };
 
 struct Params {

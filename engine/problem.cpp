@@ -28,6 +28,20 @@ double max_distance_from(const Mesh& mesh, const Vec3& c) {
   return r;
 }
 
+// The LOD chain the solver reads. A high-resolution input (a 75,000-triangle
+// scan) costs the growth programs and the relaxation in proportion to its
+// vertices while adding little their approximations can use; above the cap
+// the chain is built on a decimated proxy instead, and the exact checks still
+// read the original (the guard's contacts, on the original, feed the growth
+// samples where the proxy is off).
+Result<std::vector<geometry::LodLevel>> solver_lod_chain(const Shape& shape, const LodParams& lod) {
+  if (lod.max_solver_vertices <= 0 || int(shape.mesh.vertices.size()) <= lod.max_solver_vertices)
+    return geometry::build_lod_chain(shape.mesh, lod.edge_ratios);
+  Result<Mesh> proxy = geometry::simplify_mesh(shape.mesh, std::max(lod.max_solver_vertices, 4));
+  if (!proxy) return proxy.error();
+  return geometry::build_lod_chain(proxy.value(), lod.edge_ratios);
+}
+
 }  // namespace
 
 Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh container,
@@ -73,7 +87,7 @@ Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh 
       continue;
     }
 
-    auto lods = geometry::build_lod_chain(shape.mesh, params.lod.edge_ratios);
+    auto lods = solver_lod_chain(shape, params.lod);
     if (!lods) return lods.error();
     shape.lods = std::move(lods.value());
     const double spacing = params.growth.sample_spacing * shape.radius;

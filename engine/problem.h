@@ -29,7 +29,9 @@ struct Shape {
   double hull_volume = 0.0;
   Vec3 centroid = Vec3::Zero(); ///< volume centroid: the pivot of every pose
   double radius = 0.0;          ///< max distance of a vertex from the centroid
-  std::vector<geometry::LodLevel> lods;  ///< coarsest first, original last
+  /// Coarsest first; the last is the solver's finest level: the original, or
+  /// its proxy when the original has more than LodParams::max_solver_vertices.
+  std::vector<geometry::LodLevel> lods;
   /// Surface samples (rest coordinates) of each LOD level, vertices first.
   std::vector<std::vector<Vec3>> lod_samples;
   /// One vertex per connected component of `mesh` (every placement shares it).

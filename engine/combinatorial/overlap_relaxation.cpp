@@ -82,7 +82,9 @@ OverlapRelaxation::OverlapRelaxation(const Problem& problem, double voxels_per_r
     grids_.emplace_back(shape.mesh, h, margin_ + item_gap_ + 2.0 * h, shape.radius, interrupted);
     if (grids_.back().empty()) return;  // interrupted
     const double spacing = sample_spacing * shape.radius;
-    std::vector<Vec3> samples = geometry::surface_samples(shape.mesh, spacing);
+    // The solver's finest level (a proxy of a high-resolution input): the
+    // grid above is the original's, so the samples need only its spacing.
+    std::vector<Vec3> samples = geometry::surface_samples(shape.lods.back().mesh, spacing);
     surface_counts_.push_back(samples.size());
     // Interior lattice points too: surface points alone cost nothing when
     // two equal objects coincide (each one's surface lies on the other's),

@@ -299,3 +299,27 @@ TEST_CASE("params.threads bounds every parallel loop of pack", "[pack]") {
   CHECK(result.certificate.certified);
   CHECK(workers.entries() == 0);
 }
+
+TEST_CASE("a shape above the solver's vertex cap is solved on a proxy and certified on the original", "[pack]") {
+  Params params = fast_params();
+  params.lod.max_solver_vertices = 100;
+  const geometry::Mesh fine = geometry::make_sphere(0.2, 32, 16);  // 32·15 + 2 = 482 vertices
+  REQUIRE(fine.vertices.size() > 400);
+  auto built = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3::Constant(1.0)),
+                             {{"sphere.off", fine, 8}}, params);
+  REQUIRE(built.ok());
+  const Problem& problem = *built.value();
+  const Shape& shape = problem.shapes.front();
+  CHECK(shape.mesh.vertices.size() == fine.vertices.size());  // the exact checks' mesh is the input
+  CHECK(shape.lods.back().mesh.vertices.size() <= 100);       // the solver's finest level is the proxy
+  for (const std::vector<Vec3>& samples : shape.lod_samples) CHECK(samples.size() < 4 * fine.vertices.size());
+
+  Observer observer;
+  const PackResult result = pack(problem, params, observer);
+  CHECK(result.state.objects.size() >= 4);
+  CHECK(result.certificate.certified);
+  const test::TempDir dir("pack_proxy_test");
+  const test::ExactVerdict exact = exact_check_of_file(write_layout_of(problem, result.state, dir));
+  INFO(lines(exact.defects));
+  CHECK(exact.defects.empty());
+}
