@@ -64,6 +64,10 @@ DistanceGrid::DistanceGrid(const geometry::Mesh& mesh, double voxel_size, double
   }
 }
 
+double DistanceGrid::min_value() const {
+  return values_.empty() ? 0.0 : *std::min_element(values_.begin(), values_.end());
+}
+
 double DistanceGrid::value(const Vec3& p, Vec3* gradient) const {
   const Vec3 g = (p - origin_) / voxel_;
   // Clamp into the grid (the last cell's far corner included).

@@ -7,6 +7,7 @@
 
 #include "geometry/mesh.h"
 
+#include <array>
 #include <functional>
 #include <vector>
 
@@ -36,6 +37,15 @@ class DistanceGrid {
 
   bool empty() const { return values_.empty(); }
   double voxel_size() const { return voxel_; }
+  /// Grid points per axis, and the stored value at a grid point (the raw
+  /// samples, for a caller that resamples the field on the same lattice).
+  std::array<int, 3> dims() const { return {nx_, ny_, nz_}; }
+  float sample(int i, int j, int k) const { return values_[(static_cast<std::size_t>(k) * ny_ + j) * nx_ + i]; }
+  /// World position of grid point (0, 0, 0).
+  const Vec3& origin() const { return origin_; }
+  /// Smallest stored value: minus the radius of the largest inscribed ball
+  /// (to the grid's accuracy), when the interior reach covers it.
+  double min_value() const;
 
  private:
   double at(int i, int j, int k) const { return values_[(static_cast<std::size_t>(k) * ny_ + j) * nx_ + i]; }
