@@ -109,6 +109,11 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/ipackConfigVersion.cmake CO
 install(FILES ${CMAKE_BINARY_DIR}/ipackConfig.cmake ${CMAKE_BINARY_DIR}/ipackConfigVersion.cmake
   DESTINATION ${IPACK_CMAKE_DIR})
 
+# The cost of one stage step against the object count (bench/scaling_bench.sh).
+add_executable(ipack_stage_bench bench/stage_bench.cpp)
+target_link_libraries(ipack_stage_bench PRIVATE ipack::engine TBB::tbb)
+target_compile_options(ipack_stage_bench PRIVATE ${IPACK_WARNINGS})
+
 if(IPACK_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
   # An independent reader of the files ipack writes (tests/geometry/mesh_io_interop_test.cpp).

@@ -1,0 +1,173 @@
+// Cost of one stage step against the object count (bench/scaling_bench.sh).
+//
+//   ipack_stage_bench MESH N [--seed S]
+//
+// Lays out N copies of MESH at full size on a jittered cubic grid in a box
+// (cells 1.25 bounding diameters wide, random turns: intersection-free by
+// construction, without the solver), leaves the centre cell empty and one
+// candidate unplaced, then times, one line each ("key value" pairs):
+//   growth:      one growth iteration of every object (objects at scale 0.8)
+//   local:       one growth step of the one object nearest the centre (active set)
+//   relaxation:  one insertion by relaxation into the empty cell (one attempt)
+//   fill:        one hole-filling round (params.fill.max_rounds = 1)
+// Each step starts from the same grid state; times are wall seconds on the
+// threads TBB is given (--threads, default 1).
+
+#include "engine/combinatorial/hole_filling.h"
+#include "engine/combinatorial/relaxed_insertion.h"
+#include "engine/continuous/growth.h"
+#include "engine/object_geometry.h"
+#include "geometry/mesh_io.h"
+#include "geometry/random.h"
+#include "geometry/shapes.h"
+
+#include <tbb/global_control.h>
+
+#include <Eigen/Geometry>
+
+#include <chrono>
+#include <ctime>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+using namespace ipack;
+using namespace ipack::engine;
+using geometry::Vec3;
+
+namespace {
+
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// CPU seconds of the process: on a shared machine wall time measures the neighbours too.
+double cpu() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+
+// Count of objects moved (pose differs bit for bit) between two states.
+int moved(const State& a, const State& b) {
+  int m = 0;
+  for (std::size_t j = 0; j < a.objects.size() && j < b.objects.size(); ++j) {
+    const auto &p = a.objects[j].pose, &q = b.objects[j].pose;
+    m += p.scale != q.scale || p.rotation != q.rotation || p.position != q.position;
+  }
+  return m;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 3) {
+    std::fprintf(stderr, "usage: ipack_stage_bench MESH N [--seed S] [--threads T] [--only growth|local|relaxation|fill]\n");
+    return 2;
+  }
+  const std::string mesh_path = argv[1];
+  const int n = std::atoi(argv[2]);
+  std::uint64_t seed = 1;
+  int threads = 1;
+  std::string only;
+  for (int a = 3; a + 1 < argc; a += 2) {
+    const std::string flag = argv[a];
+    if (flag == "--seed") seed = std::strtoull(argv[a + 1], nullptr, 10);
+    else if (flag == "--threads") threads = std::atoi(argv[a + 1]);
+    else if (flag == "--only") only = argv[a + 1];
+  }
+  tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
+  auto mesh = geometry::read_mesh(mesh_path);
+  if (!mesh.ok()) {
+    std::fprintf(stderr, "%s\n", mesh.error().message.c_str());
+    return 2;
+  }
+  // Grid side: the smallest k with k³ ≥ N + 1 (one cell stays empty).
+  int k = 1;
+  while (k * k * k < n + 1) ++k;
+  Params params;
+  params.threads = threads;
+  params.seed = seed;
+  // Bounding radius first (from a throwaway problem in a large box).
+  double radius = 0.0;
+  {
+    const Vec3 c = geometry::volume_centroid(mesh.value());
+    for (const Vec3& v : mesh.value().vertices) radius = std::max(radius, (v - c).norm());
+  }
+  const double cell = 2.5 * radius;
+  const Vec3 lo = Vec3::Zero(), hi = Vec3::Constant(k * cell);
+  const double t_problem = now();
+  auto built = build_problem("box.off", geometry::make_box(lo, hi), {{mesh_path, mesh.value(), n + 1}}, params);
+  if (!built.ok()) {
+    std::fprintf(stderr, "%s\n", built.error().message.c_str());
+    return 2;
+  }
+  const Problem& problem = *built.value();
+  std::printf("problem n %d grid %d seconds %.3f\n", n, k, now() - t_problem);
+
+  geometry::Rng rng(seed);
+  State grid;
+  const int centre = (k / 2) * k * k + (k / 2) * k + k / 2;
+  for (int c = 0, placed = 0; c < k * k * k && placed < n; ++c) {
+    if (c == centre) continue;
+    const Vec3 at = lo + cell * Vec3(c % k + 0.5, (c / k) % k + 0.5, c / (k * k) + 0.5);
+    ObjectState o;
+    o.candidate = placed;
+    o.shape = 0;
+    o.pose.rotation = random_turn(problem.shapes[0].rotation, rng, M_PI);
+    o.pose.position = at + 0.1 * radius * Vec3(geometry::uniform01(rng) - 0.5, geometry::uniform01(rng) - 0.5, geometry::uniform01(rng) - 0.5);
+    grid.objects.push_back(o);
+    ++placed;
+  }
+  grid.unplaced = {n};
+  const Vec3 hole = lo + cell * Vec3(k / 2 + 0.5, k / 2 + 0.5, k / 2 + 0.5);
+
+  if (only.empty() || only == "growth") {
+    State small = grid;
+    for (ObjectState& o : small.objects) o.pose.scale = 0.8;
+    Observer observer;
+    GrowthStats gs;
+    const double t0 = now(), c0 = cpu();
+    const State out = grow_iteration(problem, small, 1.0, params, observer, &gs);
+    std::printf("growth n %d cpu %.4f seconds %.4f samples %.4f tets %.4f cat %.4f nlp %.4f guard %.4f sites %d grown %d\n", n,
+                cpu() - c0, now() - t0, gs.seconds_samples, gs.seconds_tetrahedralize, gs.seconds_constraints, gs.seconds_nlp,
+                gs.seconds_guard, gs.points, gs.grown);
+  }
+  if (only.empty() || only == "local") {
+    State small = grid;
+    int nearest = 0;
+    for (std::size_t j = 0; j < small.objects.size(); ++j)
+      if ((small.objects[j].pose.position - hole).norm() < (small.objects[nearest].pose.position - hole).norm())
+        nearest = static_cast<int>(j);
+    small.objects[nearest].pose.scale = 0.8;
+    std::vector<char> active(small.objects.size(), 0);
+    active[nearest] = 1;
+    Observer observer;
+    GrowthStats gs;
+    const double t0 = now(), c0 = cpu();
+    const State out = grow_iteration(problem, small, 1.0, params, observer, &gs, active);
+    std::printf("local n %d cpu %.4f seconds %.4f samples %.4f tets %.4f cat %.4f nlp %.4f guard %.4f sites %d moved %d\n", n,
+                cpu() - c0, now() - t0, gs.seconds_samples, gs.seconds_tetrahedralize, gs.seconds_constraints, gs.seconds_nlp,
+                gs.seconds_guard, gs.points, moved(small, out));
+  }
+  if (only.empty() || only == "relaxation") {
+    Params p = params;
+    p.relax.attempts = 1;
+    Observer observer;
+    const double t0 = now(), c0 = cpu();
+    const State out = insert_by_relaxation(problem, grid, p, observer);
+    std::printf("relaxation n %d cpu %.4f seconds %.4f inserted %d moved %d\n", n, cpu() - c0, now() - t0,
+                static_cast<int>(out.objects.size()) - static_cast<int>(grid.objects.size()), moved(grid, out));
+  }
+  if (only.empty() || only == "fill") {
+    Params p = params;
+    p.fill.max_rounds = 1;
+    Observer observer;
+    const double t0 = now(), c0 = cpu();
+    const State out = fill_holes(problem, grid, p, observer);
+    std::printf("fill n %d cpu %.4f seconds %.4f inserted %d moved %d\n", n, cpu() - c0, now() - t0,
+                static_cast<int>(out.objects.size()) - static_cast<int>(grid.objects.size()), moved(grid, out));
+  }
+  return 0;
+}
