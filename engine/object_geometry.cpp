@@ -18,6 +18,16 @@ geometry::PlacedMesh placed_object_rigid(const Problem& problem, const ObjectSta
                                     shape.components);
 }
 
+geometry::Box3 ball_box(const Problem& problem, const ObjectState& object) {
+  // Relative 1e-6 covers the layout's R·v + (p − R·c0) rounding at any size.
+  const double r = object.pose.scale * problem.shapes[object.shape].radius * (1.0 + 1e-6) +
+                   1e-9 * object.pose.position.cwiseAbs().maxCoeff();
+  geometry::Box3 box;
+  box.lo = object.pose.position - Vec3::Constant(r);
+  box.hi = object.pose.position + Vec3::Constant(r);
+  return box;
+}
+
 Vec3 rest_point(const Problem& problem, const ObjectState& object, const Vec3& world) {
   return problem.shapes[object.shape].centroid +
          object.pose.rotation.transpose() * (world - object.pose.position) / object.pose.scale;

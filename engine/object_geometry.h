@@ -17,6 +17,12 @@ geometry::PlacedMesh placed_object(const Problem& problem, const ObjectState& ob
 /// (x = R·v + (p − R·c0)), exactly what the layout file will define.
 geometry::PlacedMesh placed_object_rigid(const Problem& problem, const ObjectState& object);
 
+/// The box of the ball that holds the object at its pose in any turn
+/// (centre `position`, radius scale · bounding radius, a little wider for
+/// the layout's rounding): a superset of placed_object(...).box that costs
+/// no mesh transform, for broad phases that must not grow with the scene.
+geometry::Box3 ball_box(const Problem& problem, const ObjectState& object);
+
 /// A world point back in the object's rest frame (its mesh's coordinates):
 /// c0 + Rᵀ·(x − p)/s, the inverse of x = p + s·R·(v − c0).
 Vec3 rest_point(const Problem& problem, const ObjectState& object, const Vec3& world);

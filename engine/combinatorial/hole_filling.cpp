@@ -8,6 +8,7 @@
 #include "engine/continuous/regrow.h"
 #include "engine/object_geometry.h"
 #include "engine/work_units.h"
+#include "vdb/level_set.h"
 
 #include <tbb/parallel_for.h>
 
@@ -16,6 +17,7 @@
 #include <cstdio>
 #include <limits>
 #include <memory>
+#include <mutex>
 
 namespace ipack::engine {
 namespace {
@@ -58,24 +60,47 @@ double volume_radius(const Shape& shape) { return std::cbrt(3.0 * shape.volume /
 std::vector<Hole> find_holes(const Problem& problem, const State& state, int probe_count, std::uint64_t seed,
                              double min_radius, int max_count, const std::vector<Hole>& exclude) {
   const int n = static_cast<int>(state.objects.size());
+  // Exact queries are built for the objects some probe needs them for, not
+  // for all: the broad phase (ball boxes) and the shapes' level sets
+  // (a bound on the distance, with its side) settle most probes, so the
+  // cost follows the probes' neighbourhoods, not the scene.
+  std::vector<geometry::Box3> ball(n);
+  for (int j = 0; j < n; ++j) ball[j] = ball_box(problem, state.objects[j]);
   std::vector<geometry::PlacedMesh> placed(n);
   std::vector<std::unique_ptr<geometry::MeshQuery>> query(n);
-  tbb::parallel_for(0, n, [&](int j) {
-    placed[j] = placed_object(problem, state.objects[j]);
-    query[j] = std::make_unique<geometry::MeshQuery>(placed[j]);
-  });
+  std::vector<std::once_flag> built(n);
+  auto exact = [&](int j) -> const geometry::MeshQuery& {
+    std::call_once(built[j], [&] {
+      placed[j] = placed_object(problem, state.objects[j]);
+      query[j] = std::make_unique<geometry::MeshQuery>(placed[j]);
+    });
+    return *query[j];
+  };
+  // Lower bound of the signed distance from x to object j's surface (0: too close to tell).
+  auto bound = [&](int j, const Vec3& x) {
+    const ObjectState& o = state.objects[j];
+    const vdb::LevelSet* ls = problem.shapes[o.shape].level_set.get();
+    return ls ? o.pose.scale * ls->distance_bound(rest_point(problem, o, x)) : 0.0;
+  };
   const std::vector<Vec3> probes = interior_samples(problem, probe_count, seed);
   std::vector<double> free(probes.size(), 0.0);
   tbb::parallel_for(0, static_cast<int>(probes.size()), [&](int i) {
     const Vec3& x = probes[i];
     double r = problem.container_query->distance(x);
     for (int j = 0; j < n && r > 0.0; ++j) {
-      if (placed[j].box.distance(x) >= r) continue;  // farther than the nearest surface so far
-      if (query[j]->side(x) != geometry::Side::kOutside) {
+      if (ball[j].distance(x) >= r) continue;  // farther than the nearest surface so far
+      const double b = bound(j, x);
+      if (b < 0.0) {
+        r = 0.0;  // inside an object for sure (its distance is at most b)
+        break;
+      }
+      if (b >= r) continue;  // its surface is at least b away
+      const geometry::MeshQuery& q = exact(j);
+      if (q.side(x) != geometry::Side::kOutside) {
         r = 0.0;  // inside an object
         break;
       }
-      r = std::min(r, query[j]->distance(x));
+      r = std::min(r, q.distance(x));
     }
     free[i] = r;
   });

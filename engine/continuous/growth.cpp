@@ -214,12 +214,37 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
 
   // The objects' original meshes at their current poses: their boxes pick a
   // local step's context, their surfaces give the exact neighbour planes.
+  // A local step places only the solved objects and those within reach of
+  // them (ball_box first, no mesh transform), so that it costs what its
+  // neighbourhood costs; objects left unplaced are out of the step.
   auto t0 = Clock::now();
+  const bool all_active = options.active.empty();
   std::vector<geometry::PlacedMesh> placed(n);
+  std::vector<geometry::Box3> active_boxes;
+  double context = 0.0;
+  auto in_context = [&](const geometry::Box3& b) {
+    return std::any_of(active_boxes.begin(), active_boxes.end(), [&](const geometry::Box3& a) {
+      return b.distance(a) <= context;
+    });
+  };
+  std::vector<char> near(n, all_active ? 1 : 0);
+  if (!all_active) {
+    for (int j = 0; j < n; ++j) {
+      if (!options.active[j]) continue;
+      const ObjectState& o = state.objects[j];
+      placed[j] = placed_object(problem, o);
+      active_boxes.push_back(placed[j].box);
+      context = std::max(context, kContextReach * problem.shapes[o.shape].radius);
+    }
+    for (int j = 0; j < n; ++j) near[j] = options.active[j] || in_context(ball_box(problem, state.objects[j]));
+  }
   in_arena(params.threads, [&] {
-    tbb::parallel_for(0, n, [&](int j) { placed[j] = placed_object(problem, state.objects[j]); });
+    tbb::parallel_for(0, n, [&](int j) {
+      if (near[j] && placed[j].points.empty()) placed[j] = placed_object(problem, state.objects[j]);
+    });
   });
   const double seconds_placed = since(t0);
+  for (const geometry::PlacedMesh& m : placed) st.placed += !m.points.empty();
 
   // 1. Samples of every object's level of detail, in world coordinates.
   t0 = Clock::now();
@@ -228,28 +253,11 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
   std::vector<int> lod_count(n, 0);
   std::vector<int> first(n + 1, 0);
   double spacing_sum = 0.0;
-  // A local step: the solved objects' boxes and the reach of their context.
-  const bool all_active = options.active.empty();
-  std::vector<geometry::Box3> active_boxes;
-  double context = 0.0;
-  if (!all_active) {
-    for (int j = 0; j < n; ++j) {
-      if (!options.active[j]) continue;
-      const ObjectState& o = state.objects[j];
-      active_boxes.push_back(placed[j].box);
-      context = std::max(context, kContextReach * problem.shapes[o.shape].radius);
-    }
-  }
-  auto in_context = [&](const geometry::Box3& b) {
-    return std::any_of(active_boxes.begin(), active_boxes.end(), [&](const geometry::Box3& a) {
-      return b.distance(a) <= context;
-    });
-  };
   static const std::vector<Vec3> kNoSamples;
   for (int j = 0; j < n; ++j) {
     const ObjectState& o = state.objects[j];
     const Shape& shape = problem.shapes[o.shape];
-    if (!all_active && !options.active[j] && !in_context(placed[j].box)) {
+    if (!all_active && !options.active[j] && (!near[j] || !in_context(placed[j].box))) {
       rest[j] = &kNoSamples;  // far from every solved object: out of the tetrahedralization
       first[j + 1] = first[j];
       continue;
@@ -330,7 +338,9 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
   t0 = Clock::now();
   std::vector<std::unique_ptr<geometry::MeshQuery>> surface(n);
   in_arena(params.threads, [&] {
-    tbb::parallel_for(0, n, [&](int j) { surface[j] = std::make_unique<geometry::MeshQuery>(placed[j]); });
+    tbb::parallel_for(0, n, [&](int j) {
+      if (first[j + 1] > first[j]) surface[j] = std::make_unique<geometry::MeshQuery>(placed[j]);  // in the step
+    });
   });
   st.seconds_constraints += seconds_placed + since(t0);
 

@@ -16,6 +16,7 @@ struct GrowthStats {
   int tets = 0;               ///< tetrahedra
   long constraints = 0;       ///< half-spaces over all solved objects
   int solved = 0;             ///< objects whose program was solved (all, or the active ones)
+  int placed = 0;             ///< objects whose meshes the step placed (all, or the active ones and their context)
   int grown = 0;              ///< objects whose scale rose after the guard
   int backed_off = 0;         ///< objects whose step the guard halved at least once
   int reverted = 0;           ///< objects the guard put back to their old pose

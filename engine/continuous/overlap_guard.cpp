@@ -129,8 +129,11 @@ bool pose_is_free(const Problem& problem, const ObjectState& object, const std::
                   std::size_t count) {
   const geometry::PlacedMesh placed = placed_object(problem, object);
   if (!inside_container(problem, placed)) return false;
+  // Broad phase first: an object whose ball box stays clear of this one's box is disjoint from it.
   for (std::size_t k = 0; k < count && k < others.size(); ++k)
-    if (!objects_disjoint(placed, placed_object(problem, others[k]), problem.solver_clearance())) return false;
+    if (ball_box(problem, others[k]).overlaps(placed.box, problem.solver_clearance()) &&
+        !objects_disjoint(placed, placed_object(problem, others[k]), problem.solver_clearance()))
+      return false;
   return true;
 }
 
@@ -160,6 +163,41 @@ std::vector<Check> checks_of(const std::vector<geometry::PlacedMesh>& placed, co
   return checks;
 }
 
+// The objects a check of the `changed` ones can involve (broad phase, no
+// mesh transform): the changed ones and those whose ball box
+// (ball_box) comes within `clearance` of a changed one's in `a` or `b` —
+// poses interpolated between the two (guard_step's back-off) keep their
+// ball inside the box of both. Only these are placed, so a step that moves
+// few objects costs what their neighbourhood costs.
+std::vector<char> involved_objects(const Problem& problem, const State& a, const State& b,
+                                   const std::vector<char>& changed, double clearance) {
+  const int n = static_cast<int>(a.objects.size());
+  std::vector<geometry::Box3> moved;
+  std::vector<char> involved(n, 0);
+  for (int j = 0; j < n; ++j) {
+    if (!changed[j]) continue;
+    geometry::Box3 box = ball_box(problem, a.objects[j]);
+    box.extend(ball_box(problem, b.objects[j]));
+    moved.push_back(box);
+    involved[j] = 1;
+  }
+  if (moved.empty()) return involved;
+  geometry::Box3 all;
+  for (const geometry::Box3& m : moved) all.extend(m);
+  tbb::parallel_for(0, n, [&](int k) {
+    if (involved[k]) return;
+    geometry::Box3 box = ball_box(problem, a.objects[k]);
+    box.extend(ball_box(problem, b.objects[k]));
+    if (!box.overlaps(all, clearance)) return;
+    for (const geometry::Box3& m : moved)
+      if (box.overlaps(m, clearance)) {
+        involved[k] = 1;
+        return;
+      }
+  });
+  return involved;
+}
+
 // True when the test finds a crossing: the level-set screen first, the
 // exact test only for what it cannot clear.
 bool fails(const Problem& problem, const State& state, const std::vector<geometry::PlacedMesh>& placed, const Check& ck,
@@ -176,10 +214,14 @@ bool fails(const Problem& problem, const State& state, const std::vector<geometr
 
 std::vector<int> conflicting_objects(const Problem& problem, const State& state, const std::vector<char>& changed) {
   const int n = static_cast<int>(state.objects.size());
-  std::vector<geometry::PlacedMesh> placed(n);
-  tbb::parallel_for(0, n, [&](int j) { placed[j] = placed_object(problem, state.objects[j]); });
   std::vector<char> dirty(n, 0);
   for (int j = 0; j < n && j < static_cast<int>(changed.size()); ++j) dirty[j] = changed[j];
+  // Objects out of every changed one's reach stay unplaced: their empty box meets no other.
+  const std::vector<char> involved = involved_objects(problem, state, state, dirty, problem.solver_clearance());
+  std::vector<geometry::PlacedMesh> placed(n);
+  tbb::parallel_for(0, n, [&](int j) {
+    if (involved[j]) placed[j] = placed_object(problem, state.objects[j]);
+  });
   const std::vector<Check> checks = checks_of(placed, dirty, problem.solver_clearance());
   std::vector<char> bad(checks.size(), 0);
   tbb::parallel_for(0, static_cast<int>(checks.size()), [&](int c) {
@@ -206,12 +248,16 @@ State guard_step(const Problem& problem, const State& old, const State& proposed
   const int n = static_cast<int>(proposed.objects.size());
   State cur = proposed;
   std::vector<int> halvings(n, 0);
-  std::vector<geometry::PlacedMesh> placed(n);
-  tbb::parallel_for(0, n, [&](int j) { placed[j] = placed_object(problem, cur.objects[j]); });
   // Only objects changed since the last round need new checks against the
   // container; pairs are re-checked when either side changed.
   std::vector<char> dirty(n, 0);
   for (int j = 0; j < n; ++j) dirty[j] = !same_pose(old.objects[j].pose, cur.objects[j].pose);
+  // Objects out of every moved one's reach stay unplaced: their empty box meets no other.
+  const std::vector<char> involved = involved_objects(problem, old, proposed, dirty, problem.solver_clearance());
+  std::vector<geometry::PlacedMesh> placed(n);
+  tbb::parallel_for(0, n, [&](int j) {
+    if (involved[j]) placed[j] = placed_object(problem, cur.objects[j]);
+  });
 
   for (;;) {
     if (observer && observer->interrupted()) return old;  // intersection-free, unlike a half-guarded step
