@@ -20,6 +20,7 @@ struct OverlapRelaxation::Body {
   Mat3 rotation = Mat3::Identity();
   Vec3 position = Vec3::Zero();
   double reach = 0.0;  // scale · bounding radius
+  bool held = false;   // holds still: its terms against other held bodies and the wall are left out
 };
 
 namespace {
@@ -141,14 +142,40 @@ std::vector<OverlapRelaxation::Body> OverlapRelaxation::bodies_of(const State& s
   return bodies;
 }
 
+std::vector<OverlapRelaxation::Body> OverlapRelaxation::context_of(const State& state, const std::vector<char>& free,
+                                                                   double slack, std::vector<int>* index) const {
+  const std::vector<Body> all = bodies_of(state);
+  const int n = static_cast<int>(all.size());
+  std::vector<int> movers;
+  for (int j = 0; j < n; ++j)
+    if (j < static_cast<int>(free.size()) && free[j]) movers.push_back(j);
+  const double m = margin_ + item_gap_;
+  std::vector<Body> out;
+  index->clear();
+  for (int j = 0; j < n; ++j) {
+    const bool moves = j < static_cast<int>(free.size()) && free[j];
+    bool near = moves;
+    for (std::size_t k = 0; k < movers.size() && !near; ++k) {
+      const Body& b = all[movers[k]];
+      const double reach = all[j].reach + b.reach + m + slack;
+      near = (all[j].position - b.position).squaredNorm() < reach * reach;
+    }
+    if (!near) continue;
+    out.push_back(all[j]);
+    out.back().held = !moves;
+    index->push_back(j);
+  }
+  return out;
+}
+
 double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_only, const Penalties* weights,
                                    std::vector<Vec3>* force, std::vector<Vec3>* torque, double* deepest,
-                                   Penalties* overlap, double ceiling) const {
+                                   Penalties* overlap, double ceiling, double margin) const {
   const int n = static_cast<int>(bodies.size());
   // The margin beyond the asked clearances: a shortfall of at most
   // kSettledShare of the margin still keeps them.
-  const double m = margin_ + item_gap_;
-  const double mw = margin_ + wall_gap_;
+  const double m = margin + item_gap_;
+  const double mw = margin + wall_gap_;
   // Per body: its samples' terms, with what they push on the bodies they
   // press into; summed in index order afterwards so that the result does
   // not depend on the thread schedule.
@@ -168,11 +195,13 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_
     Terms& t = terms[i];
     // Wall: only when the centre is within reach of it (the grid is exact
     // that deep inside).
-    const bool wall = container_distance(a.position, nullptr) > -(a.reach + mw) ||
-                      a.position.z() + a.reach + mw > ceiling;
+    // A held body's wall term and its terms against other held bodies do not change.
+    const bool wall = !a.held && (container_distance(a.position, nullptr) > -(a.reach + mw) ||
+                                  a.position.z() + a.reach + mw > ceiling);
     std::vector<int> near;
     for (int j = 0; j < n; ++j)
-      if (j != i && (bodies[j].position - a.position).norm() < a.reach + bodies[j].reach + m) {
+      if (j != i && !(a.held && bodies[j].held) &&
+          (bodies[j].position - a.position).norm() < a.reach + bodies[j].reach + m) {
         near.push_back(j);
         t.pushes.push_back({j, Vec3::Zero(), Vec3::Zero()});
       }
@@ -253,7 +282,13 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_
 }
 
 double OverlapRelaxation::energy(const State& state, double ceiling) const {
-  return evaluate(bodies_of(state), false, nullptr, nullptr, nullptr, nullptr, nullptr, ceiling);
+  return evaluate(bodies_of(state), false, nullptr, nullptr, nullptr, nullptr, nullptr, ceiling, margin_);
+}
+
+double OverlapRelaxation::energy_of(const State& state, const std::vector<char>& involved, double ceiling) const {
+  std::vector<int> index;
+  return evaluate(context_of(state, involved, 0.0, &index), false, nullptr, nullptr, nullptr, nullptr, nullptr, ceiling,
+                  margin_);
 }
 
 // NLopt's view of a relaxation. Variables per moving body: its translation
@@ -267,6 +302,7 @@ struct OverlapRelaxation::Run {
   std::vector<Vec3> force, torque;
   bool volume_only = false;
   double ceiling = kNoCeiling;
+  double margin = 0.0;
   const Penalties* weights = nullptr;
   int evaluations = 0;
   // Settled: no sample deeper than this; the optimizer is stopped at the
@@ -291,7 +327,7 @@ struct OverlapRelaxation::Run {
     ++run.evaluations;
     double deepest = 0.0;
     const double e = run.self->evaluate(run.bodies, run.volume_only, run.weights, grad ? &run.force : nullptr,
-                                          grad ? &run.torque : nullptr, &deepest, nullptr, run.ceiling);
+                                          grad ? &run.torque : nullptr, &deepest, nullptr, run.ceiling, run.margin);
     if (deepest <= run.settled && run.settled_at.empty()) {
       run.settled_at.assign(x, x + 6 * run.moving.size());
       nlopt_force_stop(run.opt);
@@ -314,21 +350,29 @@ struct OverlapRelaxation::Run {
 };
 
 RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<char>& movable, int max_evaluations,
-                                          Observer* observer, double ceiling) const {
+                                          Observer* observer, double ceiling, double margin) const {
   Run run;
   run.self = this;
   run.ceiling = ceiling;
+  run.margin = margin > 0.0 ? std::min(margin, margin_) : margin_;
   run.observer = observer;
-  run.start = bodies_of(state);
+  // The movable bodies and the held ones they can reach: a mover's slack
+  // to travel is its own reach (the exact test after the relaxation
+  // checks the movers against every object, whatever they were read with).
+  double slack = 0.0;
+  for (std::size_t j = 0; j < state.objects.size() && j < movable.size(); ++j)
+    if (movable[j]) slack = std::max(slack, state.objects[j].pose.scale * problem_.shapes[state.objects[j].shape].radius);
+  std::vector<int> index;  // context body -> object of `state`
+  run.start = context_of(state, movable, slack, &index);
   run.bodies = run.start;
   for (std::size_t j = 0; j < run.start.size(); ++j)
-    if (j < movable.size() && movable[j]) run.moving.push_back(static_cast<int>(j));
+    if (!run.start[j].held) run.moving.push_back(static_cast<int>(j));
   const unsigned dims = static_cast<unsigned>(6 * run.moving.size());
   std::vector<double> x(dims, 0.0);
   // L-BFGS closes in on zero energy slowly, and many samples a little
   // inside the margin keep the energy up: it stops at the first point where
   // no sample is deeper than kSettledShare of the margin.
-  run.settled = kSettledShare * margin_;
+  run.settled = kSettledShare * run.margin;
   const double settled = run.settled;
   auto minimize = [&](int budget) {
     if (dims == 0 || budget <= 0) return;
@@ -366,7 +410,8 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
     run.place(x.data());
     Penalties overlap;
     double deepest = 0.0;
-    if (evaluate(run.bodies, false, nullptr, nullptr, nullptr, &deepest, &overlap, ceiling) <= 0.0 || deepest <= settled)
+    if (evaluate(run.bodies, false, nullptr, nullptr, nullptr, &deepest, &overlap, ceiling, run.margin) <= 0.0 ||
+        deepest <= settled)
       break;
     const double worst = std::max(*std::max_element(overlap.pair.begin(), overlap.pair.end()),
                                   *std::max_element(overlap.wall.begin(), overlap.wall.end()));
@@ -381,14 +426,15 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
   run.place(x.data());
   RelaxationResult result;
   result.state = state;
-  result.energy = evaluate(run.bodies, false, nullptr, nullptr, nullptr, &result.deepest, nullptr, ceiling);
+  result.energy =
+      evaluate(run.bodies, false, nullptr, nullptr, nullptr, &result.deepest, nullptr, ceiling, run.margin);
   result.settled = result.deepest <= run.settled;
   result.evaluations = run.evaluations;
-  for (int j : run.moving) {
-    ObjectState& o = result.state.objects[j];
-    o.pose.position = run.bodies[j].position;
+  for (int b : run.moving) {
+    ObjectState& o = result.state.objects[index[b]];
+    o.pose.position = run.bodies[b].position;
     o.pose.rotation =
-        restrict_rotation(geometry::orthonormalize(run.bodies[j].rotation), problem_.shapes[o.shape].rotation);
+        restrict_rotation(geometry::orthonormalize(run.bodies[b].rotation), problem_.shapes[o.shape].rotation);
     o.contacts.clear();
   }
   return result;

@@ -55,16 +55,27 @@ class OverlapRelaxation {
   ///        packing lowers it; infinity: none)
   double energy(const State& state, double ceiling = kNoCeiling) const;
 
+  /// The terms of energy() that involve an object with involved[j] != 0
+  /// (its samples in any field, any sample in its field, its wall term):
+  /// what a change of those objects can change, at the cost of their
+  /// neighbourhood only.
+  double energy_of(const State& state, const std::vector<char>& involved, double ceiling = kNoCeiling) const;
+
   /// Minimizes the energy over the rigid motions of the objects with
   /// movable[j] != 0 (the others hold still), up to `max_evaluations`
   /// energy evaluations: interior points alone first, then every sample,
   /// then rounds in which the pairs still overlapping weigh more. Stops
-  /// once settled (RelaxationResult::settled).
+  /// once settled (RelaxationResult::settled). Only terms that involve a
+  /// movable object count (energy_of): pairs of held objects and their walls
+  /// are left as they are, and held objects beyond the movable ones' reach
+  /// are not read at all, so the cost follows the movable set.
   /// @param observer optional: counts kWorkPerRelaxEvaluation work per
   ///        evaluation (engine/work_units.h); the relaxation stops early at observer->should_stop()
   /// @param ceiling as for energy(): samples keep the wall margin below it
+  /// @param margin the clearance asked between surfaces in this relaxation,
+  ///        at most margin() (0: margin()); a smaller one where the room is tight
   RelaxationResult relax(const State& state, const std::vector<char>& movable, int max_evaluations,
-                         Observer* observer = nullptr, double ceiling = kNoCeiling) const;
+                         Observer* observer = nullptr, double ceiling = kNoCeiling, double margin = 0.0) const;
 
   static constexpr double kNoCeiling = std::numeric_limits<double>::infinity();
 
@@ -82,9 +93,16 @@ class OverlapRelaxation {
   /// volume_only: interior points alone (a shape without any keeps its surface samples).
   /// weights: optional factors per pair and per wall term (1 when null).
   /// ceiling: the plane z = ceiling is a wall too.
+  /// margin: the clearance asked (margin_ or less). Terms between two held bodies are left out.
   double evaluate(const std::vector<Body>& bodies, bool volume_only, const Penalties* weights, std::vector<Vec3>* force,
-                  std::vector<Vec3>* torque, double* deepest, Penalties* overlap, double ceiling) const;
+                  std::vector<Vec3>* torque, double* deepest, Penalties* overlap, double ceiling, double margin) const;
   std::vector<Body> bodies_of(const State& state) const;
+  /// The bodies of `state` a change of the `free` ones involves: the free
+  /// ones and the held ones whose ball comes within `slack` plus the margin
+  /// of a free one's, in index order, with Body::held set; `index` gets
+  /// their indices in `state`.
+  std::vector<Body> context_of(const State& state, const std::vector<char>& free, double slack,
+                               std::vector<int>* index) const;
   /// Signed distance to the container's surface (negative inside) and its gradient (may be null).
   double container_distance(const Vec3& p, Vec3* gradient) const;
 

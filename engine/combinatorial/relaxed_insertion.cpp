@@ -6,6 +6,7 @@
 #include "engine/continuous/overlap_guard.h"
 #include "engine/object_geometry.h"
 #include "engine/work_units.h"
+#include "vdb/level_set.h"
 
 #include <algorithm>
 #include <cmath>
@@ -20,6 +21,35 @@ namespace {
 // Holes taken in turn by successive attempts until one succeeds (then the
 // holes are searched again).
 constexpr int kHoles = 6;
+// An attempt moves the object it changes and the objects whose balls come
+// within this many of its bounding radii of its ball; the rest hold still,
+// so that an attempt costs what its neighbourhood costs (issue 12 §3).
+constexpr double kMoveReach = 1.0;
+// The margin of an attempt follows the free space around the object it
+// changes (issue 11 §3): this share of the mean gap between surfaces in the
+// ball of kFreeSpaceReach bounding radii around it, between
+// kMinMarginShare and all of the relaxation's margin (params.relax.margin):
+// a margin wider than the room eats the slack a dense scene has.
+constexpr double kGapShare = 0.25;
+constexpr double kMinMarginShare = 0.25;
+constexpr double kFreeSpaceReach = 2.0;
+// Lattice points per axis of the container's share of that ball.
+constexpr int kFreeSpaceLattice = 8;
+
+// Objects an attempt that changes object j moves (kMoveReach).
+std::vector<char> neighbourhood(const Problem& problem, const State& state, int j) {
+  const ObjectState& o = state.objects[j];
+  const double r = o.pose.scale * problem.shapes[o.shape].radius;
+  std::vector<char> movable(state.objects.size(), 0);
+  for (std::size_t k = 0; k < state.objects.size(); ++k) {
+    const ObjectState& b = state.objects[k];
+    const double reach = r * (1.0 + kMoveReach) + b.pose.scale * problem.shapes[b.shape].radius;
+    movable[k] = (b.pose.position - o.pose.position).squaredNorm() < reach * reach;
+  }
+  movable[j] = 1;
+  return movable;
+}
+
 
 // The unplaced candidates' shapes, largest volume first.
 std::vector<int> unplaced_shapes(const Problem& problem, const State& state) {
@@ -32,22 +62,28 @@ std::vector<int> unplaced_shapes(const Problem& problem, const State& state) {
   return shapes;
 }
 
-// One relaxation of `trial`, every object moving: the relaxed state when it
-// settles and the exact test finds no crossing. Reports the attempt, with
+// One relaxation of `trial`, object j and its neighbourhood moving, the
+// others holding still: the relaxed state when it settles and the exact
+// test finds no crossing of the moved objects. Reports the attempt, with
 // the progress of `trial` when kept and of `before` (the state the attempt
 // started from) when not.
-std::optional<State> relax_and_check(const Problem& problem, const State& before, const State& trial,
-                                     const OverlapRelaxation& relaxation, const Params& params, Observer& observer,
-                                     int attempt, const std::string& what, double start_energy) {
-  const std::vector<char> movable(trial.objects.size(), 1);
-  const RelaxationResult relaxed = relaxation.relax(trial, movable, params.relax.max_evaluations, &observer);
+std::optional<State> relax_and_check(const Problem& problem, const State& before, const State& trial, int j,
+                                     const OverlapRelaxation& relaxation,
+                                     const Params& params, Observer& observer, int attempt, const std::string& what,
+                                     double start_energy) {
+  const std::vector<char> movable = neighbourhood(problem, trial, j);
+  const double margin = relaxation_margin(problem, trial, j, relaxation.margin());
+  const RelaxationResult relaxed =
+      relaxation.relax(trial, movable, params.relax.max_evaluations, &observer, OverlapRelaxation::kNoCeiling, margin);
   // Interrupted (signal, time limit): the exact test is skipped and the attempt fails.
   const bool kept =
       relaxed.settled && !observer.interrupted() && conflicting_objects(problem, relaxed.state, movable).empty();
   Progress pg = progress_of(problem, kept ? relaxed.state : before, "relaxation", 0.0, attempt, observer);
-  char detail[240];
-  std::snprintf(detail, sizeof detail, "%s, start energy %.3g, after %d evaluations %.3g (deepest %.3g)%s",
-                what.c_str(), start_energy, relaxed.evaluations, relaxed.energy, relaxed.deepest,
+  char detail[320];
+  const int moved = static_cast<int>(std::count(movable.begin(), movable.end(), 1));
+  std::snprintf(detail, sizeof detail,
+                "%s, %d objects moving, margin %.3g, start energy %.3g, after %d evaluations %.3g (deepest %.3g)%s",
+                what.c_str(), moved, margin, start_energy, relaxed.evaluations, relaxed.energy, relaxed.deepest,
                 kept ? ": kept" : relaxed.settled ? ": but objects cross exactly" : ": overlap left");
   pg.detail = detail;
   observer.on_progress(pg);
@@ -77,8 +113,10 @@ State restore_stalled(const Problem& problem, const State& state, const OverlapR
     char what[64];
     std::snprintf(what, sizeof what, "object %d from scale %.3g to full size", j, cur.objects[j].pose.scale);
     observer.add_work(kWorkPerRelaxEvaluation);
-    std::optional<State> relaxed =
-        relax_and_check(problem, cur, trial, relaxation, params, observer, ++attempt, what, relaxation.energy(trial));
+    std::vector<char> changed(trial.objects.size(), 0);
+    changed[j] = 1;
+    std::optional<State> relaxed = relax_and_check(problem, cur, trial, j, relaxation, params, observer,
+                                                   ++attempt, what, relaxation.energy_of(trial, changed));
     if (relaxed) cur = std::move(*relaxed), ++restored;
   }
   State full_size;
@@ -110,10 +148,13 @@ State with_newcomer(const Problem& problem, const State& state, int shape, const
   trial.objects.push_back(newcomer);
   double best = std::numeric_limits<double>::infinity();
   Mat3 best_turn = Mat3::Identity();
+  // Only the newcomer's terms differ between turns.
+  std::vector<char> newcomer_only(trial.objects.size(), 0);
+  newcomer_only.back() = 1;
   for (int t = 0; t < params.relax.turns; ++t) {
     trial.objects.back().pose.rotation = random_turn(problem.shapes[shape].rotation, rng, M_PI);
     observer.add_work(kWorkPerRelaxEvaluation);
-    const double e = relaxation.energy(trial);
+    const double e = relaxation.energy_of(trial, newcomer_only);
     if (e < best) best = e, best_turn = trial.objects.back().pose.rotation;
   }
   trial.objects.back().pose.rotation = best_turn;
@@ -122,6 +163,49 @@ State with_newcomer(const Problem& problem, const State& state, int shape, const
 }
 
 }  // namespace
+
+// The free share φ of the ball of kFreeSpaceReach radii around object j
+// (lattice points inside the container and outside every object, by the
+// shapes' level sets: a point too close to a surface to tell counts half)
+// spread over j's surface as it would be in a lattice of such objects: each
+// holds φ/(1 − φ) of its volume V free around it, a gap of
+// 2·φ/(1 − φ)·V/A between it and a neighbour (cubes of side a: φ/(1 − φ)·a/3).
+double relaxation_margin(const Problem& problem, const State& state, int j, double margin) {
+  const ObjectState& o = state.objects[j];
+  const Shape& shape = problem.shapes[o.shape];
+  const double reach = kFreeSpaceReach * o.pose.scale * shape.radius;
+  std::vector<int> near;
+  for (std::size_t k = 0; k < state.objects.size(); ++k) {
+    const ObjectState& b = state.objects[k];
+    const double r = reach + b.pose.scale * problem.shapes[b.shape].radius;
+    if ((b.pose.position - o.pose.position).squaredNorm() < r * r) near.push_back(static_cast<int>(k));
+  }
+  double inside = 0.0, free = 0.0;
+  const double step = 2.0 * reach / kFreeSpaceLattice;
+  for (int x = 0; x < kFreeSpaceLattice; ++x)
+    for (int y = 0; y < kFreeSpaceLattice; ++y)
+      for (int z = 0; z < kFreeSpaceLattice; ++z) {
+        const Vec3 p = o.pose.position + Vec3(x + 0.5, y + 0.5, z + 0.5) * step - Vec3::Constant(reach);
+        if ((p - o.pose.position).squaredNorm() > reach * reach) continue;
+        if (problem.container_query->side(p) != geometry::Side::kInside) continue;
+        inside += 1.0;
+        double open = 1.0;
+        for (int k : near) {
+          const ObjectState& b = state.objects[k];
+          const vdb::LevelSet* ls = problem.shapes[b.shape].level_set.get();
+          if (!ls) continue;
+          const double d = ls->distance_bound(rest_point(problem, b, p));
+          if (d < 0.0) open = 0.0;
+          else if (d == 0.0) open = std::min(open, 0.5);
+          if (open == 0.0) break;
+        }
+        free += open;
+      }
+  if (!(inside > 0.0)) return margin;
+  const double phi = std::min(free / inside, 0.5);
+  const double gap = 2.0 * phi / (1.0 - phi) * o.pose.scale * shape.volume / geometry::surface_area(shape.mesh);
+  return std::clamp(kGapShare * gap, kMinMarginShare * margin, margin);
+}
 
 State insert_by_relaxation(const Problem& problem, const State& state, const Params& params, Observer& observer) {
   const bool stalled = std::any_of(state.objects.begin(), state.objects.end(),
@@ -162,7 +246,8 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
     char what[64];
     std::snprintf(what, sizeof what, "newcomer in a hole of radius %.4g", hole.radius);
     std::optional<State> relaxed =
-        relax_and_check(problem, cur, trial, relaxation, params, observer, ++attempt, what, start_energy);
+        relax_and_check(problem, cur, trial, static_cast<int>(trial.objects.size()) - 1, relaxation, params,
+                        observer, ++attempt, what, start_energy);
     if (relaxed) {
       cur = std::move(*relaxed);
       ++inserted;

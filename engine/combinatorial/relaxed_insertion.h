@@ -11,16 +11,24 @@
 
 namespace ipack::engine {
 
+/// The clearance a relaxation that changes object j asks (issue 11 §3): the
+/// relaxation's `margin` where the room around j is ample, down to a quarter
+/// of it where it is tight: a quarter of the gap j would keep from its
+/// neighbours if the free share of the ball of two bounding radii around it
+/// were spread evenly over the surfaces of such objects.
+double relaxation_margin(const Problem& problem, const State& state, int j, double margin);
+
 /// First every object below full size, largest first, is set to full size
-/// where it is and every object relaxes; kept if that succeeds (below),
+/// where it is and it and its neighbourhood relax; kept if that succeeds (below),
 /// else the object leaves the container (its candidate becomes unplaced).
 /// Then attempts of: the largest unplaced candidate at full size at the centre of
 /// one of the largest holes (find_holes, engine/combinatorial/
 /// hole_filling.h), at the least overlapping of params.relax.turns random
-/// turns; every object moves to minimize the overlap energy
-/// (OverlapRelaxation, params.relax.max_evaluations evaluations); kept when
-/// the energy reaches zero and the exact test (conflicting_objects) finds
-/// no crossing among the moved objects. Stops after params.relax.attempts
+/// turns; the newcomer and the objects within reach of it (one bounding
+/// radius beyond its ball) move to minimize the overlap energy, the rest
+/// hold still (OverlapRelaxation, params.relax.max_evaluations evaluations,
+/// margin relaxation_margin); kept when the energy reaches zero and the
+/// exact test (conflicting_objects) finds no crossing of the moved objects. Stops after params.relax.attempts
 /// failures in a row, when no candidate is left, at observer.should_stop(),
 /// or — with a time or work limit — once it has used params.relax.time_share
 /// of the budget left when the attempts began (Observer::share_of_rest).
