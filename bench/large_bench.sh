@@ -21,7 +21,7 @@ read -r -a meshes <<< "${MESHES:-bunny00 bear elephant homer pinion triceratops}
 paths=()
 for m in "${meshes[@]}"; do paths+=("$cgal/$m.off"); done
 mkdir -p "$out"
-python3 "$root/bench/make_mixed_scene.py" "$out/scene" --count "$count" --box-fill 0.6 "${paths[@]}" > "$out/scene.txt"
+python3 "$root/bench/make_mixed_scene.py" "$out/scene" "${paths[@]}" --count "$count" --box-fill 0.6 > "$out/scene.txt"
 rm -rf "$out/result"
 cmd=("$ipack" pack "$out/scene/mixed_box.json" --seed "${SEED:-1}" --time-limit "${TIME_LIMIT:-900}"
      --threads "${THREADS:-2}" --out "$out/result" -v)

@@ -5,7 +5,7 @@
 # growth step (one object active), one insertion by relaxation and one hole-filling round.
 #   bench/scaling_bench.sh [BUILD_DIR] [N ...]      (default build, N = 100 300 1000)
 # Environment: MESH (default data/cgal/bunny00.off of the main checkout, else data/scenes/sphere.off),
-# THREADS (default 1), ONLY (growth|local|relaxation|fill: one step only), OUT (default out/bench/scaling).
+# THREADS (default 1), ONLY (growth|local|relaxation|fill|fill-alone: one step only), OUT (default out/bench/scaling).
 # Prints a markdown table: CPU seconds per step (wall time on a shared machine measures the neighbours) and the ratio to the first N.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -40,7 +40,8 @@ def cell(step, n, key="cpu"):
     kv = rows.get(step, {}).get(n)
     return float(kv[key]) if kv and key in kv else None
 steps = [("growth", "growth iteration, all objects"), ("local", "local growth step (1 active)"),
-         ("relaxation", "insertion by relaxation (1 attempt)"), ("fill", "hole-filling round")]
+         ("relaxation", "insertion by relaxation (1 attempt)"), ("fill", "hole-filling round"),
+         ("fill-alone", "hole-filling round without its compaction")]
 print("| step | " + " | ".join(f"N = {n}" for n in counts) + " | ratio " + "/".join(counts[1:] + [""]).rstrip("/") + " vs " + counts[0] + " |")
 print("|---|" + "---|" * (len(counts) + 1))
 for step, name in steps:
@@ -53,7 +54,7 @@ for step, name in steps:
         for part in ("samples", "tets", "cat", "nlp", "guard"):
             vals = [cell(step, n, part) for n in counts]
             print(f"| &nbsp; {part} | " + " | ".join(f"{v:.3f}" if v is not None else "-" for v in vals) + " | |")
-    if step in ("relaxation", "fill"):
+    if step in ("relaxation", "fill", "fill-alone"):
         moved = [rows[step][n].get("moved", "-") for n in counts]
         ins = [rows[step][n].get("inserted", "-") for n in counts]
         print(f"| &nbsp; inserted / objects moved | " + " | ".join(f"{i} / {m}" for i, m in zip(ins, moved)) + " | |")

@@ -10,6 +10,7 @@
 //   local:       one growth step of the one object nearest the centre (active set)
 //   relaxation:  one insertion by relaxation into the empty cell (one attempt)
 //   fill:        one hole-filling round (params.fill.max_rounds = 1)
+//   fill-alone:  the same round without the compaction steps before it
 // Each step starts from the same grid state; times are wall seconds on the
 // threads TBB is given (--threads, default 1).
 
@@ -63,7 +64,7 @@ int moved(const State& a, const State& b) {
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: ipack_stage_bench MESH N [--seed S] [--threads T] [--only growth|local|relaxation|fill]\n");
+    std::fprintf(stderr, "usage: ipack_stage_bench MESH N [--seed S] [--threads T] [--only growth|local|relaxation|fill|fill-alone]\n");
     return 2;
   }
   const std::string mesh_path = argv[1];
@@ -167,6 +168,16 @@ int main(int argc, char** argv) {
     const double t0 = now(), c0 = cpu();
     const State out = fill_holes(problem, grid, p, observer);
     std::printf("fill n %d cpu %.4f seconds %.4f inserted %d moved %d\n", n, cpu() - c0, now() - t0,
+                static_cast<int>(out.objects.size()) - static_cast<int>(grid.objects.size()), moved(grid, out));
+  }
+  if (only.empty() || only == "fill-alone") {  // the same round without the compaction before it
+    Params p = params;
+    p.fill.max_rounds = 1;
+    p.fill.compaction_steps = 0;
+    Observer observer;
+    const double t0 = now(), c0 = cpu();
+    const State out = fill_holes(problem, grid, p, observer);
+    std::printf("fill-alone n %d cpu %.4f seconds %.4f inserted %d moved %d\n", n, cpu() - c0, now() - t0,
                 static_cast<int>(out.objects.size()) - static_cast<int>(grid.objects.size()), moved(grid, out));
   }
   return 0;
