@@ -21,10 +21,14 @@ namespace {
 // Holes taken in turn by successive attempts until one succeeds (then the
 // holes are searched again).
 constexpr int kHoles = 6;
-// An attempt moves the object it changes and the objects whose balls come
-// within this many of its bounding radii of its ball; the rest hold still,
-// so that an attempt costs what its neighbourhood costs (issue 12 §3).
-constexpr double kMoveReach = 1.0;
+// An attempt moves the object it changes and the kMovers objects nearest
+// to it (by the gap between their balls); the rest hold still, so that an
+// attempt costs what its neighbourhood costs (issue 12 §3). A count, not a
+// distance: on small dense scenes the slack must come from the whole
+// container (fig12's 64 cubes, seed 1, with the objects within one radius
+// moving: 33 of 64 at the work limit against 64 with all moving), and a
+// scene of up to kMovers objects moves as a whole as before.
+constexpr std::size_t kMovers = 64;
 // The margin of an attempt follows the free space around the object it
 // changes (issue 11 §3): this share of the mean gap between surfaces in the
 // ball of kFreeSpaceReach bounding radii around it, between
@@ -36,16 +40,21 @@ constexpr double kFreeSpaceReach = 2.0;
 // Lattice points per axis of the container's share of that ball.
 constexpr int kFreeSpaceLattice = 8;
 
-// Objects an attempt that changes object j moves (kMoveReach).
+// Objects an attempt that changes object j moves (kMovers).
 std::vector<char> neighbourhood(const Problem& problem, const State& state, int j) {
   const ObjectState& o = state.objects[j];
   const double r = o.pose.scale * problem.shapes[o.shape].radius;
-  std::vector<char> movable(state.objects.size(), 0);
+  std::vector<std::pair<double, int>> gaps;
   for (std::size_t k = 0; k < state.objects.size(); ++k) {
+    if (static_cast<int>(k) == j) continue;
     const ObjectState& b = state.objects[k];
-    const double reach = r * (1.0 + kMoveReach) + b.pose.scale * problem.shapes[b.shape].radius;
-    movable[k] = (b.pose.position - o.pose.position).squaredNorm() < reach * reach;
+    gaps.emplace_back((b.pose.position - o.pose.position).norm() - r - b.pose.scale * problem.shapes[b.shape].radius,
+                      static_cast<int>(k));
   }
+  const std::size_t keep = std::min(kMovers, gaps.size());
+  std::nth_element(gaps.begin(), gaps.begin() + keep, gaps.end());
+  std::vector<char> movable(state.objects.size(), 0);
+  for (std::size_t k = 0; k < keep; ++k) movable[gaps[k].second] = 1;
   movable[j] = 1;
   return movable;
 }

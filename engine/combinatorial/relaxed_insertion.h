@@ -19,13 +19,13 @@ namespace ipack::engine {
 double relaxation_margin(const Problem& problem, const State& state, int j, double margin);
 
 /// First every object below full size, largest first, is set to full size
-/// where it is and it and its neighbourhood relax; kept if that succeeds (below),
+/// where it is and it and its 64 nearest objects relax; kept if that succeeds (below),
 /// else the object leaves the container (its candidate becomes unplaced).
 /// Then attempts of: the largest unplaced candidate at full size at the centre of
 /// one of the largest holes (find_holes, engine/combinatorial/
 /// hole_filling.h), at the least overlapping of params.relax.turns random
-/// turns; the newcomer and the objects within reach of it (one bounding
-/// radius beyond its ball) move to minimize the overlap energy, the rest
+/// turns; the newcomer and the 64 objects nearest to it move to minimize
+/// the overlap energy, the rest
 /// hold still (OverlapRelaxation, params.relax.max_evaluations evaluations,
 /// margin relaxation_margin); kept when the energy reaches zero and the
 /// exact test (conflicting_objects) finds no crossing of the moved objects. Stops after params.relax.attempts
