@@ -643,6 +643,11 @@ int run_pack(int argc, char** argv) {
       return kExitBadInput;
     }
     scene = std::move(loaded.value());
+    if (!scene.layout.empty()) {
+      std::fprintf(stderr, "ipack pack: %s: \"layout\" makes it a fill scene: run `ipack fill %s --out DIR`\n",
+                   scene_path.c_str(), scene_path.c_str());
+      return kExitBadInput;
+    }
   } else {
     auto parsed = scene_from_arguments(container, objects, minimize_height || !footprint.empty());
     if (!parsed) {

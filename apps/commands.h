@@ -16,6 +16,7 @@ int run_simplify(int argc, char** argv);
 int run_render(int argc, char** argv);
 int run_view(int argc, char** argv);    // apps/cmd_view.cpp: layout -> self-contained HTML
 int run_repair(int argc, char** argv);  // apps/cmd_repair.cpp: mesh repair
+int run_fill(int argc, char** argv);    // apps/cmd_fill.cpp: new objects into an existing layout's holes
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitViolations = 1;

@@ -122,9 +122,15 @@ Scene parse_scene(const json& j, const fs::path& base, engine::Params& params, d
   auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (base / p).string(); };
   if (!j.is_object())
     throw SceneError{ErrorKind::kParse, "(root)", "must be an object {\"container\": ..., \"objects\": [...]}"};
-  only_keys(j, {"container", "objects", "seed", "time_limit", "params", "footprint", "max_height"}, "top-level");
+  only_keys(j, {"container", "objects", "seed", "time_limit", "params", "footprint", "max_height", "layout"},
+            "top-level");
   Scene scene;
-  if (j.contains("footprint")) {
+  if (j.contains("layout")) {  // ipack fill
+    scene.layout = resolve(string_value(j["layout"], "\"layout\""));
+    if (j.contains("container") || j.contains("footprint"))
+      throw SceneError{ErrorKind::kInvalidArgument, "\"layout\"",
+                       "cannot be given with \"container\" or \"footprint\" (the layout names its container)"};
+  } else if (j.contains("footprint")) {
     scene.footprint = footprint_value(j["footprint"]);
     if (j.contains("container"))
       throw SceneError{ErrorKind::kInvalidArgument, "\"container\"",

@@ -6,7 +6,7 @@
 //    "seed": 1, "time_limit": 120,
 //    "params": {"initial_coverage": 0.3, "iterations_per_barrier": 4}}
 // Strip packing: "footprint": [W, D] (and optionally "max_height": H) in
-// place of "container".
+// place of "container". `ipack fill`: "layout": "LAYOUT.json" in place of "container".
 // "params" keys are the long flag names with '_' for '-'; a flag given on the
 // command line wins over the scene's value.
 
@@ -33,6 +33,9 @@ struct Scene {
   /// "container", and optionally "max_height": H. Empty: a container run.
   std::vector<double> footprint;
   double max_height = 0.0;  ///< 0: no bound
+  /// `ipack fill`: "layout": the layout whose holes the objects fill, in
+  /// place of "container" (resolved against the scene file). Empty otherwise.
+  std::string layout;
 };
 
 /// Parses MESH[:COUNT][:rot=free|z|none] arguments (a Windows-style "C:\..."

@@ -1,0 +1,308 @@
+#include "engine/fill/fill_layout.h"
+
+#include "engine/combinatorial/enlargement.h"
+#include "engine/fill/placed_scene.h"
+#include "engine/fill/probe_holes.h"
+#include "engine/object_geometry.h"
+#include "engine/rotation_mode.h"
+#include "geometry/random.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace ipack::engine {
+namespace {
+
+// Largest holes are measured up to this many times the largest candidate's
+// bounding radius: a larger one takes it at any turn anyway.
+constexpr double kHoleCap = 1.5;
+// Neighbours of a growing newcomer: objects whose box comes this close
+// (times its bounding radius, plus the hole's) to the hole's centre.
+constexpr double kGrowthReach = 1.5;
+// Growth starts at this share of the largest free scale found (room to turn),
+// and only when that scale is at least kMinGrowthStart: hole filling's
+// newcomers that grew alone from less never reached full size (fig10a).
+constexpr double kGrowthMargin = 0.9;
+constexpr double kMinGrowthStart = 0.6;
+constexpr int kBisections = 8;
+// Progress lines at most this often.
+constexpr double kProgressEvery = 1.0;
+
+double volume_radius(const Shape& shape) { return std::cbrt(3.0 * shape.volume / (4.0 * M_PI)); }
+
+// The unplaced candidates by shape, and the shapes ordered largest first.
+struct Pool {
+  std::map<int, std::vector<int>> by_shape;  // shape -> candidates, last taken first
+
+  int size() const {
+    int n = 0;
+    for (const auto& [shape, list] : by_shape) n += static_cast<int>(list.size());
+    return n;
+  }
+  std::vector<int> all() const {
+    std::vector<int> out;
+    for (const auto& [shape, list] : by_shape) out.insert(out.end(), list.begin(), list.end());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+};
+
+class Filler {
+ public:
+  Filler(const Problem& problem, const FillLayoutParams& fill, const Params& params, FillObserver& observer,
+         PlacedScene& scene, Pool& pool)
+      : problem_(problem), fill_(fill), params_(params), observer_(observer), scene_(scene), pool_(pool), rng_(fill.seed ^ 0x2545f4914f6cdd1dull) {}
+
+  // The smallest hole radius any unplaced shape is tried in.
+  double min_radius() const {
+    double r = std::numeric_limits<double>::infinity();
+    for (const auto& [shape, list] : pool_.by_shape)
+      if (!list.empty()) r = std::min(r, volume_radius(problem_.shapes[shape]) / fill_.size_ratio);
+    return r;
+  }
+
+  // Shapes worth trying in `hole`, largest first.
+  std::vector<int> shapes_for(const Hole& hole) const {
+    std::vector<int> out;
+    for (const auto& [shape, list] : pool_.by_shape)
+      if (!list.empty() && volume_radius(problem_.shapes[shape]) <= fill_.size_ratio * hole.radius) out.push_back(shape);
+    std::stable_sort(out.begin(), out.end(),
+                     [&](int a, int b) { return problem_.shapes[a].volume > problem_.shapes[b].volume; });
+    if (static_cast<int>(out.size()) > fill_.shapes_per_hole) out.resize(fill_.shapes_per_hole);
+    return out;
+  }
+
+  ObjectState object_at(int shape, const Vec3& centre) const {
+    ObjectState o;
+    o.shape = shape;
+    o.candidate = pool_.by_shape.at(shape).back();
+    o.pose.position = centre;
+    o.pose.scale = 1.0;
+    return o;
+  }
+
+  // Full size at the hole's centre, the first of K turns that is free.
+  bool fits_at_once(int shape, const Hole& hole, ObjectState* out) {
+    ObjectState o = object_at(shape, hole.centre);
+    const RotationMode mode = problem_.shapes[shape].rotation;
+    const int turns = mode == RotationMode::kNone ? 1 : fill_.turns;
+    for (int t = 0; t < turns && !observer_.interrupted(); ++t) {
+      o.pose.rotation = random_turn(mode, rng_, M_PI);
+      if (scene_.is_free(o)) {
+        *out = o;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // The largest free scale of `o` at its pose (bisection from `lo`, which must be free).
+  double largest_free_scale(ObjectState o, double lo) const {
+    o.pose.scale = 1.0;
+    if (scene_.is_free(o)) return 1.0;
+    double hi = 1.0;
+    for (int k = 0; k < kBisections; ++k) {
+      o.pose.scale = 0.5 * (lo + hi);
+      if (scene_.is_free(o)) lo = o.pose.scale;
+      else hi = o.pose.scale;
+    }
+    return lo;
+  }
+
+  // The newcomer grows alone in its CDT cell among its neighbours only (a
+  // state of those objects and it), from the turn at which it fits largest.
+  bool fits_by_growth(int shape, const Hole& hole, ObjectState* out) {
+    if (fill_.growth_iterations <= 0) return false;
+    const Shape& s = problem_.shapes[shape];
+    ObjectState o = object_at(shape, hole.centre);
+    const RotationMode mode = s.rotation;
+    const double floor_scale = std::min(1.0, 0.5 * hole.radius / s.radius);  // half the hole: free at any turn
+    double best = 0.0;
+    Mat3 best_turn = Mat3::Identity();
+    const int turns = mode == RotationMode::kNone ? 1 : fill_.growth_turns;
+    for (int t = 0; t < turns && !observer_.interrupted(); ++t) {
+      o.pose.rotation = random_turn(mode, rng_, M_PI);
+      o.pose.scale = floor_scale;
+      if (!scene_.is_free(o)) continue;
+      const double scale = largest_free_scale(o, floor_scale);
+      if (scale > best) best = scale, best_turn = o.pose.rotation;
+    }
+    if (best < kMinGrowthStart || observer_.interrupted()) return false;
+    ++growth_attempts;
+    o.pose.rotation = best_turn;
+    o.pose.scale = best >= 1.0 ? 1.0 : std::max(floor_scale, kGrowthMargin * best);
+    if (o.pose.scale >= 1.0) {
+      *out = o;
+      return true;
+    }
+    geometry::Box3 around;
+    around.extend(hole.centre);
+    State local;
+    for (int i : scene_.near(around, kGrowthReach * s.radius + hole.radius)) local.objects.push_back(scene_.object(i));
+    local.objects.push_back(o);
+    const int me = static_cast<int>(local.objects.size()) - 1;
+    const State grown = enlarge_group(problem_, local, {me}, fill_.growth_iterations, "fill growth", params_, observer_);
+    ObjectState g = grown.objects[me];
+    if (g.pose.scale < 1.0) return false;
+    g.pose.scale = 1.0;
+    g.contacts.clear();
+    if (!scene_.is_free(g)) return false;  // the exact check against the exact neighbours decides
+    *out = g;
+    return true;
+  }
+
+  // One hole: the shapes that can work there, at once, then by growth.
+  bool fill_hole(const Hole& hole, ObjectState* placed, bool* grown) {
+    const std::vector<int> shapes = shapes_for(hole);
+    for (int shape : shapes) {
+      if (fits_at_once(shape, hole, placed)) {
+        *grown = false;
+        return true;
+      }
+      if (observer_.interrupted()) return false;
+    }
+    for (int shape : shapes) {
+      if (fits_by_growth(shape, hole, placed)) {
+        *grown = true;
+        return true;
+      }
+      if (observer_.interrupted()) return false;
+    }
+    return false;
+  }
+
+  int growth_attempts = 0;
+
+ private:
+  const Problem& problem_;
+  const FillLayoutParams& fill_;
+  const Params& params_;
+  FillObserver& observer_;
+  PlacedScene& scene_;
+  Pool& pool_;
+  geometry::Rng rng_;
+};
+
+}  // namespace
+
+FillLayoutResult fill_layout(const Problem& problem, const std::vector<ObjectState>& fixed,
+                             const std::vector<geometry::RigidTransform>& fixed_poses, const std::vector<int>& unplaced,
+                             const FillLayoutParams& fill, const Params& params, FillObserver& observer) {
+  FillLayoutResult result;
+  result.fixed = static_cast<int>(fixed.size());
+  result.state.objects = fixed;
+  const double start = observer.seconds();
+
+  Pool pool;
+  for (int c : unplaced) pool.by_shape[problem.candidates[c]].push_back(c);
+  for (auto& [shape, list] : pool.by_shape) std::sort(list.rbegin(), list.rend());  // smallest index taken first
+  double largest = 0.0, smallest = std::numeric_limits<double>::infinity();
+  for (const auto& [shape, list] : pool.by_shape) {
+    largest = std::max(largest, problem.shapes[shape].radius);
+    smallest = std::min(smallest, problem.shapes[shape].radius);
+  }
+  double cell = largest;
+  for (const ObjectState& o : fixed) cell = std::max(cell, problem.shapes[o.shape].radius);
+  PlacedScene scene(problem, 2.0 * cell);
+  scene.add_all(fixed, fixed_poses);
+  if (pool.by_shape.empty()) {
+    result.seconds_holes = observer.seconds() - start;
+    return result;
+  }
+  ProbeHoleParams probe;
+  probe.spacing = fill.probe_spacing * smallest;
+  probe.max_radius = kHoleCap * largest;
+  probe.seed = fill.seed;
+  const std::unique_ptr<HoleSource> holes = make_probe_holes(problem, scene, probe);
+  Filler filler(problem, fill, params, observer, scene, pool);
+  result.holes_found = static_cast<int>(holes->holes(filler.min_radius(), std::numeric_limits<int>::max()).size());
+  result.seconds_holes = observer.seconds() - start;
+
+  const double loop_start = observer.seconds();
+  double last_insertion = loop_start, last_progress = -1e9;
+  auto report = [&](bool force) {
+    const double now = observer.seconds();
+    if (!force && now - last_progress < kProgressEvery) return;
+    last_progress = now;
+    FillProgress p;
+    p.inserted = static_cast<int>(result.insertions.size());
+    p.holes_tried = result.holes_tried;
+    p.unplaced = pool.size();
+    p.seconds = now - loop_start;
+    p.holes_left = pool.size() > 0 ? static_cast<int>(holes->holes(filler.min_radius(), std::numeric_limits<int>::max()).size()) : 0;
+    p.rate = p.seconds > 0.0 ? p.inserted / p.seconds : 0.0;
+    const double per_hole = p.holes_tried > 0 ? p.seconds / p.holes_tried : -1.0;
+    p.eta = per_hole >= 0.0 ? per_hole * p.holes_left : -1.0;
+    observer.on_fill_progress(p);
+  };
+  report(true);
+  while (pool.size() > 0 && !observer.should_stop()) {
+    const Hole hole = holes->next(filler.min_radius());
+    if (!(hole.radius > 0.0)) break;
+    ++result.holes_tried;
+    ObjectState placed;
+    bool grown = false;
+    if (!filler.fill_hole(hole, &placed, &grown)) {
+      if (observer.interrupted()) break;
+      holes->reject(hole);
+      report(false);
+      continue;
+    }
+    std::vector<int>& list = pool.by_shape[placed.shape];
+    list.pop_back();
+    if (list.empty()) pool.by_shape.erase(placed.shape);
+    result.state.objects.push_back(placed);
+    holes->on_added(scene.add(placed));
+    const double now = observer.seconds();
+    result.insertions.push_back({placed.candidate, now - last_insertion, hole.radius, grown});
+    last_insertion = now;
+    result.volume_added += problem.shapes[placed.shape].volume;
+    report(false);
+  }
+  result.state.unplaced = pool.all();
+  result.growth_attempts = filler.growth_attempts;
+  result.seconds_inserting = observer.seconds() - loop_start;
+  result.stop_reason = observer.stop_reason();
+  report(true);
+  return result;
+}
+
+ValidationReport certify_fill(const Problem& problem, FillLayoutResult& result,
+                              const std::vector<geometry::RigidTransform>& fixed_poses, const ValidateOptions& options,
+                              int* dropped) {
+  *dropped = 0;
+  for (;;) {
+    std::vector<ValidateItem> items;
+    for (std::size_t j = 0; j < result.state.objects.size(); ++j) {
+      const ObjectState& o = result.state.objects[j];
+      const Shape& shape = problem.shapes[o.shape];
+      const geometry::RigidTransform pose = j < fixed_poses.size() ? fixed_poses[j] : o.pose.rigid(shape.centroid);
+      items.push_back({&shape.mesh, pose, shape.volume, RotationMode::kFree});
+    }
+    ValidationReport report = validate_items(problem.container, items, options);
+    if (report.certified) return report;
+    std::vector<int> blame(items.size(), 0);
+    for (const Violation& v : report.violations) {
+      if (v.item_a >= result.fixed) ++blame[v.item_a];
+      if (v.item_b >= result.fixed) ++blame[v.item_b];
+    }
+    const auto worst = std::max_element(blame.begin(), blame.end());
+    if (worst == blame.end() || *worst == 0) return report;  // only fixed items are blamed
+    const std::size_t j = static_cast<std::size_t>(worst - blame.begin());
+    const ObjectState gone = result.state.objects[j];
+    result.state.objects.erase(result.state.objects.begin() + static_cast<long>(j));
+    result.state.unplaced.push_back(gone.candidate);
+    std::sort(result.state.unplaced.begin(), result.state.unplaced.end());
+    result.volume_added -= problem.shapes[gone.shape].volume;
+    for (auto it = result.insertions.begin(); it != result.insertions.end(); ++it)
+      if (it->candidate == gone.candidate) {
+        result.insertions.erase(it);
+        break;
+      }
+    ++*dropped;
+  }
+}
+
+}  // namespace ipack::engine

@@ -1,0 +1,93 @@
+#pragma once
+// The fill driver (`ipack fill`): new objects into the holes of an existing
+// layout whose items do not move. A fast insertion loop, not the pack
+// pipeline: the largest hole left (hole_source.h) takes the largest unplaced
+// shape that fits there at full size — at its centre, at the first of K
+// random turns that the exact check against its neighbours passes, or, when
+// none does, after growing alone in its cell among its neighbours
+// (enlarge_group) up to full size — and the holes near it are re-measured.
+// Repeated while holes, candidates and time remain.
+
+#include "engine/observer.h"
+#include "engine/params.h"
+#include "engine/problem.h"
+#include "engine/state.h"
+#include "engine/validate.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace ipack::engine {
+
+struct FillLayoutParams {
+  int turns = 16;                ///< random turns tried at full size at a hole's centre, per shape
+  int growth_iterations = 12;    ///< growth steps of a newcomer alone in its cell when no turn fits (0: never grow)
+  int growth_turns = 8;          ///< turns whose largest free scale picks the growth's start
+  double size_ratio = 1.0;       ///< a shape is tried in a hole when its volume's ball radius ≤ this × the hole's
+  int shapes_per_hole = 3;       ///< distinct unplaced shapes tried per hole, largest first
+  double probe_spacing = 1.0;    ///< hole probes' grid step, times the smallest candidate's bounding radius
+  std::uint64_t seed = 1;        ///< turns and probe jitter
+};
+
+/// One object inserted.
+struct InsertionRecord {
+  int candidate = -1;
+  double seconds = 0.0;      ///< wall time since the previous insertion (holes that failed in between included)
+  double hole_radius = 0.0;  ///< of the hole it went into
+  bool grown = false;        ///< reached full size by growing in its cell (else it fitted at once)
+};
+
+struct FillLayoutResult {
+  State state;               ///< the fixed objects first (unchanged, in order), then the newcomers at scale 1
+  int fixed = 0;             ///< how many of state.objects are the fixed ones
+  int holes_found = 0;       ///< holes, pairwise apart, that could take the smallest candidate at the start
+  int holes_tried = 0;       ///< holes offered to candidates
+  int growth_attempts = 0;   ///< holes where a newcomer grew in its cell
+  std::vector<InsertionRecord> insertions;
+  double volume_added = 0.0;
+  double seconds_holes = 0.0;      ///< placing the scene and measuring the probes
+  double seconds_inserting = 0.0;  ///< the insertion loop
+  StopReason stop_reason = StopReason::kNone;
+};
+
+/// The progress line's numbers.
+struct FillProgress {
+  int holes_left = 0;     ///< holes, pairwise apart, that could still take the smallest candidate
+  int inserted = 0;
+  int holes_tried = 0;
+  int unplaced = 0;       ///< candidates left
+  double seconds = 0.0;   ///< since the loop began
+  double rate = 0.0;      ///< insertions per second so far
+  double eta = -1.0;      ///< seconds until the holes left are tried at the current pace (< 0: unknown)
+};
+
+/// An observer that also takes fill's progress.
+class FillObserver : public Observer {
+ public:
+  virtual void on_fill_progress(const FillProgress&) {}
+};
+
+/// Fills holes of the layout made of `fixed` with candidates of `unplaced`.
+/// @param problem     the container and the shapes of fixed and new objects
+/// @param fixed       the layout's items as objects at scale 1 (shape and candidate set), in order
+/// @param fixed_poses their transforms exactly as read (world = R·v + t): every check uses these
+/// @param unplaced    candidates to insert (Problem::candidates indices)
+/// @param params      growth settings of the fallback growth, the clearance
+/// @return intersection-free at problem.solver_clearance() between newcomers and everything else
+///         (checked exactly); returns at observer.should_stop() after the insertion under way
+FillLayoutResult fill_layout(const Problem& problem, const std::vector<ObjectState>& fixed,
+                             const std::vector<geometry::RigidTransform>& fixed_poses, const std::vector<int>& unplaced,
+                             const FillLayoutParams& fill, const Params& params, FillObserver& observer);
+
+/// The finish: certifies the items as the layout will define them — the
+/// fixed ones at `fixed_poses`, the newcomers at pose.rigid(centroid) — and
+/// drops the newcomer the violations blame most until it passes. Fixed items
+/// are never dropped: if a violation between fixed items remains, the
+/// report is returned uncertified.
+/// @param options clearance and threads of the check (rotation modes are not checked)
+/// @return the final report; `result` loses the newcomers it dropped (counted in *dropped)
+ValidationReport certify_fill(const Problem& problem, FillLayoutResult& result,
+                              const std::vector<geometry::RigidTransform>& fixed_poses, const ValidateOptions& options,
+                              int* dropped);
+
+}  // namespace ipack::engine
