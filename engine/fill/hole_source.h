@@ -16,7 +16,8 @@ class HoleSource {
   virtual void on_added(int index) = 0;
   /// The largest hole of radius at least `min_radius` that was neither
   /// rejected nor is centred in a rejected one; radius 0 when none is left.
-  /// Its radius is the exact distance from its centre to the nearest surface.
+  /// Its radius is the distance from its centre to the nearest surface
+  /// (exact where it exceeds what the shapes' level sets can tell).
   virtual Hole next(double min_radius) = 0;
   /// `hole` (a hole next() returned) took nothing: neither it nor a hole
   /// centred inside it is offered again.

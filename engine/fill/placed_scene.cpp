@@ -40,7 +40,7 @@ int PlacedScene::add(const ObjectState& object, const geometry::RigidTransform* 
   objects_.push_back(object);
   placed_.push_back(std::make_unique<geometry::PlacedMesh>(
       geometry::make_placed_mesh(shape.mesh, geometry::transformed_vertices(shape.mesh, rigid), shape.components)));
-  query_.push_back(std::make_unique<geometry::MeshQuery>(*placed_.back()));
+  query_.emplace_back();
   const int index = size() - 1;
   insert_into_grid(index);
   return index;
@@ -55,9 +55,14 @@ void PlacedScene::add_all(const std::vector<ObjectState>& objects, const std::ve
     const Shape& shape = problem_.shapes[objects[j].shape];
     placed_[first + j] = std::make_unique<geometry::PlacedMesh>(geometry::make_placed_mesh(
         shape.mesh, geometry::transformed_vertices(shape.mesh, poses[j]), shape.components));
-    query_[first + j] = std::make_unique<geometry::MeshQuery>(*placed_[first + j]);
   });
   for (int j = 0; j < n; ++j) insert_into_grid(first + j);
+}
+
+const geometry::MeshQuery& PlacedScene::query(int i) const {
+  const std::lock_guard<std::mutex> lock(query_mutex_);
+  if (!query_[i]) query_[i] = std::make_unique<geometry::MeshQuery>(*placed_[i]);
+  return *query_[i];
 }
 
 std::vector<int> PlacedScene::near(const geometry::Box3& box, double margin) const {

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <memory>
+#include <mutex>
 #include <unordered_map>
 #include <vector>
 
@@ -34,8 +35,9 @@ class PlacedScene {
   int size() const { return static_cast<int>(objects_.size()); }
   const ObjectState& object(int i) const { return objects_[i]; }
   const geometry::PlacedMesh& placed(int i) const { return *placed_[i]; }
-  /// Exact side and distance queries of object i (an AABB tree, built with it).
-  const geometry::MeshQuery& query(int i) const { return *query_[i]; }
+  /// Exact side and distance queries of object i (an AABB tree, built on
+  /// first use: most objects of a large scene never need one). Thread-safe.
+  const geometry::MeshQuery& query(int i) const;
 
   /// Indices of the objects whose box comes within `margin` of `box`, ascending.
   std::vector<int> near(const geometry::Box3& box, double margin) const;
@@ -57,7 +59,8 @@ class PlacedScene {
   double cell_;
   std::vector<ObjectState> objects_;
   std::vector<std::unique_ptr<geometry::PlacedMesh>> placed_;
-  std::vector<std::unique_ptr<geometry::MeshQuery>> query_;
+  mutable std::vector<std::unique_ptr<geometry::MeshQuery>> query_;
+  mutable std::mutex query_mutex_;
   std::unordered_map<Key, std::vector<int>> grid_;
 };
 

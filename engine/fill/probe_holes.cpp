@@ -1,5 +1,6 @@
 #include "engine/fill/probe_holes.h"
 
+#include "engine/object_geometry.h"
 #include "geometry/random.h"
 
 #include <tbb/parallel_for.h>
@@ -38,7 +39,7 @@ class ProbeHoles final : public HoleSource {
     version_.assign(cells, 0);
     dead_.assign(cells, 0);
     tbb::parallel_for(0LL, cells, [&](long long c) {
-      if (problem.container_query->side(points_[c]) == geometry::Side::kInside) radius_[c] = free_radius(points_[c]);
+      if (problem.container_query->side(points_[c]) == geometry::Side::kInside) radius_[c] = free_radius(points_[c], false);
     });
     for (long long c = 0; c < cells; ++c)
       if (radius_[c] > 0.0) heap_.push({radius_[c], c, 0});
@@ -46,7 +47,6 @@ class ProbeHoles final : public HoleSource {
 
   void on_added(int index) override {
     const geometry::PlacedMesh& placed = scene_.placed(index);
-    const geometry::MeshQuery& query = scene_.query(index);
     std::array<int, 3> lo, hi;
     for (int a = 0; a < 3; ++a) {
       lo[a] = std::max(0, static_cast<int>(std::floor((placed.box.lo[a] - cap_ - problem_.container_box.lo[a]) / spacing_)));
@@ -63,7 +63,9 @@ class ProbeHoles final : public HoleSource {
     tbb::parallel_for(0, static_cast<int>(cells.size()), [&](int n) {
       const Vec3& x = points_[cells[n]];
       const double r = radius_[cells[n]];
-      next[n] = query.side(x) != geometry::Side::kOutside ? 0.0 : std::min(r, query.distance(x));
+      const ObjectState& o = scene_.object(index);
+      const double bound = problem_.shapes[o.shape].level_set->distance_bound(rest_point(problem_, o, x));
+      next[n] = bound <= 0.0 ? 0.0 : bound >= r ? r : std::min(r, std::max(bound, placed.box.distance(x)));
     });
     for (std::size_t n = 0; n < cells.size(); ++n) {
       const long long c = cells[n];
@@ -87,7 +89,7 @@ class ProbeHoles final : public HoleSource {
         dead_[e.cell] = 1;
         continue;
       }
-      Hole hole = climb(points_[e.cell], e.radius);
+      Hole hole = climb(points_[e.cell], free_radius(points_[e.cell], true));
       if (hole.radius < min_radius) continue;
       return hole;
     }
@@ -109,9 +111,13 @@ class ProbeHoles final : public HoleSource {
   }
 
   std::vector<Hole> holes(double min_radius, int max_count) const override {
+    // Only the probes at least as far from every surface as their grid
+    // neighbours can centre a ball that no larger one crosses (a neighbour h
+    // away with a radius as large crosses it unless both are below h/2).
     std::vector<long long> live;
-    for (long long c = 0; c < static_cast<long long>(radius_.size()); ++c)
-      if (!dead_[c] && radius_[c] >= min_radius && radius_[c] > 0.0) live.push_back(c);
+    const long long cells = static_cast<long long>(radius_.size());
+    for (long long c = 0; c < cells; ++c)
+      if (!dead_[c] && radius_[c] >= min_radius && radius_[c] > 0.0 && local_maximum(c)) live.push_back(c);
     std::stable_sort(live.begin(), live.end(), [&](long long a, long long b) { return radius_[a] > radius_[b]; });
     // Greedy: a ball is kept when it crosses no larger ball kept before
     // (the paper's "not covered or crossed by other bigger medial spheres").
@@ -154,8 +160,16 @@ class ProbeHoles final : public HoleSource {
     bool operator<(const Entry& o) const { return radius < o.radius || (radius == o.radius && cell > o.cell); }
   };
 
-  // Exact distance from x to the nearest surface, up to cap_; 0 inside an object or outside the container.
-  double free_radius(const Vec3& x) const {
+  // Distance from x to the nearest surface, up to cap_; 0 inside an object,
+  // outside the container, or too close to a surface for the shape's level
+  // set to tell (within a few voxels: no hole is centred there). Each
+  // object's level set settles what it can (inside; farther than the
+  // distance so far). With `exact` the exact distance (AABB tree) decides the
+  // rest, so a radius beyond the level sets' bands is exact; without, the
+  // object's distance is bounded below by its box and its level set: a lower
+  // bound of the radius for a fraction of the cost (the probes' first
+  // measure; a hole is measured exactly when it comes up).
+  double free_radius(const Vec3& x, bool exact) const {
     double r = std::min(cap_, problem_.container_query->distance(x));
     geometry::Box3 point;
     point.extend(x);
@@ -165,8 +179,11 @@ class ProbeHoles final : public HoleSource {
     std::sort(order.begin(), order.end());
     for (const auto& [box_distance, i] : order) {
       if (box_distance >= r) break;
-      if (box_distance == 0.0 && scene_.query(i).side(x) != geometry::Side::kOutside) return 0.0;
-      r = std::min(r, scene_.query(i).distance(x));
+      const ObjectState& o = scene_.object(i);
+      const double bound = problem_.shapes[o.shape].level_set->distance_bound(rest_point(problem_, o, x));
+      if (bound <= 0.0) return 0.0;  // inside, or too close to tell
+      if (bound >= r) continue;      // outside, and farther than what is nearest so far
+      r = std::min(r, exact ? scene_.query(i).distance(x) : std::max(bound, box_distance));
     }
     return r;
   }
@@ -186,7 +203,7 @@ class ProbeHoles final : public HoleSource {
               if (dx == 0 && dy == 0 && dz == 0) continue;
               const Vec3 y = x + h * Vec3(dx, dy, dz);
               if (problem_.container_query->side(y) != geometry::Side::kInside) continue;
-              const double ry = free_radius(y);
+              const double ry = free_radius(y, true);
               if (ry > best_r) best = y, best_r = ry;
             }
         if (best_r <= r) break;
@@ -195,6 +212,20 @@ class ProbeHoles final : public HoleSource {
       }
     }
     return {x, r};
+  }
+
+  bool local_maximum(long long c) const {
+    const int i = static_cast<int>(c % dims_[0]), j = static_cast<int>((c / dims_[0]) % dims_[1]),
+              k = static_cast<int>(c / (1LL * dims_[0] * dims_[1]));
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = i + dx, y = j + dy, z = k + dz;
+          if (x < 0 || y < 0 || z < 0 || x >= dims_[0] || y >= dims_[1] || z >= dims_[2]) continue;
+          const long long n = x + 1LL * dims_[0] * (y + 1LL * dims_[1] * z);
+          if (radius_[n] > radius_[c] || (radius_[n] == radius_[c] && n < c)) return false;
+        }
+    return true;
   }
 
   std::array<int, 3> cell_index(const Vec3& p) const {

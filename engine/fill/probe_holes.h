@@ -1,10 +1,11 @@
 #pragma once
-// Holes by exact probing, kept up to date as objects are added: a jittered
-// grid of interior points, each with its exact distance to the nearest
-// surface (container or object; 0 inside an object). The largest live probe,
-// moved uphill on that distance, is the next hole. Adding an object
-// re-measures only the probes within reach of it, so an insertion costs what
-// its neighbourhood costs, not what the scene costs.
+// Holes by probing, kept up to date as objects are added: a jittered grid of
+// interior points, each with a lower bound of its distance to the nearest
+// surface (container or object; 0 inside an object) from the objects' boxes
+// and level sets. The probe with the largest bound is measured exactly
+// (AABB trees) and moved uphill on the exact distance: that is the next hole.
+// Adding an object re-measures only the probes within reach of it, so an
+// insertion costs what its neighbourhood costs, not what the scene costs.
 
 #include "engine/fill/hole_source.h"
 #include "engine/fill/placed_scene.h"
