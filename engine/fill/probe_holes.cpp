@@ -91,6 +91,10 @@ class ProbeHoles final : public HoleSource {
       }
       Hole hole = climb(points_[e.cell], free_radius(points_[e.cell], true));
       if (hole.radius < min_radius) continue;
+      if (in_rejected(hole.centre)) {  // uphill led back into a hole that took nothing
+        dead_[e.cell] = 1;
+        continue;
+      }
       return hole;
     }
     return {};
