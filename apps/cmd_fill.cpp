@@ -371,6 +371,15 @@ int run_fill(int argc, char** argv) {
                  "hole probes' grid step, times the smallest new object's bounding radius (smaller: finer holes, slower start)")
       ->capture_default_str()
       ->check(value_in({0.05, 100.0, false}));
+  std::string hole_finder = "field";
+  app.add_option("--holes", hole_finder,
+                 "where holes come from: field (the free-space distance field's medial balls, refined exactly) or "
+                 "probes (a probe grid, exact at the top)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"field", "probes"}));
+  app.add_option("--field-voxel", fill.field_voxel, "the free-space field's voxel, times the smallest new object's bounding radius")
+      ->capture_default_str()
+      ->check(value_in({0.05, 10.0, false}));
   app.add_flag("--quiet,-q", quiet, "no progress on stderr");
   if (const std::optional<int> exit_code = parse_arguments(app, argc, argv)) return *exit_code;
 
@@ -396,6 +405,7 @@ int run_fill(int argc, char** argv) {
                            "--move near is not implemented yet: items near a hole cannot shift to make room; "
                            "use --move none (items stay where they are)"));
   fill.seed = params.seed;
+  fill.holes = hole_finder == "probes" ? engine::HoleFinder::kProbes : engine::HoleFinder::kField;
 
   std::unique_ptr<tbb::global_control> thread_limit;
   if (threads > 0) thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);

@@ -1,6 +1,7 @@
 #include "engine/fill/fill_layout.h"
 
 #include "engine/combinatorial/enlargement.h"
+#include "engine/fill/field_holes.h"
 #include "engine/fill/placed_scene.h"
 #include "engine/fill/probe_holes.h"
 #include "engine/object_geometry.h"
@@ -211,11 +212,19 @@ FillLayoutResult fill_layout(const Problem& problem, const std::vector<ObjectSta
     result.seconds_holes = observer.seconds() - start;
     return result;
   }
-  ProbeHoleParams probe;
-  probe.spacing = fill.probe_spacing * smallest;
-  probe.max_radius = kHoleCap * largest;
-  probe.seed = fill.seed;
-  const std::unique_ptr<HoleSource> holes = make_probe_holes(problem, scene, probe);
+  std::unique_ptr<HoleSource> holes;
+  if (fill.holes == HoleFinder::kField) {
+    FieldHoleParams field;
+    field.voxel = fill.field_voxel * smallest;
+    field.max_radius = kHoleCap * largest;
+    holes = make_field_holes(problem, scene, field);
+  } else {
+    ProbeHoleParams probe;
+    probe.spacing = fill.probe_spacing * smallest;
+    probe.max_radius = kHoleCap * largest;
+    probe.seed = fill.seed;
+    holes = make_probe_holes(problem, scene, probe);
+  }
   Filler filler(problem, fill, params, observer, scene, pool);
   result.holes_found = static_cast<int>(holes->holes(filler.min_radius(), std::numeric_limits<int>::max()).size());
   result.seconds_holes = observer.seconds() - start;

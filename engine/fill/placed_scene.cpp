@@ -82,6 +82,24 @@ std::vector<int> PlacedScene::near(const geometry::Box3& box, double margin) con
   return out;
 }
 
+double PlacedScene::free_radius(const Vec3& x, double cap) const {
+  double r = std::min(cap, problem_.container_query->distance(x));
+  geometry::Box3 point;
+  point.extend(x);
+  std::vector<std::pair<double, int>> order;
+  for (int i : near(point, r)) order.push_back({placed_[i]->box.distance(x), i});
+  std::sort(order.begin(), order.end());
+  for (const auto& [box_distance, i] : order) {
+    if (box_distance >= r) break;
+    const ObjectState& o = objects_[i];
+    const double bound = problem_.shapes[o.shape].level_set->distance_bound(rest_point(problem_, o, x));
+    if (bound <= 0.0) return 0.0;  // inside, or too close to tell
+    if (bound >= r) continue;
+    r = std::min(r, query(i).distance(x));
+  }
+  return r;
+}
+
 bool PlacedScene::is_free(const ObjectState& object) const { return is_free(object, placed_object(problem_, object)); }
 
 bool PlacedScene::is_free(const ObjectState& object, const geometry::PlacedMesh& placed) const {

@@ -42,6 +42,12 @@ class PlacedScene {
   /// Indices of the objects whose box comes within `margin` of `box`, ascending.
   std::vector<int> near(const geometry::Box3& box, double margin) const;
 
+  /// Distance from x to the nearest surface (container or object), up to
+  /// `cap`: exact (AABB trees) where it exceeds what the objects' level sets
+  /// tell; 0 inside an object or within a few voxels of its surface.
+  /// @param x a point inside the container
+  double free_radius(const Vec3& x, double cap) const;
+
   /// True when `object` at its pose lies inside the container and keeps
   /// problem.solver_clearance() from every object of the scene (level-set
   /// screen first, exact tests for what it cannot clear; broad phase by the grid).

@@ -1,3 +1,4 @@
+#include "engine/fill/field_holes.h"
 #include "engine/fill/fill_layout.h"
 #include "engine/fill/placed_scene.h"
 #include "engine/fill/probe_holes.h"
@@ -63,6 +64,23 @@ TEST_CASE("fill probes: the empty middle cell is the first hole", "[fill]") {
   CHECK(first.radius == Approx(0.5).margin(0.03));
   CHECK(std::abs(first.centre.x() - 1.5) < 0.2);
   // Rejected, it is not offered again; a cube in it narrows what is left there.
+  holes->reject(first);
+  const Hole second = holes->next(0.05);
+  CHECK((second.centre - first.centre).norm() >= first.radius);
+}
+
+TEST_CASE("fill field: the empty middle cell is the first hole, measured exactly", "[fill]") {
+  Scene s(0.25, 1);
+  PlacedScene scene(*s.problem, 1.2);
+  scene.add_all(s.fixed, s.poses);
+  FieldHoleParams params;
+  params.voxel = 0.05;
+  params.max_radius = 0.6;
+  auto holes = make_field_holes(*s.problem, scene, params);
+  const Hole first = holes->next(0.05);
+  CHECK(first.radius == Approx(0.5).margin(0.05));
+  CHECK(std::abs(first.centre.x() - 1.5) < 0.2);
+  CHECK(first.radius == Approx(scene.free_radius(first.centre, 0.6)));  // the exact distance, not the field's
   holes->reject(first);
   const Hole second = holes->next(0.05);
   CHECK((second.centre - first.centre).norm() >= first.radius);
