@@ -86,6 +86,12 @@ std::vector<ParamField> param_fields(engine::Params& p) {
        "round, gathering the free space into holes at the top (0 = none)", &p.fill.compaction_steps, 0, 1000},
       {"fill-batch", "hole filling: holes filled at once per round, one object each, the largest holes apart from "
        "one another (0 = all such holes, up to the unplaced count)", &p.fill.batch, 0, 100000},
+      {"hole-detector", "hole filling: how holes are found: 0 exact distances at random interior probes, 1 maxima "
+       "of the free-space distance field (OpenVDB), refined exactly, 2 Delaunay circumspheres of the surface "
+       "samples, refined exactly", &p.fill.hole_detector, 0, 2},
+      {"field-voxels", "free-space field: voxels per radius of the smallest shape", &p.fill.field_voxels, 2.0, 64.0},
+      {"fill-screen", "hole filling: 1 rejects shape-hole pairs that cannot work (inscribed radius, overlap with the "
+       "free-space field at the best of 8 turns) before any trial, 0 tries every pair", &p.fill.screen, 0, 1},
       {"relax-attempts", "insertion by relaxation (our addition): newcomers put at full size into the largest holes, "
        "all objects then shifting to remove the overlap; attempts in a row that fail before it stops "
        "(0 = no such stage)", &p.relax.attempts, 0, 100000},

@@ -48,6 +48,9 @@ struct FillParams {
   int max_rounds = 0;      ///< insertion rounds in all (0 = until max_failures or the time or work limit)
   int compaction_steps = 10;  ///< steps objects at full size settle downward before each round (0 = none)
   int batch = 1;           ///< holes filled per round, each with one object (0 = every hole found apart from the others)
+  int hole_detector = 1;   ///< how holes are found (engine/combinatorial/hole_detection.h): 0 exact probes, 1 free-space field maxima, 2 Delaunay circumspheres
+  double field_voxels = 8; ///< free-space field: voxels per smallest shape radius
+  int screen = 1;          ///< 1: the feasibility screen (engine/combinatorial/feasibility.h) rejects shape-hole pairs before any trial
 };
 
 struct RelaxParams {

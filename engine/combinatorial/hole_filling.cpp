@@ -2,6 +2,7 @@
 
 #include "engine/combinatorial/compaction.h"
 #include "engine/combinatorial/enlargement.h"
+#include "engine/combinatorial/feasibility.h"
 #include "engine/continuous/growth.h"
 #include "engine/continuous/initial_placement.h"
 #include "engine/continuous/overlap_guard.h"
@@ -55,55 +56,17 @@ double volume_radius(const Shape& shape) { return std::cbrt(3.0 * shape.volume /
 
 }  // namespace
 
-std::vector<Hole> find_holes(const Problem& problem, const State& state, int probe_count, std::uint64_t seed,
-                             double min_radius, int max_count, const std::vector<Hole>& exclude) {
-  const int n = static_cast<int>(state.objects.size());
-  std::vector<geometry::PlacedMesh> placed(n);
-  std::vector<std::unique_ptr<geometry::MeshQuery>> query(n);
-  tbb::parallel_for(0, n, [&](int j) {
-    placed[j] = placed_object(problem, state.objects[j]);
-    query[j] = std::make_unique<geometry::MeshQuery>(placed[j]);
-  });
-  const std::vector<Vec3> probes = interior_samples(problem, probe_count, seed);
-  std::vector<double> free(probes.size(), 0.0);
-  tbb::parallel_for(0, static_cast<int>(probes.size()), [&](int i) {
-    const Vec3& x = probes[i];
-    double r = problem.container_query->distance(x);
-    for (int j = 0; j < n && r > 0.0; ++j) {
-      if (placed[j].box.distance(x) >= r) continue;  // farther than the nearest surface so far
-      if (query[j]->side(x) != geometry::Side::kOutside) {
-        r = 0.0;  // inside an object
-        break;
-      }
-      r = std::min(r, query[j]->distance(x));
-    }
-    free[i] = r;
-  });
-  // Largest first; ties by probe index keep the choice deterministic.
-  std::vector<int> order(probes.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return free[a] > free[b]; });
-  std::vector<Hole> holes;
-  for (int i : order) {
-    if (static_cast<int>(holes.size()) >= max_count || !(free[i] > 0.0) || free[i] < min_radius) break;
-    const Vec3& x = probes[i];
-    const bool excluded =
-        std::any_of(exclude.begin(), exclude.end(), [&](const Hole& h) { return (h.centre - x).norm() < h.radius; });
-    // The paper keeps the medial spheres not covered or crossed by a bigger one.
-    const bool crossed = std::any_of(holes.begin(), holes.end(),
-                                     [&](const Hole& h) { return (h.centre - x).norm() < h.radius + free[i]; });
-    if (!excluded && !crossed) holes.push_back({x, free[i]});
-  }
-  return holes;
-}
-
-Hole largest_hole(const Problem& problem, const State& state, int probe_count, std::uint64_t seed,
-                  const std::vector<Hole>& exclude) {
-  const std::vector<Hole> holes = find_holes(problem, state, probe_count, seed, 0.0, 1, exclude);
-  return holes.empty() ? Hole{} : holes.front();
-}
-
 namespace {
+
+// The feasibility screen (feasibility.h) against the round's field, and what it saved.
+struct Screening {
+  const FeasibilityScreen* screen = nullptr;
+  const vdb::FreeSpaceField* field = nullptr;
+  geometry::Rng rng{0};
+  int rejected = 0;  // (shape, hole) pairs
+  int saved = 0;     // holes not tried: no candidate passed
+  int trials = 0;    // holes tried
+};
 
 // Newcomers put into holes and grown alone there.
 struct Insertion {
@@ -121,19 +84,30 @@ struct Insertion {
 // their CDT cells, the others holding still: the program turns and moves
 // each to the largest size its hole allows.
 Insertion insert(const Problem& problem, const State& cur, const std::vector<Hole>& holes, geometry::Rng& rng,
-                 const Params& params, Observer& observer) {
+                 const Params& params, Observer& observer, Screening& screening) {
   Insertion ins;
   ins.trial = cur;
   State& trial = ins.trial;
   for (const Hole& hole : holes) {
     if (observer.interrupted()) break;
     int pick = -1;
+    std::vector<signed char> fits(problem.shapes.size(), -1);  // the screen's verdict per shape
     for (int c : trial.unplaced) {
       const Shape& shape = problem.shapes[problem.candidates[c]];
       if (volume_radius(shape) > kMaxObjectPerHole * hole.radius) continue;
-      if (pick < 0 || shape.volume > problem.shapes[problem.candidates[pick]].volume) pick = c;
+      if (pick >= 0 && shape.volume <= problem.shapes[problem.candidates[pick]].volume) continue;
+      signed char& fit = fits[problem.candidates[c]];
+      if (fit < 0 && screening.screen) {
+        fit = screening.screen->check(*screening.field, problem.candidates[c], hole, screening.rng) == Feasibility::kMayFit;
+        screening.rejected += !fit;
+      }
+      if (fit != 0) pick = c;
     }
-    if (pick < 0) continue;
+    if (pick < 0) {
+      screening.saved += std::count(fits.begin(), fits.end(), 0) > 0;
+      continue;
+    }
+    ++screening.trials;
     ObjectState object;
     object.candidate = pick;
     object.shape = problem.candidates[pick];
@@ -248,6 +222,11 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
   if (params.fill.max_failures <= 0) return cur;
   geometry::Rng rng(params.seed ^ 0x5bd1e995ull);
   std::vector<Hole> failed;  // holes whose insertions failed: probes in them are skipped
+  HoleFinder finder(problem, params);
+  std::unique_ptr<FeasibilityScreen> screen;
+  Screening screening;
+  screening.rng.seed(params.seed ^ 0x2545f4914f6cdd1dull);  // its own: the screen must not change the other draws
+  if (params.fill.screen) screen = std::make_unique<FeasibilityScreen>(problem, finder.tracker());
   int failures = 0;
   // With a time or work limit the rounds go on until it (failed holes are
   // skipped, so they end when no hole is left); without, after max_failures
@@ -270,10 +249,12 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
     const int batch = params.fill.batch > 0 ? params.fill.batch : static_cast<int>(cur.unplaced.size());
     const int wanted = batch == 1 ? kProbeHoles : std::min<int>(batch, static_cast<int>(cur.unplaced.size()));
     observer.add_work(kWorkPerGrowthStep);
-    const std::vector<Hole> holes = find_holes(problem, cur, params.fill.probes, params.seed + 7919ull * (round + 1),
-                                               smallest / kMaxObjectPerHole, wanted, failed);
+    if (screen) screening.screen = screen.get(), screening.field = &finder.field(cur);
+    const std::uint64_t seed = params.seed + 7919ull * (round + 1);
+    const std::vector<Hole> holes = finder.find(cur, seed, smallest / kMaxObjectPerHole, wanted, failed);
     if (holes.empty()) {
-      const Hole largest = largest_hole(problem, cur, params.fill.probes, params.seed + 7919ull * (round + 1), failed);
+      const std::vector<Hole> any = finder.find(cur, seed, 0.0, 1, failed);
+      const Hole largest = any.empty() ? Hole{} : any.front();
       observer.on_message(largest.radius > 0.0
                               ? "hole filling: the largest hole left (radius " + std::to_string(largest.radius) +
                                     ") is too small for every unplaced object"
@@ -291,7 +272,7 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
     bool short_alone = false;
     if (batch == 1) {
       for (const Hole& hole : holes) {
-        Insertion probe = insert(problem, cur, {hole}, rng, params, observer);
+        Insertion probe = insert(problem, cur, {hole}, rng, params, observer, screening);
         if (probe.newcomers.empty()) continue;
         tried.push_back(hole);
         if (ins.newcomers.empty() || probe.alone_scale > ins.alone_scale) ins = std::move(probe);
@@ -300,7 +281,7 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
       short_alone = !ins.newcomers.empty() && ins.alone_scale < kCommitScale;
       if (short_alone) ins.newcomers.clear();
     } else {
-      ins = insert(problem, cur, holes, rng, params, observer);
+      ins = insert(problem, cur, holes, rng, params, observer, screening);
       tried = ins.used;
     }
     const std::vector<int>& newcomers = ins.newcomers;
@@ -358,6 +339,11 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
       failed.insert(failed.end(), tried.begin(), tried.end());
     }
   }
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "hole filling: feasibility screen rejected %d shape-hole pairs, saved %d trials, %d trials made%s",
+                screening.rejected, screening.saved, screening.trials, screen ? "" : " (screen off)");
+  observer.on_message(line);
   return cur;
 }
 
