@@ -89,6 +89,11 @@ target_compile_options(ipack PRIVATE ${IPACK_WARNINGS})
 set(IPACK_THREE_DIR "/usr/share/javascript/three" CACHE PATH "three.js r111 with examples/js/controls (libjs-three)")
 target_compile_definitions(ipack PRIVATE IPACK_THREE_DIR="${IPACK_THREE_DIR}")
 
+# bench/holes_bench.sh's tool: the hole detectors on one layout (not built by default).
+add_executable(holes_bench EXCLUDE_FROM_ALL bench/holes_bench.cpp)
+target_link_libraries(holes_bench PRIVATE ipack::engine nlohmann_json::nlohmann_json)
+target_compile_options(holes_bench PRIVATE ${IPACK_WARNINGS})
+
 # cmake --install: the program, the public headers (none includes a
 # third-party header but Eigen's) and the CMake package ipack
 # (find_package(ipack) gives ipack::engine, ipack::geometry, ipack::vdb).
