@@ -6,6 +6,7 @@
 #include "apps/commands.h"
 #include "apps/param_table.h"
 #include "engine/continuous/growth.h"
+#include "engine/continuous/orientation_choice.h"
 #include "engine/continuous/overlap_guard.h"
 #include "engine/fit_check.h"
 #include "engine/object_geometry.h"
@@ -26,12 +27,21 @@
 namespace ipack::apps {
 using geometry::Vec3;
 
+namespace {
+// Random turns among the start orientations, and how often a stalled object
+// may be turned to a better orientation before growth ends.
+constexpr int kRandomTurns = 16;
+constexpr int kMaxRestarts = 3;
+}  // namespace
+
 int run_grow(int argc, char** argv) {
   CLI::App app{
       "Grow one object inside a container to the largest scale at which it fits, with free rotation:\n"
       "the solver's growth step (samples -> Delaunay -> CAT cells -> SLSQP -> exact guard) repeated\n"
-      "from the container's deepest interior point until the scale gain per iteration falls below\n"
-      "--tolerance for 3 iterations in a row. The scale may exceed 1. Prints scale, rotation, translation (x = scale*R*v + t for\n"
+      "from the container's deepest interior point, in the best of a few orientations (the shape's axes\n"
+      "and principal axes along the container's axes and diagonals, random turns; again when it stalls),\n"
+      "until the scale gain per iteration falls below --tolerance for 3 iterations in a row.\n"
+      "The scale may exceed 1. Prints scale, rotation, translation (x = scale*R*v + t for\n"
       "v as read from the object's file) and wall time. With --out, writes DIR/grown.off (the object\n"
       "at its final pose, world coordinates), DIR/container.off and DIR/layout.json (ipack.layout/1,\n"
       "one item grown.off with the identity transform), so `ipack validate DIR/layout.json`\n"
@@ -121,6 +131,24 @@ int run_grow(int argc, char** argv) {
   for (int k = 0; k < 60 && !engine::inside_container(problem, engine::placed_object(problem, state.objects[0]));
        ++k)
     state.objects[0].pose.scale *= 0.5;
+  // A global orientation choice first (orientation_choice.h): growth turns
+  // at most --max-rotation per step, and from the identity a long part
+  // stays along the axis it started on. The scale bound is where the
+  // shape's thinnest box side would span the container's diagonal.
+  geometry::Rng rng(params.seed);
+  const std::vector<geometry::Mat3> turns = engine::orientation_candidates(problem, shape, kRandomTurns, rng);
+  const engine::FreeSpace space(problem, {});
+  const geometry::Box3 shape_box = geometry::bounding_box(shape.mesh);
+  const double scale_bound = problem.container_box.size().norm() / std::max(shape_box.size().minCoeff(), 1e-300);
+  auto reorient = [&] {
+    const engine::OrientationScore best = engine::choose_orientation(space, state.objects[0], turns, scale_bound);
+    const bool better = best.scale > state.objects[0].pose.scale;
+    state.objects[0].pose.rotation = best.rotation;
+    state.objects[0].pose.scale = best.scale;
+    state.objects[0].contacts.clear();
+    return better;
+  };
+  reorient();
   const double initial_scale = state.objects[0].pose.scale;
 
   engine::Observer observer;
@@ -130,6 +158,7 @@ int run_grow(int argc, char** argv) {
   // One iteration without gain is not the end: the guard may have undone a
   // step and recorded the contact that blocked it, so the next one differs.
   constexpr int kPatience = 3;
+  int restarts = 0;
   int done = 0;
   int stalled = 0;
   for (; done < iterations; ++done) {
@@ -138,6 +167,12 @@ int run_grow(int argc, char** argv) {
     state = engine::grow_step(problem, state, options, params, observer, &stats);
     if (stats.tetrahedralize_failed) break;
     stalled = state.objects[0].pose.scale / before - 1.0 < tolerance ? stalled + 1 : 0;
+    // Stalled: another orientation may be free at a larger scale where the
+    // object stands now; growth goes on from there.
+    if (stalled >= kPatience && restarts < kMaxRestarts && reorient()) {
+      ++restarts;
+      stalled = 0;
+    }
     if (stalled >= kPatience) {
       ++done;
       break;

@@ -52,6 +52,10 @@ std::vector<ParamField> param_fields(engine::Params& p) {
        "start orientations: uniformly random when >= pi, else the mesh's own orientation turned by at most this "
        "many radians (the paper's 'rotation disturbance' of Fig. 12/14)",
        &p.placement.initial_rotation, 0.0, 3.2},
+      {"orient-start",
+       "1: each object starts in the orientation, of its random start turn and the turns that put its own or "
+       "principal axes along the container's axes and diagonals, that fits its power cell largest; 0: the random turn",
+       &p.placement.orient_start, 0, 1},
       {"barrier-step", "interval between scale barriers (paper: 0.1)", &p.growth.barrier_step, 0.01, 1.0},
       {"iterations", "itn_max: growth iterations per barrier", &p.growth.iterations_per_barrier, 1, 1000},
       {"final-iterations", "iteration cap at the last barrier (1.0); it stops earlier when progress stalls",

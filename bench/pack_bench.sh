@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Issue-3 paper scenes through `ipack pack`, each result re-checked by `ipack validate`.
-#   bench/pack_bench.sh [IPACK_OR_BUILD_DIR] [fig12|fig12-r03|fig10a|fig10a-r45|fig14|mixed-torus|mixed-box ...]   (default build/bin/ipack, all scenes)
+#   bench/pack_bench.sh [IPACK_OR_BUILD_DIR] [fig12|fig12-r03|fig10a|fig10a-r45|fig14|fig14-r03|fig15|mixed-torus|mixed-box ...]   (default build/bin/ipack, all scenes)
 # Environment: RUNS=N repeats per scene with seeds SEED..SEED+N-1 (default 1; the table shows
 # medians), SEED (default 1), TIME_LIMIT seconds per run (default 300), OUT (default out/bench/pack),
 # EXTRA_ARGS further `ipack pack` flags appended to every scene (e.g. "--initial-coverage 0.45").
@@ -58,12 +58,18 @@ scene_args() {
     # full size, and r = 0.3 selects 16 (28.8 % at most) before any insertion stage.
     fig10a-r45) printf '%s\n' --container "$out/fig10a_container.off" --object "$root/data/cgal/bunny00.off:40" \
              --initial-coverage 0.45 ;;
+    # Fig. 14 / 15 with default flags (issue 11); fig14-r03 is the old bench's selection of all
+    # 8 with small start turns. The 2x2x2 cube of fig15 is fig14's container doubled in z.
     fig14) printf '%s\n' --container "$scenes_dir/fig14_container.off" --object "$scenes_dir/l_piece_0.off:4" \
+             --object "$scenes_dir/l_piece_1.off:4" ;;
+    fig14-r03) printf '%s\n' --container "$scenes_dir/fig14_container.off" --object "$scenes_dir/l_piece_0.off:4" \
              --object "$scenes_dir/l_piece_1.off:4" --initial-coverage 1.0 --initial-rotation 0.3 ;;
+    fig15) printf '%s\n' --container "$scenes_dir/fig15_container.off" --object "$scenes_dir/l_piece_0.off:8" \
+             --object "$scenes_dir/l_piece_1.off:8" ;;
     # Default flags: a user's scene file and nothing else.
     mixed-torus) printf '%s\n' "$out/mixed/mixed_torus.json" ;;
     mixed-box) printf '%s\n' "$out/mixed/mixed_box.json" ;;
-    *) echo "pack_bench: unknown scene '$1' (fig12, fig12-r03, fig10a, fig10a-r45, fig14, mixed-torus, mixed-box)" >&2; exit 2 ;;
+    *) echo "pack_bench: unknown scene '$1' (fig12, fig12-r03, fig10a, fig10a-r45, fig14, fig14-r03, fig15, mixed-torus, mixed-box)" >&2; exit 2 ;;
   esac
 }
 paper() {
@@ -72,7 +78,8 @@ paper() {
     fig10a | fig10a-r45) echo "45 % in 28 min; target ≥ 38 % in ≤ 5 min" ;;
     mixed-torus) echo "target ≥ 30 % in 300 s" ;;
     mixed-box) echo "target ≥ 35 % in 300 s" ;;
-    fig14) echo "69.9 % in 21 min" ;;
+    fig14 | fig14-r03) echo "69.9 % in 21 min; target ≥ 6 of 8 (75 %) in ≤ 5 min" ;;
+    fig15) echo "41.2 % in 43 min; target ≥ 50 % in ≤ 10 min" ;;
   esac
 }
 

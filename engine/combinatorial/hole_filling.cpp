@@ -4,6 +4,7 @@
 #include "engine/combinatorial/enlargement.h"
 #include "engine/continuous/growth.h"
 #include "engine/continuous/initial_placement.h"
+#include "engine/continuous/orientation_choice.h"
 #include "engine/continuous/overlap_guard.h"
 #include "engine/continuous/regrow.h"
 #include "engine/object_geometry.h"
@@ -37,10 +38,9 @@ constexpr double kNeighbourhood = 1.5;
 constexpr int kRegrowRounds = 3;
 // Start-pose halvings before an insertion counts as failed.
 constexpr int kMaxStartHalvings = 6;
-// Start pose search: random turns tried, bisection steps on the scale, and
+// Start pose search: random turns tried beside the symmetry-aware ones, and
 // the share of the largest free scale the object starts at (room to turn).
 constexpr int kStartTurns = 8;
-constexpr int kStartBisections = 8;
 constexpr double kStartMargin = 0.9;
 // Growth steps of the newcomers alone before their neighbours make room.
 constexpr int kAloneIterations = 12;
@@ -138,30 +138,16 @@ Insertion insert(const Problem& problem, const State& cur, const std::vector<Hol
     object.candidate = pick;
     object.shape = problem.candidates[pick];
     object.pose.position = hole.centre;
-    // The turn, of a few random ones, at which the object fits the hole
-    // largest, and a bit less than that size (bisection on free poses):
-    // the paper's "half the medial sphere" start wastes barriers when the
-    // object is thin.
+    // The orientation, of the shape's symmetry-aware ones and a few random
+    // turns (orientation_choice.h), at which the object fits the hole
+    // largest, and a bit less than that size: the paper's "half the medial
+    // sphere" start wastes barriers when the object is thin.
     const double half = std::min(1.0, kStartFraction * hole.radius / problem.shapes[object.shape].radius);
-    double best_scale = 0.0;
-    for (int turn = 0; turn < kStartTurns && !observer.interrupted(); ++turn) {
-      ObjectState probe = object;
-      probe.pose.rotation = random_turn(problem.shapes[object.shape].rotation, rng, M_PI);
-      probe.pose.scale = half;
-      if (!pose_is_free(problem, probe, trial.objects, trial.objects.size())) continue;
-      double lo = half, hi = 1.0;
-      probe.pose.scale = hi;
-      if (pose_is_free(problem, probe, trial.objects, trial.objects.size())) lo = hi;
-      for (int k = 0; k < kStartBisections && lo < hi; ++k) {
-        probe.pose.scale = 0.5 * (lo + hi);
-        if (pose_is_free(problem, probe, trial.objects, trial.objects.size())) lo = probe.pose.scale;
-        else hi = probe.pose.scale;
-      }
-      if (lo > best_scale) {
-        best_scale = lo;
-        object.pose.rotation = probe.pose.rotation;
-      }
-    }
+    const FreeSpace space(problem, trial.objects);
+    const std::vector<OrientationScore> best = rank_orientations(
+        space, object, orientation_candidates(problem, problem.shapes[object.shape], kStartTurns, rng), half, 1.0, 1);
+    const double best_scale = best.empty() ? 0.0 : best.front().scale;
+    if (!best.empty()) object.pose.rotation = best.front().rotation;
     if (best_scale > 0.0) {
       // Freedom is not monotone in the scale for a non-convex object (a
       // neighbour can sit in a concavity), so the margin is checked too.

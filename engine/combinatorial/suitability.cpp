@@ -2,6 +2,7 @@
 
 #include "engine/continuous/growth.h"
 #include "engine/continuous/initial_placement.h"
+#include "engine/continuous/orientation_choice.h"
 #include "engine/continuous/overlap_guard.h"
 
 #include <algorithm>
@@ -15,6 +16,31 @@ namespace {
 constexpr double kStartFraction = 0.5;
 // Start-pose halvings before a trial counts as failed.
 constexpr int kMaxStartHalvings = 6;
+// A ranked orientation starts at this share of the largest scale free there
+// (room to turn), as hole filling's newcomers do.
+constexpr double kStartMargin = 0.9;
+// Ranked orientations whose free scales differ by less than this (relative)
+// are taken for symmetric copies of one another: one of them is tried.
+constexpr double kDistinctScale = 1e-3;
+
+// The orientations the trials start in: of the shape's symmetry-aware
+// orientations (orientation_choice.h), those free at the largest scales at
+// the leaving object's centre, one per distinct scale, best first.
+std::vector<OrientationScore> start_orientations(const Problem& problem, const std::vector<ObjectState>& others,
+                                                 const ObjectState& newcomer, double lowest, int trials,
+                                                 geometry::Rng& rng) {
+  const FreeSpace space(problem, others);
+  const std::vector<Mat3> candidates = orientation_candidates(problem, problem.shapes[newcomer.shape], 0, rng);
+  const std::vector<OrientationScore> ranked =
+      rank_orientations(space, newcomer, candidates, lowest, 1.0, static_cast<std::size_t>(4 * trials));
+  std::vector<OrientationScore> distinct;
+  for (const OrientationScore& o : ranked) {
+    if (!distinct.empty() && o.scale > distinct.back().scale * (1.0 - kDistinctScale)) continue;
+    distinct.push_back(o);
+    if (static_cast<int>(distinct.size()) >= trials) break;
+  }
+  return distinct;
+}
 
 }  // namespace
 
@@ -30,15 +56,23 @@ Fit suitability(const Problem& problem, const State& state, int slot, int candid
   std::vector<ObjectState> others = state.objects;  // what the newcomer must clear
   others.erase(others.begin() + slot);
   geometry::Rng rng(seed);
+  const double start_scale = std::min(1.0, kStartFraction * leaving_radius / shape.radius);
+  ObjectState newcomer = best.object;
+  newcomer.pose.position = leaving.pose.position;
+  const std::vector<OrientationScore> starts = start_orientations(
+      problem, others, newcomer, start_scale * std::ldexp(1.0, -kMaxStartHalvings), std::max(1, trials), rng);
   for (int trial = 0; trial < std::max(1, trials); ++trial) {
     State cell = state;
     ObjectState& b = cell.objects[slot];
-    b = ObjectState{};
-    b.candidate = candidate;
-    b.shape = best.object.shape;
-    b.pose.position = leaving.pose.position;
-    b.pose.rotation = random_turn(shape.rotation, rng, M_PI);
-    b.pose.scale = std::min(1.0, kStartFraction * leaving_radius / shape.radius);
+    b = newcomer;
+    if (trial < static_cast<int>(starts.size())) {  // a ranked orientation, free at its scale
+      b.pose.rotation = starts[trial].rotation;
+      b.pose.scale = std::min(1.0, kStartMargin * starts[trial].scale);
+      if (!pose_is_free(problem, b, others, others.size())) b.pose.scale = starts[trial].scale;
+    } else {  // then random turns
+      b.pose.rotation = random_turn(shape.rotation, rng, M_PI);
+      b.pose.scale = start_scale;
+    }
     int halvings = 0;
     while (!pose_is_free(problem, b, others, others.size()) && halvings < kMaxStartHalvings) {
       b.pose.scale *= 0.5;

@@ -1,5 +1,6 @@
 #include "engine/continuous/initial_placement.h"
 
+#include "engine/continuous/orientation_choice.h"
 #include "engine/continuous/overlap_guard.h"
 #include "engine/object_geometry.h"
 #include "geometry/random.h"
@@ -46,6 +47,20 @@ double worst_relative_error(const std::vector<int>& counts, const std::vector<do
   double worst = 0.0;
   for (size_t j = 0; j < counts.size(); ++j) worst = std::max(worst, std::abs(counts[j] - capacities[j]) / capacities[j]);
   return worst;
+}
+
+// Growth turns an object by little per step, so where it starts decides
+// which local optimum it keeps: the random start turn or one of the shape's
+// symmetry-aware orientations (orientation_choice.h), whichever fits its
+// power cell largest (the random turn on ties).
+Mat3 start_orientation(const Problem& problem, const ObjectState& object, const std::vector<Vec3>& cell,
+                       geometry::Rng& rng) {
+  if (cell.empty()) return object.pose.rotation;
+  std::vector<Mat3> candidates = {object.pose.rotation};
+  // No random turns among them: no draw, so the other objects' start turns stay as they were.
+  const std::vector<Mat3> turns = orientation_candidates(problem, problem.shapes[object.shape], 0, rng);
+  candidates.insert(candidates.end(), turns.begin(), turns.end());
+  return best_cell_orientation(problem.shapes[object.shape], cell, object.pose.position, candidates);
 }
 
 }  // namespace
@@ -225,6 +240,8 @@ State initial_placement(const Problem& problem, const Params& params, Observer& 
         best = (points[i] - sites[j]).squaredNorm(), sites[j] = points[i];
   }
 
+  std::vector<std::vector<Vec3>> cells(sites.size());  // each object's share of the diagram's points
+  for (size_t i = 0; i < points.size(); ++i) cells[assignment[i]].push_back(points[i]);
   int shrunk = 0;
   for (size_t j = 0; j < selected.size(); ++j) {
     ObjectState object;
@@ -232,6 +249,7 @@ State initial_placement(const Problem& problem, const Params& params, Observer& 
     object.shape = problem.candidates[selected[j]];
     object.pose.scale = params.placement.initial_scale;
     object.pose.rotation = random_turn(problem.shapes[object.shape].rotation, rng, params.placement.initial_rotation);
+    if (params.placement.orient_start) object.pose.rotation = start_orientation(problem, object, cells[j], rng);
     object.pose.position = sites[j];
     state.objects.push_back(object);
     // Cells ignore shape: shrink until the start pose touches nothing.

@@ -1,10 +1,20 @@
 #include "engine/continuous/regrow.h"
 
 #include "engine/continuous/growth.h"
+#include "engine/continuous/orientation_choice.h"
 #include "engine/continuous/overlap_guard.h"
 #include "engine/object_geometry.h"
 
 namespace ipack::engine {
+namespace {
+
+// A stalled object is turned when another orientation is free at a scale
+// this much larger (relative) where it stands, of its symmetry-aware
+// orientations and this many random turns.
+constexpr double kReorientGain = 0.01;
+constexpr int kReorientTurns = 8;
+
+}  // namespace
 
 bool more_full_size_volume(const Problem& problem, const State& a, const State& b) {
   return full_size_coverage(problem, a) > full_size_coverage(problem, b);
@@ -17,7 +27,11 @@ bool better_state(const Problem& problem, const State& a, const State& b) {
 
 State regrow_round(const Problem& problem, const State& state, const Params& params, Observer& observer,
                    const std::vector<char>& active) {
-  State shrunk = state;
+  // Stalled objects first take the orientation in which they are free
+  // largest where they stand: growth alone turns them π/12 a step from
+  // the local optimum they stalled in.
+  const State turned = reorient_stalled(problem, state, active, kReorientTurns, params.seed, kReorientGain);
+  State shrunk = turned;
   for (std::size_t j = 0; j < shrunk.objects.size(); ++j) {
     ObjectState& o = shrunk.objects[j];
     if (o.pose.scale < 1.0 && (active.empty() || active[j])) {
@@ -25,7 +39,7 @@ State regrow_round(const Problem& problem, const State& state, const Params& par
       o.contacts.clear();  // the jam they describe is what the round undoes
     }
   }
-  const State guarded = guard_step(problem, state, shrunk, params.growth.backoff_halvings);
+  const State guarded = guard_step(problem, turned, shrunk, params.growth.backoff_halvings);
   return continuous_growth(problem, guarded, params, observer, -1.0, active);
 }
 
