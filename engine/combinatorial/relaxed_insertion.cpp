@@ -3,7 +3,6 @@
 #include "engine/combinatorial/hole_filling.h"
 #include "engine/combinatorial/overlap_relaxation.h"
 #include "engine/continuous/initial_placement.h"
-#include "engine/continuous/orientation_choice.h"
 #include "engine/continuous/overlap_guard.h"
 #include "engine/object_geometry.h"
 #include "engine/work_units.h"
@@ -95,8 +94,8 @@ State restore_stalled(const Problem& problem, const State& state, const OverlapR
 }
 
 // `state` with a candidate of `shape` at full size at the hole's centre, at
-// the least overlapping of its symmetry-aware orientations and
-// params.relax.turns random turns (its energy in *start_energy).
+// the least overlapping of params.relax.turns random turns (its energy in
+// *start_energy).
 State with_newcomer(const Problem& problem, const State& state, int shape, const Hole& hole,
                     const OverlapRelaxation& relaxation, const Params& params, geometry::Rng& rng,
                     Observer& observer, double* start_energy) {
@@ -111,10 +110,8 @@ State with_newcomer(const Problem& problem, const State& state, int shape, const
   trial.objects.push_back(newcomer);
   double best = std::numeric_limits<double>::infinity();
   Mat3 best_turn = Mat3::Identity();
-  // The shape's symmetry-aware orientations (an L-piece fits its slot in
-  // one of them only), then random turns.
-  for (const Mat3& turn : orientation_candidates(problem, problem.shapes[shape], params.relax.turns, rng)) {
-    trial.objects.back().pose.rotation = turn;
+  for (int t = 0; t < params.relax.turns; ++t) {
+    trial.objects.back().pose.rotation = random_turn(problem.shapes[shape].rotation, rng, M_PI);
     observer.add_work(kWorkPerRelaxEvaluation);
     const double e = relaxation.energy(trial);
     if (e < best) best = e, best_turn = trial.objects.back().pose.rotation;
