@@ -1,4 +1,5 @@
 #include "engine/combinatorial/suitability.h"
+#include "engine/continuous/growth.h"
 #include "engine/continuous/orientation_choice.h"
 #include "engine/continuous/overlap_guard.h"
 #include "engine/continuous/regrow.h"
@@ -30,12 +31,13 @@ std::unique_ptr<Problem> l_slot_problem(RotationMode mode = RotationMode::kFree)
   return std::move(pr.value());
 }
 
-// Half 1 at full size where it belongs; half 0 (candidate 0) at its own
-// centroid but turned half a turn about z (half 1's orientation: wrong) and
-// shrunk until free.
+// Half 1 where it belongs, at 0.97 of its size so that half 0 has a gap
+// along the staircase they share (touching counts as crossing); half 0
+// (candidate 0) at its own centroid but turned half a turn about z (half 1's
+// orientation: wrong) and shrunk until free. Half 1 holds still.
 State wrong_start(const Problem& problem) {
   State state;
-  state.objects.push_back({1, 1, {1.0, Mat3::Identity(), problem.shapes[1].centroid}});
+  state.objects.push_back({1, 1, {0.97, Mat3::Identity(), problem.shapes[1].centroid}});
   ObjectState l0{0, 0, {0.5, Eigen::AngleAxisd(M_PI, Vec3::UnitZ()).toRotationMatrix(), problem.shapes[0].centroid}};
   while (!pose_is_free(problem, l0, state.objects, 1)) l0.pose.scale *= 0.8;
   state.objects.push_back(l0);
@@ -76,8 +78,18 @@ TEST_CASE("orientation choice: an L-piece stalled in the wrong orientation turns
   Observer observer;
   const State out = regrow_round(*problem, state, params, observer, {0, 1});
   CHECK(out.objects[1].pose.scale == 1.0);
-  CHECK(out.objects[0].pose.scale == 1.0);
+  CHECK(out.objects[0].pose.scale == 0.97);
   CHECK(conflicting_objects(*problem, out, {1, 1}).empty());
+}
+
+TEST_CASE("orientation choice: without it, growth alone keeps the wrong L-piece small (the scene discriminates)",
+          "[orientation]") {
+  auto problem = l_slot_problem();
+  const State state = wrong_start(*problem);
+  const Params params = test::box_scene_params();
+  Observer observer;
+  const State out = continuous_growth(*problem, state, params, observer, -1.0, {0, 1});
+  CHECK(out.objects[1].pose.scale < 0.9);
 }
 
 TEST_CASE("orientation choice: suitability puts an L-piece into the slot that fits it only one way", "[orientation]") {
@@ -99,7 +111,9 @@ TEST_CASE("orientation choice: a z-only or fixed object stalled in its slot keep
     State state = wrong_start(*problem);
     state.objects[1].pose.rotation = restrict_rotation(state.objects[1].pose.rotation, mode);
     while (!pose_is_free(*problem, state.objects[1], state.objects, 1)) state.objects[1].pose.scale *= 0.8;
-    const State out = reorient_stalled(*problem, state, {}, 4, 5, 0.01);
+    const Params params = test::box_scene_params();
+    Observer observer;
+    const State out = regrow_round(*problem, state, params, observer, {0, 1});
     CHECK(rotation_mode_defect(out.objects[1].pose.rotation, mode) == 0.0);
     CHECK(out.objects[1].pose.scale >= state.objects[1].pose.scale);
     CHECK(conflicting_objects(*problem, out, {1, 1}).empty());
