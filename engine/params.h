@@ -57,7 +57,7 @@ struct FillParams {
 struct RelaxParams {
   int attempts = 30;              ///< insertions in a row that fail before insertion by relaxation stops (0 = no such stage)
   int max_evaluations = 1500;     ///< energy evaluations per relaxation (L-BFGS)
-  int turns = 16;                 ///< random turns tried per newcomer beside its symmetry-aware orientations; the least overlapping one starts
+  int turns = 16;                 ///< random turns tried per newcomer; the least overlapping one starts
   double time_share = 0.6;        ///< with a time or work limit: share of the budget left at its start the stage may use (hole filling gets the rest)
   double margin = 0.01;           ///< clearance the relaxation asks between surfaces, times the smallest bounding radius
   double sample_spacing = 0.08;   ///< surface sample spacing of the relaxation, times the bounding radius
