@@ -20,6 +20,10 @@ struct PlacementParams {
   /// orientation turned by at most this angle (radians) about a random axis —
   /// the "rotation disturbance" of the paper's Fig. 12 and 14 experiments.
   double initial_rotation = 3.141592653589793;
+  /// 1: each object starts in the orientation, of its random start turn and
+  /// its symmetry-aware ones (orientation_choice.h), that fits its power cell
+  /// largest; 0: in the random start turn.
+  int orient_start = 1;
 };
 
 struct GrowthParams {
