@@ -202,7 +202,8 @@ struct Timings {
 
 nlohmann::json fill_report(const engine::Problem& problem, const engine::FillLayoutResult& result,
                            const engine::ValidationReport& certificate, const engine::Layout& layout,
-                           const Timings& t, int dropped, std::uint64_t seed, double time_limit, bool stopped_by_signal) {
+                           const Timings& t, int dropped, double clearance, std::uint64_t seed, double time_limit,
+                           bool stopped_by_signal) {
   nlohmann::json per = nlohmann::json::array();
   std::vector<double> seconds;
   int grown = 0;
@@ -242,7 +243,7 @@ nlohmann::json fill_report(const engine::Problem& problem, const engine::FillLay
         {"holes", result.seconds_holes},
         {"inserting", result.seconds_inserting},
         {"certify", t.certify}}},
-      {"clearance", certificate.measured_up_to > 0.0 ? nlohmann::json(problem.clearance) : nlohmann::json(nullptr)},
+      {"clearance", clearance},  // the gap certified between items: the written files' margin, or 0 when the input's items are closer
       {"min_clearance", std::isfinite(certificate.min_clearance) ? nlohmann::json(certificate.min_clearance) : nlohmann::json(nullptr)},
       {"seed", seed},
       {"time_limit", time_limit},
@@ -500,7 +501,8 @@ int run_fill(int argc, char** argv) {
     return kExitInternal;
   }
   const engine::Layout out = output_layout(job, pb, result, dir, printer.seconds(), params.seed);
-  const nlohmann::json report = fill_report(pb, result, certificate, out, t, dropped, params.seed, time_limit, g_fill_signal != 0);
+  const nlohmann::json report = fill_report(pb, result, certificate, out, t, dropped, final_check.clearance, params.seed,
+                                             time_limit, g_fill_signal != 0);
   if (Status written = write_outputs(dir, out, placed_meshes(pb, result, fixed_poses), pb, result.state, report); !written)
     return fail(written.error());
   const int inserted = static_cast<int>(result.insertions.size());
