@@ -32,8 +32,13 @@ class FieldHoles final : public HoleSource {
   }
 
   Hole next(double min_radius) override {
+    // A batch fetched and used up without a hole ends the search: fetching
+    // again would give the same balls.
+    bool fetched = false;
     for (;;) {
+      if (pos_ >= batch_.size() && fetched) return {};
       if (pos_ >= batch_.size() || inserted_since_fetch_ >= params_.refetch_after) {
+        fetched = true;
         batch_ = field_.holes(min_radius, params_.batch);
         pos_ = 0;
         inserted_since_fetch_ = 0;
@@ -45,6 +50,7 @@ class FieldHoles final : public HoleSource {
       if (rejected(ball.centre) || field_.distance(ball.centre) < min_radius) continue;  // filled since
       const double r = scene_.free_radius(ball.centre, params_.max_radius);
       if (r >= min_radius) return {ball.centre, r};
+      rejected_.push_back({ball.centre, params_.voxel});  // smaller than the field said: not offered again
     }
   }
 
