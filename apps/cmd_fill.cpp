@@ -407,7 +407,7 @@ int run_fill(int argc, char** argv) {
                            "--move near is not implemented yet: items near a hole cannot shift to make room; "
                            "use --move none (items stay where they are)"));
   fill.seed = params.seed;
-  fill.holes = hole_finder == "probes" ? engine::HoleFinder::kProbes : engine::HoleFinder::kField;
+  fill.holes = hole_finder == "probes" ? engine::HoleSourceKind::kProbes : engine::HoleSourceKind::kField;
 
   std::unique_ptr<tbb::global_control> thread_limit;
   if (threads > 0) thread_limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism, threads);

@@ -213,7 +213,7 @@ FillLayoutResult fill_layout(const Problem& problem, const std::vector<ObjectSta
     return result;
   }
   std::unique_ptr<HoleSource> holes;
-  if (fill.holes == HoleFinder::kField) {
+  if (fill.holes == HoleSourceKind::kField) {
     FieldHoleParams field;
     field.voxel = fill.field_voxel * smallest;
     field.max_radius = kHoleCap * largest;

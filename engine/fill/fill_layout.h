@@ -20,13 +20,13 @@
 namespace ipack::engine {
 
 /// Where holes come from (hole_source.h).
-enum class HoleFinder {
+enum class HoleSourceKind {
   kField,   ///< the free-space distance field's medial balls (field_holes.h)
   kProbes,  ///< a probe grid with level-set bounds, exact at the top (probe_holes.h)
 };
 
 struct FillLayoutParams {
-  HoleFinder holes = HoleFinder::kField;  ///< the hole finder
+  HoleSourceKind holes = HoleSourceKind::kField;  ///< the hole finder
   double field_voxel = 1.0;      ///< the field's voxel, times the smallest candidate's bounding radius (1,000-item grid: 0.33 took 115 s to build, 1.0 5 s)
   int turns = 16;                ///< random turns tried at full size at a hole's centre, per shape
   int growth_iterations = 12;    ///< growth steps of a newcomer alone in its cell when no turn fits (0: never grow)
