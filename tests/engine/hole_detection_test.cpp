@@ -4,6 +4,8 @@
 #include "geometry/shapes.h"
 #include "vdb/free_space.h"
 
+#include "support/fixtures.h"
+
 #include <catch2/catch.hpp>
 
 using namespace ipack;
@@ -13,13 +15,9 @@ using geometry::Vec3;
 namespace {
 
 std::unique_ptr<Problem> box_with_cubes(double big, double small, int small_count) {
-  Params params;
-  params.lod.edge_ratios = {};
-  auto pr = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3::Constant(1.0)),
-                          {{"big.off", geometry::make_cube(big), 1}, {"small.off", geometry::make_cube(small), small_count}},
-                          params);
-  REQUIRE(pr.ok());
-  return std::move(pr.value());
+  auto problem = test::box_with_cubes(big, small, small_count);
+  REQUIRE(problem);
+  return problem;
 }
 
 // The big cube in the corner [0, 0.5]³: the largest empty ball is centred on

@@ -74,6 +74,16 @@ std::unique_ptr<engine::Problem> cubes_in_unit_box(double side, int count) {
   return std::move(pr.value());
 }
 
+std::unique_ptr<engine::Problem> box_with_cubes(double big, double small, int small_count) {
+  engine::Params params;
+  params.lod.edge_ratios = {};
+  auto pr = engine::build_problem("box.off", geometry::make_box(geometry::Vec3::Zero(), geometry::Vec3::Constant(1.0)),
+                                  {{"big.off", geometry::make_cube(big), 1}, {"small.off", geometry::make_cube(small), small_count}},
+                                  params);
+  if (!pr.ok()) return nullptr;
+  return std::move(pr.value());
+}
+
 geometry::Mesh reversed(geometry::Mesh mesh) {
   geometry::flip_orientation(mesh);
   return mesh;

@@ -48,6 +48,11 @@ engine::Params box_scene_params();
 ///         [0,1]^3, no LOD chain (null if the problem cannot be built)
 std::unique_ptr<engine::Problem> cubes_in_unit_box(double side, int count);
 
+/// @return the unit box with one cube of side `big` (shape 0, "big.off") and
+///         `small_count` cubes of side `small` (shape 1, "small.off"), no LOD
+///         chain (null if the problem cannot be built)
+std::unique_ptr<engine::Problem> box_with_cubes(double big, double small, int small_count);
+
 /// @param path file to read
 /// @return its whole content, "" when it cannot be opened
 std::string read_text(const std::filesystem::path& path);
