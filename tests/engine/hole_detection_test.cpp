@@ -14,11 +14,6 @@ using geometry::Vec3;
 
 namespace {
 
-std::unique_ptr<Problem> box_with_cubes(double big, double small, int small_count) {
-  auto problem = test::box_with_cubes(big, small, small_count);
-  REQUIRE(problem);
-  return problem;
-}
 
 // The big cube in the corner [0, 0.5]³: the largest empty ball is centred on
 // the diagonal at c = (1 + √3/2)/(1 + √3) ≈ 0.683, radius 1 − c ≈ 0.317.
@@ -37,7 +32,8 @@ struct Recorder : Observer {
 }  // namespace
 
 TEST_CASE("hole detectors: each finds the known empty ball beside a corner cube, with exact radii", "[fill]") {
-  auto problem = box_with_cubes(0.5, 0.2, 1);
+  auto problem = test::box_with_cubes(0.5, 0.2, 1);
+  REQUIRE(problem);
   const State one = corner_cube();
   const ExactFreeSpace exact(*problem, one);
   Params params;
@@ -57,7 +53,8 @@ TEST_CASE("hole detectors: each finds the known empty ball beside a corner cube,
 }
 
 TEST_CASE("free-space tracker: after objects move, come and go, its field equals one built anew", "[fill]") {
-  auto problem = box_with_cubes(0.4, 0.2, 3);
+  auto problem = test::box_with_cubes(0.4, 0.2, 3);
+  REQUIRE(problem);
   Params params;
   State a;
   a.objects.push_back({0, 0, {1.0, geometry::Mat3::Identity(), Vec3::Constant(0.25)}});
@@ -82,7 +79,8 @@ TEST_CASE("free-space tracker: after objects move, come and go, its field equals
 }
 
 TEST_CASE("feasibility screen: a shape whose inscribed ball exceeds the hole is rejected, a small one may fit", "[fill]") {
-  auto problem = box_with_cubes(0.5, 0.2, 1);
+  auto problem = test::box_with_cubes(0.5, 0.2, 1);
+  REQUIRE(problem);
   const State one = corner_cube();
   Params params;
   HoleFinder finder(*problem, params);

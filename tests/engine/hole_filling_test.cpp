@@ -11,18 +11,9 @@ using namespace ipack;
 using namespace ipack::engine;
 using geometry::Vec3;
 
-namespace {
-
-std::unique_ptr<Problem> box_with_cubes(double big, double small, int small_count) {
-  auto problem = test::box_with_cubes(big, small, small_count);
-  REQUIRE(problem);
-  return problem;
-}
-
-}  // namespace
-
 TEST_CASE("largest hole: an empty box's is its inscribed ball; an object moves it away", "[fill]") {
-  auto problem = box_with_cubes(0.5, 0.2, 1);
+  auto problem = test::box_with_cubes(0.5, 0.2, 1);
+  REQUIRE(problem);
   State empty;
   const Hole a = largest_hole(*problem, empty, 4000, 1);
   CHECK(a.radius == Approx(0.5).margin(0.06));
@@ -42,7 +33,8 @@ TEST_CASE("largest hole: an empty box's is its inscribed ball; an object moves i
 }
 
 TEST_CASE("hole filling puts unplaced objects into the space left, at full size, intersection-free", "[fill]") {
-  auto problem = box_with_cubes(0.5, 0.3, 3);
+  auto problem = test::box_with_cubes(0.5, 0.3, 3);
+  REQUIRE(problem);
   State state;
   state.objects.push_back({0, 0, {1.0, geometry::Mat3::Identity(), Vec3::Constant(0.251)}});
   state.unplaced = {1, 2, 3};
@@ -62,7 +54,8 @@ TEST_CASE("hole filling puts unplaced objects into the space left, at full size,
 }
 
 TEST_CASE("hole filling is off with zero failures allowed", "[fill]") {
-  auto problem = box_with_cubes(0.5, 0.3, 1);
+  auto problem = test::box_with_cubes(0.5, 0.3, 1);
+  REQUIRE(problem);
   State state;
   state.unplaced = {0, 1};
   Params params;
@@ -74,7 +67,8 @@ TEST_CASE("hole filling is off with zero failures allowed", "[fill]") {
 }
 
 TEST_CASE("find_holes: balls apart from one another, largest first, none below the minimum", "[fill]") {
-  auto problem = box_with_cubes(0.5, 0.2, 1);
+  auto problem = test::box_with_cubes(0.5, 0.2, 1);
+  REQUIRE(problem);
   State one;
   one.objects.push_back({0, 0, {1.0, geometry::Mat3::Identity(), Vec3::Constant(0.251)}});
   const std::vector<Hole> holes = find_holes(*problem, one, 4000, 1, 0.05, 10);
