@@ -170,14 +170,23 @@ std::vector<OverlapRelaxation::Body> OverlapRelaxation::context_of(const State& 
   return out;
 }
 
-double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_only, const Penalties* weights,
-                                   std::vector<Vec3>* force, std::vector<Vec3>* torque, double* deepest,
-                                   Penalties* overlap, double ceiling, double margin) const {
+double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, const Scoring& scoring, std::vector<Vec3>* force,
+                                   std::vector<Vec3>* torque, double* deepest, Penalties* overlap) const {
   const int n = static_cast<int>(bodies.size());
+  const bool volume_only = scoring.volume_only;
+  const Penalties* weights = scoring.weights;
+  const double ceiling = scoring.ceiling;
   // The margin beyond the asked clearances: a shortfall of at most
-  // kSettledShare of the margin still keeps them.
-  const double m = margin + item_gap_;
-  const double mw = margin + wall_gap_;
+  // kSettledShare of the margin still keeps them. A widened term asks its
+  // factor times the margin, and its shortfall counts in units of that.
+  const double margin = scoring.margin;
+  auto pair_factor = [&](int i, int j) {
+    return scoring.widen ? scoring.widen->pair[static_cast<std::size_t>(i) * n + j] : 1.0;
+  };
+  double widest = 1.0;
+  if (scoring.widen)
+    for (double f : scoring.widen->pair) widest = std::max(widest, f);
+  const double m_reach = widest * margin + item_gap_;  // the farthest any pair term reaches
   // Per body: its samples' terms, with what they push on the bodies they
   // press into; summed in index order afterwards so that the result does
   // not depend on the thread schedule.
@@ -197,14 +206,18 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_
     Terms& t = terms[i];
     // Wall: only when the centre is within reach of it (the grid is exact
     // that deep inside).
+    const double wall_factor = scoring.widen ? scoring.widen->wall[i] : 1.0;
+    const double mw = wall_factor * margin + wall_gap_;
     // A held body's wall term and its terms against other held bodies do not change.
     const bool wall = !a.held && (container_distance(a.position, nullptr) > -(a.reach + mw) ||
                                   a.position.z() + a.reach + mw > ceiling);
     std::vector<int> near;
+    std::vector<double> near_factor;  // each near pair's margin factor
     for (int j = 0; j < n; ++j)
       if (j != i && !(a.held && bodies[j].held) &&
-          (bodies[j].position - a.position).norm() < a.reach + bodies[j].reach + m) {
+          (bodies[j].position - a.position).norm() < a.reach + bodies[j].reach + m_reach) {
         near.push_back(j);
+        near_factor.push_back(pair_factor(i, j));
         t.pushes.push_back({j, Vec3::Zero(), Vec3::Zero()});
       }
     if (!wall && near.empty()) return;
@@ -225,7 +238,7 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_
           const double ww = weights ? w * weights->wall[i] : w;
           t.energy += ww * short_by * short_by;
           t.wall_energy += w * short_by * short_by;
-          t.worst = std::max(t.worst, short_by);
+          t.worst = std::max(t.worst, short_by / wall_factor);
           de += 2.0 * ww * short_by * outward;
         };
         Vec3 g;
@@ -235,6 +248,7 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_
       }
       for (std::size_t k = 0; k < near.size(); ++k) {
         const Body& b = bodies[near[k]];
+        const double m = near_factor[k] * margin + item_gap_;
         const Vec3 r = p - b.position;
         if (r.squaredNorm() >= (b.reach + m) * (b.reach + m)) continue;
         Vec3 g;
@@ -245,7 +259,7 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_
         const double ww = weights ? w * weights->pair[static_cast<std::size_t>(i) * n + near[k]] : w;
         t.energy += ww * short_by * short_by;
         t.pushes[k].energy += w * short_by * short_by;
-        t.worst = std::max(t.worst, short_by);
+        t.worst = std::max(t.worst, short_by / near_factor[k]);
         const Vec3 dp = -2.0 * ww * short_by * (b.rotation * g);  // dE/dp through b's field
         de += dp;
         t.pushes[k].force -= dp;
@@ -284,13 +298,18 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, bool volume_
 }
 
 double OverlapRelaxation::energy(const State& state, double ceiling) const {
-  return evaluate(bodies_of(state), false, nullptr, nullptr, nullptr, nullptr, nullptr, ceiling, margin_);
+  Scoring scoring;
+  scoring.ceiling = ceiling;
+  scoring.margin = margin_;
+  return evaluate(bodies_of(state), scoring, nullptr, nullptr, nullptr, nullptr);
 }
 
 double OverlapRelaxation::energy_of(const State& state, const std::vector<char>& involved, double ceiling) const {
   std::vector<int> index;
-  return evaluate(context_of(state, involved, 0.0, &index), false, nullptr, nullptr, nullptr, nullptr, nullptr, ceiling,
-                  margin_);
+  Scoring scoring;
+  scoring.ceiling = ceiling;
+  scoring.margin = margin_;
+  return evaluate(context_of(state, involved, 0.0, &index), scoring, nullptr, nullptr, nullptr, nullptr);
 }
 
 // NLopt's view of a relaxation. Variables per moving body: its translation
@@ -302,10 +321,7 @@ struct OverlapRelaxation::Run {
   std::vector<Body> start;
   std::vector<Body> bodies;  // at the last evaluated point
   std::vector<Vec3> force, torque;
-  bool volume_only = false;
-  double ceiling = kNoCeiling;
-  double margin = 0.0;
-  const Penalties* weights = nullptr;
+  Scoring scoring;
   int evaluations = 0;
   // Settled: no sample deeper than this; the optimizer is stopped at the
   // first such point, kept in settled_at.
@@ -328,8 +344,8 @@ struct OverlapRelaxation::Run {
     run.place(x);
     ++run.evaluations;
     double deepest = 0.0;
-    const double e = run.self->evaluate(run.bodies, run.volume_only, run.weights, grad ? &run.force : nullptr,
-                                          grad ? &run.torque : nullptr, &deepest, nullptr, run.ceiling, run.margin);
+    const double e = run.self->evaluate(run.bodies, run.scoring, grad ? &run.force : nullptr,
+                                          grad ? &run.torque : nullptr, &deepest, nullptr);
     if (deepest <= run.settled && run.settled_at.empty()) {
       run.settled_at.assign(x, x + 6 * run.moving.size());
       nlopt_force_stop(run.opt);
@@ -351,12 +367,36 @@ struct OverlapRelaxation::Run {
   }
 };
 
+OverlapRelaxation::Penalties OverlapRelaxation::widening_of(const std::vector<WidenedPair>& widened,
+                                                           const std::vector<int>& index, std::size_t objects) {
+  const std::size_t n = index.size();
+  Penalties widen;
+  if (widened.empty()) return widen;
+  widen.pair.assign(n * n, 1.0);
+  widen.wall.assign(n, 1.0);
+  std::vector<int> body_of(objects, -1);  // object of the state -> body of the context
+  for (std::size_t b = 0; b < n; ++b) body_of[index[b]] = static_cast<int>(b);
+  for (const WidenedPair& w : widened) {
+    const int a = w.a >= 0 && w.a < static_cast<int>(objects) ? body_of[w.a] : -1;
+    if (a < 0) continue;
+    if (w.b < 0) {
+      widen.wall[a] = std::max(widen.wall[a], w.factor);
+      continue;
+    }
+    const int b = w.b < static_cast<int>(objects) ? body_of[w.b] : -1;
+    if (b < 0) continue;
+    widen.pair[a * n + b] = widen.pair[b * n + a] = std::max(widen.pair[a * n + b], w.factor);
+  }
+  return widen;
+}
+
 RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<char>& movable, int max_evaluations,
-                                          Observer* observer, double ceiling, double margin) const {
+                                          Observer* observer, double ceiling, double margin,
+                                          const std::vector<WidenedPair>& widened) const {
   Run run;
   run.self = this;
-  run.ceiling = ceiling;
-  run.margin = margin > 0.0 ? std::min(margin, margin_) : margin_;
+  run.scoring.ceiling = ceiling;
+  run.scoring.margin = margin > 0.0 ? std::min(margin, margin_) : margin_;
   run.observer = observer;
   // The movable bodies and the held ones they can reach: a mover's slack
   // to travel is its own reach (the exact test after the relaxation
@@ -369,12 +409,14 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
   run.bodies = run.start;
   for (std::size_t j = 0; j < run.start.size(); ++j)
     if (!run.start[j].held) run.moving.push_back(static_cast<int>(j));
+  const Penalties widen = widening_of(widened, index, state.objects.size());
+  if (!widened.empty()) run.scoring.widen = &widen;
   const unsigned dims = static_cast<unsigned>(6 * run.moving.size());
   std::vector<double> x(dims, 0.0);
   // L-BFGS closes in on zero energy slowly, and many samples a little
   // inside the margin keep the energy up: it stops at the first point where
   // no sample is deeper than kSettledShare of the margin.
-  run.settled = kSettledShare * run.margin;
+  run.settled = kSettledShare * run.scoring.margin;
   const double settled = run.settled;
   auto minimize = [&](int budget) {
     if (dims == 0 || budget <= 0) return;
@@ -397,9 +439,9 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
   // that deep overlaps come apart (surface samples alone make two equal
   // objects that coincide a local minimum: each surface lies on the other);
   // then every sample, for the clearance at the surfaces.
-  run.volume_only = true;
+  run.scoring.volume_only = true;
   minimize(max_evaluations / 3);
-  run.volume_only = false;
+  run.scoring.volume_only = false;
   // Then, while overlap is left, guided rounds (the guided local search of
   // irregular nesting): the pairs that still overlap weigh more, in
   // proportion to their share of the overlap, so that the minimum found
@@ -412,9 +454,9 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
     run.place(x.data());
     Penalties overlap;
     double deepest = 0.0;
-    if (evaluate(run.bodies, false, nullptr, nullptr, nullptr, &deepest, &overlap, ceiling, run.margin) <= 0.0 ||
-        deepest <= settled)
-      break;
+    Scoring plain = run.scoring;
+    plain.weights = nullptr;
+    if (evaluate(run.bodies, plain, nullptr, nullptr, &deepest, &overlap) <= 0.0 || deepest <= settled) break;
     const double worst = std::max(*std::max_element(overlap.pair.begin(), overlap.pair.end()),
                                   *std::max_element(overlap.wall.begin(), overlap.wall.end()));
     if (weights.pair.empty()) {
@@ -423,13 +465,14 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
     }
     for (std::size_t k = 0; k < overlap.pair.size(); ++k) weights.pair[k] += overlap.pair[k] / worst;
     for (std::size_t k = 0; k < overlap.wall.size(); ++k) weights.wall[k] += overlap.wall[k] / worst;
-    run.weights = &weights;
+    run.scoring.weights = &weights;
   }
   run.place(x.data());
   RelaxationResult result;
   result.state = state;
-  result.energy =
-      evaluate(run.bodies, false, nullptr, nullptr, nullptr, &result.deepest, nullptr, ceiling, run.margin);
+  Scoring plain = run.scoring;
+  plain.weights = nullptr;
+  result.energy = evaluate(run.bodies, plain, nullptr, nullptr, &result.deepest, nullptr);
   result.settled = result.deepest <= run.settled;
   result.evaluations = run.evaluations;
   for (int b : run.moving) {

@@ -25,6 +25,13 @@
 
 namespace ipack::engine {
 
+/// A pair whose clearance a relaxation widens: objects a and b of the
+/// state, b = -1 for the container's wall.
+struct WidenedPair {
+  int a = -1, b = -1;
+  double factor = 1.0;
+};
+
 struct RelaxationResult {
   State state;          ///< the objects after relaxation (contacts of moved ones cleared)
   double energy = 0.0;  ///< Σ weight · shortfall² at the end (0: every sample keeps the margin)
@@ -74,8 +81,12 @@ class OverlapRelaxation {
   /// @param ceiling as for energy(): samples keep the wall margin below it
   /// @param margin the clearance asked between surfaces in this relaxation,
   ///        at most margin() (0: margin()); a smaller one where the room is tight
+  /// @param widened pairs the exact test found crossing where the grids saw
+  ///        none (thin parts between samples): each asks `factor` times the
+  ///        margin, and counts as settled a quarter of that apart
   RelaxationResult relax(const State& state, const std::vector<char>& movable, int max_evaluations,
-                         Observer* observer = nullptr, double ceiling = kNoCeiling, double margin = 0.0) const;
+                         Observer* observer = nullptr, double ceiling = kNoCeiling, double margin = 0.0,
+                         const std::vector<WidenedPair>& widened = {}) const;
 
   static constexpr double kNoCeiling = std::numeric_limits<double>::infinity();
 
@@ -88,15 +99,26 @@ class OverlapRelaxation {
   struct Penalties {
     std::vector<double> pair, wall;
   };
+  /// What an evaluation counts.
+  struct Scoring {
+    bool volume_only = false;           ///< interior points alone (a shape without any keeps its surface samples)
+    const Penalties* weights = nullptr; ///< factors per pair and per wall term (1 when null)
+    const Penalties* widen = nullptr;   ///< margin factors per pair and per wall term (1 when null)
+    double ceiling = kNoCeiling;        ///< the plane z = ceiling is a wall too
+    double margin = 0.0;                ///< the clearance asked (margin_ or less)
+  };
   /// The energy of `bodies` and optionally its gradient (world force and
-  /// torque per body), the deepest shortfall and each pair's unweighted share.
-  /// volume_only: interior points alone (a shape without any keeps its surface samples).
-  /// weights: optional factors per pair and per wall term (1 when null).
-  /// ceiling: the plane z = ceiling is a wall too.
-  /// margin: the clearance asked (margin_ or less). Terms between two held bodies are left out.
-  double evaluate(const std::vector<Body>& bodies, bool volume_only, const Penalties* weights, std::vector<Vec3>* force,
-                  std::vector<Vec3>* torque, double* deepest, Penalties* overlap, double ceiling, double margin) const;
+  /// torque per body), the deepest shortfall (in units of each term's
+  /// margin factor) and each pair's unweighted share. Terms between two
+  /// held bodies are left out.
+  double evaluate(const std::vector<Body>& bodies, const Scoring& scoring, std::vector<Vec3>* force,
+                  std::vector<Vec3>* torque, double* deepest, Penalties* overlap) const;
   std::vector<Body> bodies_of(const State& state) const;
+  /// The margin factors of `widened` (object indices) for the context
+  /// bodies `index` (body -> object of a state of `objects` objects); empty
+  /// when nothing is widened.
+  static Penalties widening_of(const std::vector<WidenedPair>& widened, const std::vector<int>& index,
+                               std::size_t objects);
   /// The bodies of `state` a change of the `free` ones involves: the free
   /// ones and the held ones whose ball comes within `slack` plus the margin
   /// of a free one's, in index order, with Body::held set; `index` gets

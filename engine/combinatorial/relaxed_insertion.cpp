@@ -39,6 +39,24 @@ constexpr double kMinMarginShare = 0.25;
 constexpr double kFreeSpaceReach = 2.0;
 // Lattice points per axis of the container's share of that ball.
 constexpr int kFreeSpaceLattice = 8;
+// A relaxation can settle with two thin parts crossing between the samples
+// (or inside a voxel of the grids): the exact test refuses it. Then the pairs
+// it found crossing relax again, from there, asking kWidenFactor times their
+// margin (compounding per round, up to kWidenRounds rounds), which the grids
+// can see. On the mixed torus half of the attempts ended so (14 of 30, with
+// 13 kept), as many as were kept.
+constexpr int kWidenRounds = 3;
+constexpr double kWidenFactor = 2.5;
+
+// `widened` with every pair of `crossing` asking kWidenFactor times more.
+void widen(std::vector<WidenedPair>& widened, const std::vector<std::pair<int, int>>& crossing) {
+  for (const auto& [a, b] : crossing) {
+    auto it = std::find_if(widened.begin(), widened.end(),
+                           [&](const WidenedPair& w) { return w.a == a && w.b == b; });
+    if (it == widened.end()) widened.push_back({a, b, kWidenFactor});
+    else it->factor *= kWidenFactor;
+  }
+}
 
 // Objects an attempt that changes object j moves (kMovers).
 std::vector<char> neighbourhood(const Problem& problem, const State& state, int j) {
@@ -82,17 +100,31 @@ std::optional<State> relax_and_check(const Problem& problem, const State& before
                                      double start_energy) {
   const std::vector<char> movable = neighbourhood(problem, trial, j);
   const double margin = relaxation_margin(problem, trial, j, relaxation.margin());
-  const RelaxationResult relaxed =
-      relaxation.relax(trial, movable, params.relax.max_evaluations, &observer, OverlapRelaxation::kNoCeiling, margin);
-  // Interrupted (signal, time limit): the exact test is skipped and the attempt fails.
-  const bool kept =
-      relaxed.settled && !observer.interrupted() && conflicting_objects(problem, relaxed.state, movable).empty();
+  std::vector<WidenedPair> widened;
+  RelaxationResult relaxed;
+  relaxed.state = trial;
+  bool kept = false;
+  int evaluations = 0, rounds = 0;
+  for (;;) {
+    relaxed = relaxation.relax(relaxed.state, movable, params.relax.max_evaluations, &observer,
+                               OverlapRelaxation::kNoCeiling, margin, widened);
+    evaluations += relaxed.evaluations;
+    // Interrupted (signal, time limit): the exact test is skipped and the attempt fails.
+    if (!relaxed.settled || observer.interrupted()) break;
+    const std::vector<std::pair<int, int>> crossing = crossing_pairs(problem, relaxed.state, movable);
+    kept = crossing.empty();
+    if (kept || rounds == kWidenRounds) break;
+    widen(widened, crossing);
+    ++rounds;
+  }
   Progress pg = progress_of(problem, kept ? relaxed.state : before, "relaxation", 0.0, attempt, observer);
-  char detail[320];
+  char detail[360];
   const int moved = static_cast<int>(std::count(movable.begin(), movable.end(), 1));
+  char widening[64] = "";
+  if (rounds > 0) std::snprintf(widening, sizeof widening, ", %d rounds widening %zu pairs", rounds, widened.size());
   std::snprintf(detail, sizeof detail,
-                "%s, %d objects moving, margin %.3g, start energy %.3g, after %d evaluations %.3g (deepest %.3g)%s",
-                what.c_str(), moved, margin, start_energy, relaxed.evaluations, relaxed.energy, relaxed.deepest,
+                "%s, %d objects moving, margin %.3g, start energy %.3g, after %d evaluations%s %.3g (deepest %.3g)%s",
+                what.c_str(), moved, margin, start_energy, evaluations, widening, relaxed.energy, relaxed.deepest,
                 kept ? ": kept" : relaxed.settled ? ": but objects cross exactly" : ": overlap left");
   pg.detail = detail;
   observer.on_progress(pg);

@@ -212,7 +212,8 @@ bool fails(const Problem& problem, const State& state, const std::vector<geometr
 
 }  // namespace
 
-std::vector<int> conflicting_objects(const Problem& problem, const State& state, const std::vector<char>& changed) {
+std::vector<std::pair<int, int>> crossing_pairs(const Problem& problem, const State& state,
+                                                const std::vector<char>& changed) {
   const int n = static_cast<int>(state.objects.size());
   std::vector<char> dirty(n, 0);
   for (int j = 0; j < n && j < static_cast<int>(changed.size()); ++j) dirty[j] = changed[j];
@@ -228,15 +229,21 @@ std::vector<int> conflicting_objects(const Problem& problem, const State& state,
     char screened = 0;
     bad[c] = fails(problem, state, placed, checks[c], &screened);
   });
-  std::vector<char> conflict(n, 0);
+  std::vector<std::pair<int, int>> out;
   for (std::size_t c = 0; c < checks.size(); ++c)
-    if (bad[c]) {
-      conflict[checks[c].a] = 1;
-      if (checks[c].b >= 0) conflict[checks[c].b] = 1;
-    }
+    if (bad[c]) out.emplace_back(checks[c].a, checks[c].b);
+  return out;
+}
+
+std::vector<int> conflicting_objects(const Problem& problem, const State& state, const std::vector<char>& changed) {
+  std::vector<char> conflict(state.objects.size(), 0);
+  for (const auto& [a, b] : crossing_pairs(problem, state, changed)) {
+    conflict[a] = 1;
+    if (b >= 0) conflict[b] = 1;
+  }
   std::vector<int> out;
-  for (int j = 0; j < n; ++j)
-    if (conflict[j]) out.push_back(j);
+  for (std::size_t j = 0; j < conflict.size(); ++j)
+    if (conflict[j]) out.push_back(static_cast<int>(j));
   return out;
 }
 

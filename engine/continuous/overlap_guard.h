@@ -9,6 +9,9 @@
 #include "engine/problem.h"
 #include "engine/state.h"
 
+#include <utility>
+#include <vector>
+
 namespace ipack::engine {
 
 /// What the guard did.
@@ -46,6 +49,12 @@ bool pose_is_free(const Problem& problem, const ObjectState& object, const std::
 /// object whose box overlaps theirs; level-set screen, then exact). Both
 /// sides of a crossing pair are listed, in index order.
 std::vector<int> conflicting_objects(const Problem& problem, const State& state, const std::vector<char>& changed);
+
+/// The crossing pairs behind conflicting_objects: (a, b) for object a
+/// crossing object b, (a, -1) for object a crossing the container or
+/// leaving it; a is a changed object; in check order (deterministic).
+std::vector<std::pair<int, int>> crossing_pairs(const Problem& problem, const State& state,
+                                                const std::vector<char>& changed);
 
 /// Makes a step intersection-free. Objects whose pose differs between `old`
 /// and `proposed` are checked exactly against the container and against

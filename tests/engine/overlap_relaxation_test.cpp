@@ -1,6 +1,7 @@
 #include "engine/combinatorial/overlap_relaxation.h"
 #include "engine/continuous/overlap_guard.h"
 #include "engine/object_geometry.h"
+#include "geometry/exact_intersect.h"
 #include "geometry/shapes.h"
 
 #include "support/fixtures.h"
@@ -103,4 +104,38 @@ TEST_CASE("relaxation measures a box container exactly: the wall margin holds to
   const double shallow = relaxation.energy(state);
   state.objects = {cube_at(0, Vec3(0.0, 0.5, 0.5))};
   CHECK(relaxation.energy(state) > shallow);
+}
+
+TEST_CASE("a widened pair relaxes to its wider margin; the others keep theirs", "[relax]") {
+  const auto problem = cubes_in_unit_box(0.4, 2);
+  REQUIRE(problem);
+  const OverlapRelaxation relaxation(*problem, 24, 0.08, 0.01);
+  const double m = relaxation.margin();
+  State state;
+  // Faces half a margin apart: settled as they are (a quarter of the margin
+  // is enough), not for a pair asking four margins.
+  state.objects = {cube_at(0, Vec3(0.25, 0.5, 0.5)), cube_at(1, Vec3(0.65 + 0.5 * m, 0.5, 0.5))};
+  const RelaxationResult plain = relaxation.relax(state, {1, 1}, 2000);
+  CHECK(plain.settled);
+  CHECK(plain.state.objects[1].pose.position == state.objects[1].pose.position);
+  const RelaxationResult wide = relaxation.relax(state, {1, 1}, 2000, nullptr, OverlapRelaxation::kNoCeiling, 0.0,
+                                                 {WidenedPair{0, 1, 4.0}});
+  CHECK(wide.settled);
+  const double gap = geometry::surface_distance(placed_object(*problem, wide.state.objects[0]),
+                                                placed_object(*problem, wide.state.objects[1]), 1.0);
+  // Settled means no sample deeper than 3/4 of its margin: 4 m − 3 m apart.
+  CHECK(gap >= 0.99 * m);
+}
+
+TEST_CASE("crossing_pairs names each crossing pair and the container", "[relax]") {
+  const auto problem = cubes_in_unit_box(0.4, 3);
+  REQUIRE(problem);
+  State state;
+  // 0 and 1 overlap; 2 sticks out of the box's wall x = 1.
+  state.objects = {cube_at(0, Vec3(0.25, 0.3, 0.5)), cube_at(1, Vec3(0.5, 0.3, 0.5), 0.3),
+                   cube_at(2, Vec3(0.9, 0.8, 0.5))};
+  using Pairs = std::vector<std::pair<int, int>>;
+  CHECK(crossing_pairs(*problem, state, {1, 1, 1}) == Pairs{{0, 1}, {2, -1}});
+  CHECK(crossing_pairs(*problem, state, {0, 0, 1}) == Pairs{{2, -1}});
+  CHECK(conflicting_objects(*problem, state, {1, 1, 1}) == std::vector<int>{0, 1, 2});
 }
