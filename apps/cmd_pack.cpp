@@ -249,6 +249,12 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
       {"solver_proxies", solver_proxies_json(problem)},  // high-resolution shapes the solver approximates
       {"reachable_coverage", reachable_coverage(problem)},  // every candidate at full size
       {"live_coverage", engine::coverage(problem, result.grown)},  // before the finish dropped objects below full size
+      {"screen",  // hole filling's feasibility screen (README "report.json")
+       {{"on", p.fill.screen != 0},
+        {"pairs_checked", result.screen.pairs_checked},
+        {"pairs_rejected", result.screen.pairs_rejected},
+        {"trials_saved", result.screen.trials_saved},
+        {"trials_made", result.screen.trials_made}}},
       {"stages", stages},
       {"params", params_json},
   };

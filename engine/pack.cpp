@@ -138,7 +138,8 @@ std::string turn_name(const char* stage, int turn) {
 // spent 91 s on rounds that placed one object, while relaxation, stopped by
 // its time share at 210 s, was still placing one every 8 s.
 template <class Stage>
-void insertion_turns(const Problem& problem, const Params& params, Observer& observer, State& state, Stage& stage) {
+void insertion_turns(const Problem& problem, const Params& params, Observer& observer, State& state, Stage& stage,
+                     ScreenCounts& screen) {
   bool relax_gains = true, fill_gains = true;
   for (int turn = 1; (relax_gains || fill_gains) && !observer.should_stop() && (turn == 1 || !state.unplaced.empty());
        ++turn) {
@@ -154,12 +155,12 @@ void insertion_turns(const Problem& problem, const Params& params, Observer& obs
       // Its share is what relaxation leaves (1 - --relax-time-share): the two
       // split each remainder as they did the whole budget before the turns.
       const double share = 1.0 - params.relax.time_share;
-      stage(name.c_str(), [&] { return fill_holes(problem, state, params, observer, true, share); });
+      stage(name.c_str(), [&] { return fill_holes(problem, state, params, observer, true, share, &screen); });
       fill_gains = full_size_coverage(problem, state) > before;
     }
   }
   if (!observer.has_budget() || observer.should_stop() || state.unplaced.empty()) return;
-  stage("hole filling (rest)", [&] { return fill_holes(problem, state, params, observer); });
+  stage("hole filling (rest)", [&] { return fill_holes(problem, state, params, observer, false, 1.0, &screen); });
   if (observer.should_stop()) return;
   Params rest = params;
   rest.relax.time_share = 1.0;
@@ -208,7 +209,7 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
   stage("enlargement", [&] { return enlarge_stalled(problem, state, params, observer); });
   // Objects still stalled make way for better-suited unplaced ones or leave (§4.5).
   stage("replacement", [&] { return replace_stalled(problem, state, params, observer); });
-  insertion_turns(problem, params, observer, state, stage);
+  insertion_turns(problem, params, observer, state, stage, result.screen);
   result.stop_reason = observer.stop_reason();
   result.stopped_early = result.stop_reason != StopReason::kNone;
   result.work = observer.work();

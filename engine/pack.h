@@ -2,6 +2,7 @@
 // The driver (DESIGN.md "Data flows one way"): the only code that knows the
 // order of the stages. Each stage is timed and reported.
 
+#include "engine/combinatorial/hole_filling.h"
 #include "engine/continuous/initial_placement.h"
 #include "engine/observer.h"
 #include "engine/params.h"
@@ -39,6 +40,7 @@ struct PackResult {
   int checkpoints = 0;              ///< certified states handed to observer.on_checkpoint
   double checkpoint_seconds = 0.0;  ///< time spent certifying them (also a "checkpoints" entry of stages)
   long long work = 0;               ///< observer.work() when the stages ended
+  ScreenCounts screen;              ///< hole filling's feasibility screen, summed over its stages
 };
 
 /// Runs: 1 initial placement (§4.1), 2 continuous growth (§4.2), 2b regrow

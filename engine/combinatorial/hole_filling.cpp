@@ -65,9 +65,7 @@ struct Screening {
   const FeasibilityScreen* screen = nullptr;
   const vdb::FreeSpaceField* field = nullptr;
   geometry::Rng rng{0};
-  int rejected = 0;  // (shape, hole) pairs
-  int saved = 0;     // holes not tried: no candidate passed
-  int trials = 0;    // holes tried
+  ScreenCounts counts;
 };
 
 // Newcomers put into holes and grown alone there.
@@ -101,15 +99,16 @@ Insertion insert(const Problem& problem, const State& cur, const std::vector<Hol
       signed char& fit = fits[problem.candidates[c]];
       if (fit < 0 && screening.screen) {
         fit = screening.screen->check(*screening.field, problem.candidates[c], hole, screening.rng) == Feasibility::kMayFit;
-        screening.rejected += !fit;
+        ++screening.counts.pairs_checked;
+        screening.counts.pairs_rejected += !fit;
       }
       if (fit != 0) pick = c;
     }
     if (pick < 0) {
-      screening.saved += std::count(fits.begin(), fits.end(), 0) > 0;
+      screening.counts.trials_saved += std::count(fits.begin(), fits.end(), 0) > 0;
       continue;
     }
-    ++screening.trials;
+    ++screening.counts.trials_made;
     ObjectState object;
     object.candidate = pick;
     object.shape = problem.candidates[pick];
@@ -206,7 +205,7 @@ State grow_with_neighbours(const Problem& problem, const State& cur, const Inser
 }  // namespace
 
 State fill_holes(const Problem& problem, const State& state, const Params& params, Observer& observer,
-                 bool turn, double turn_share) {
+                 bool turn, double turn_share, ScreenCounts* screen_counts) {
   State cur = state;
   if (params.fill.max_failures <= 0) return cur;
   geometry::Rng rng(params.seed ^ 0x5bd1e995ull);
@@ -331,11 +330,13 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
       failed.insert(failed.end(), tried.begin(), tried.end());
     }
   }
-  char line[200];
+  const ScreenCounts& n = screening.counts;
+  char line[240];
   std::snprintf(line, sizeof line,
-                "hole filling: feasibility screen rejected %d shape-hole pairs, saved %d trials, %d trials made%s",
-                screening.rejected, screening.saved, screening.trials, screen ? "" : " (screen off)");
+                "hole filling: feasibility screen rejected %d of %d shape-hole pairs checked, saved %d trials, %d trials made%s",
+                n.pairs_rejected, n.pairs_checked, n.trials_saved, n.trials_made, screen ? "" : " (screen off)");
   observer.on_message(line);
+  if (screen_counts) *screen_counts += n;
   return cur;
 }
 

@@ -15,6 +15,24 @@
 
 namespace ipack::engine {
 
+/// What the feasibility screen (feasibility.h) did in hole filling: the
+/// (shape, hole) pairs it checked and rejected, and the holes' trials (a
+/// start-pose search and a dozen growth steps) it saved or let through.
+struct ScreenCounts {
+  int pairs_checked = 0;    ///< (shape, hole) pairs the screen judged
+  int pairs_rejected = 0;   ///< ... that it found cannot work
+  int trials_saved = 0;     ///< holes not tried because every candidate left for them was rejected
+  int trials_made = 0;      ///< holes tried (a newcomer put in and grown alone), screen on or off
+
+  ScreenCounts& operator+=(const ScreenCounts& o) {
+    pairs_checked += o.pairs_checked;
+    pairs_rejected += o.pairs_rejected;
+    trials_saved += o.trials_saved;
+    trials_made += o.trials_made;
+    return *this;
+  }
+};
+
 /// Rounds of: let objects at full size settle downward for
 /// params.fill.compaction_steps steps (compact(), engine/combinatorial/
 /// compaction.h); find the holes (params.fill.hole_detector, hole_detection.h,
@@ -34,8 +52,9 @@ namespace ipack::engine {
 /// as a `turn` — after params.fill.max_failures rounds in a row without gain.
 /// A turn also ends when it has used turn_share of the budget left at its start.
 /// @param state an intersection-free state
+/// @param screen optional: the call's feasibility screen counts are added to it
 /// @return an intersection-free state with at least the full-size objects of `state`
 State fill_holes(const Problem& problem, const State& state, const Params& params, Observer& observer,
-                 bool turn = false, double turn_share = 1.0);
+                 bool turn = false, double turn_share = 1.0, ScreenCounts* screen = nullptr);
 
 }  // namespace ipack::engine

@@ -5,6 +5,8 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <cstdio>
+#include <sstream>
 
 using ipack::test::run_ipack;
 using ipack::test::TempDir;
@@ -52,6 +54,43 @@ TEST_CASE("ipack pack writes a certified layout, meshes and a report", "[pack_cl
   const auto& finish = *std::find_if(stages.begin(), stages.end(), [](const auto& s) { return s["stage"] == "finish"; });
   CHECK(finish["full_size"][1] == report["counts"]["placed"]);
   CHECK(finish["full_size_coverage"][1].get<double>() == Approx(report["coverage"].get<double>()));
+}
+
+TEST_CASE("ipack pack's report.json carries the feasibility screen's counts of every hole filling stage",
+          "[pack_cli]") {
+  // More cubes than fit: hole filling runs with unplaced candidates (and
+  // without relaxation, which would take the budget).
+  TempDir dir("pack_cli_screen");
+  const std::string big = dir.file("big.off");
+  REQUIRE(run_ipack("shapes box --size 0.6 0.6 0.6 --out " + big).exit_code == 0);
+  const std::string out = dir.file("out");
+  const auto run = run_ipack("pack --container " + kScenes + "box.off --object " + kScenes + "cube.off:60 --object " + big +
+                             ":2 --threads 1 --relax-attempts 0 --iterations 2 --work-limit 2000 --seed 1 --out " + out);
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  const auto report = nlohmann::json::parse(ipack::test::read_text(out + "/report.json"));
+  const auto& screen = report["screen"];
+  REQUIRE(screen.is_object());
+  CHECK(screen["on"] == true);
+  // Each hole filling stage prints its own counts; the report has their sum.
+  int rejected = 0, checked = 0, saved = 0, made = 0, lines = 0;
+  std::istringstream log(run.output);
+  for (std::string line; std::getline(log, line);) {
+    int r, c, s, m;
+    if (std::sscanf(line.c_str(),
+                    "hole filling: feasibility screen rejected %d of %d shape-hole pairs checked, saved %d trials, %d "
+                    "trials made",
+                    &r, &c, &s, &m) != 4)
+      continue;
+    rejected += r, checked += c, saved += s, made += m, ++lines;
+  }
+  REQUIRE(lines >= 1);
+  CHECK(made > 0);
+  CHECK(screen["pairs_rejected"].get<int>() == rejected);
+  CHECK(screen["pairs_checked"].get<int>() == checked);
+  CHECK(screen["trials_saved"].get<int>() == saved);
+  CHECK(screen["trials_made"].get<int>() == made);
+  CHECK(rejected <= checked);
 }
 
 TEST_CASE("ipack pack writes packed.3mf as a build: one object per shape, one item per placed object",

@@ -117,8 +117,14 @@ TEST_CASE("hole filling: an object that cannot fit any hole is rejected by the s
   params.fill.max_rounds = 1;
   params.fill.compaction_steps = 0;
   Recorder observer;
-  const State out = fill_holes(problem, state, params, observer);
+  ScreenCounts counts;
+  const State out = fill_holes(problem, state, params, observer, false, 1.0, &counts);
   CHECK(out.objects.size() == 1);
+  // The counts the caller gets (pack's report.json) are the ones printed.
+  CHECK(counts.pairs_checked >= 1);
+  CHECK(counts.pairs_rejected == counts.pairs_checked);
+  CHECK(counts.trials_saved >= 1);
+  CHECK(counts.trials_made == 0);
   bool reported = false;
   for (const std::string& m : observer.messages) {
     INFO(m);
@@ -131,7 +137,11 @@ TEST_CASE("hole filling: an object that cannot fit any hole is rejected by the s
   // Without the screen the same hole costs a trial.
   params.fill.screen = 0;
   Recorder unscreened;
-  fill_holes(problem, state, params, unscreened);
+  ScreenCounts off;
+  fill_holes(problem, state, params, unscreened, false, 1.0, &off);
+  CHECK(off.pairs_checked == 0);
+  CHECK(off.trials_saved == 0);
+  CHECK(off.trials_made == 1);
   bool tried = false;
   for (const std::string& m : unscreened.messages) tried |= m.find(", 1 trials made") != std::string::npos;
   CHECK(tried);
