@@ -339,7 +339,8 @@ constexpr const char* kHelp =
     "rewritten relative to --out). With --move near, items next to a hole may shift and turn.\n\n"
     "  ipack fill LAYOUT.json --object MESH[:COUNT][:rot=free|z|none] ... --out DIR\n"
     "  ipack fill SCENE.json --out DIR      SCENE: {\"layout\": \"LAYOUT.json\", \"objects\": [...],\n"
-    "                                        \"seed\": 1, \"time_limit\": 60} (paths relative to it)\n\n"
+    "                                        \"seed\": 1, \"time_limit\": 60, \"work_limit\": 3000}\n"
+    "                                        (paths relative to it; a flag wins over the file)\n\n"
     "LAYOUT.json is any ipack.layout/1 file (from pack, or written by another tool); its container and\n"
     "meshes are the paths in it. It is first certified with the exact validator (as `ipack validate`);\n"
     "if it has violations, fill lists them and exits 1 without writing anything.\n\n"
@@ -461,7 +462,7 @@ int run_fill(int argc, char** argv) {
     job.objects = scene.value().objects;
   } else {
     if (!objects.empty()) return fail(make_error(ErrorKind::kInvalidArgument, "give either a fill scene file or --object, not both"));
-    auto scene = read_scene(input, params, &time_limit, [&](const std::string& flag) { return app.count(flag) > 0; });
+    auto scene = read_scene(input, params, &time_limit, &work_limit, [&](const std::string& flag) { return app.count(flag) > 0; });
     if (!scene) return fail(scene.error());
     if (scene.value().layout.empty())
       return fail(make_error(ErrorKind::kInvalidArgument, input + ": a fill scene needs \"layout\" (the layout to fill), not \"container\""));

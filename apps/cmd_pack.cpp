@@ -649,7 +649,7 @@ int run_pack(int argc, char** argv) {
       std::fprintf(stderr, "ipack pack: give either a scene file or --container/--object, not both\n");
       return kExitBadInput;
     }
-    auto loaded = read_scene(scene_path, params, &time_limit, [&](const std::string& flag) { return app.count(flag) > 0; });
+    auto loaded = read_scene(scene_path, params, &time_limit, &work_limit, [&](const std::string& flag) { return app.count(flag) > 0; });
     if (!loaded) {
       std::fprintf(stderr, "ipack pack: %s\n", loaded.error().message.c_str());
       return kExitBadInput;

@@ -118,11 +118,12 @@ void apply_params(const json& p, engine::Params& params, const std::function<boo
 }
 
 Scene parse_scene(const json& j, const fs::path& base, engine::Params& params, double* time_limit,
-                  const std::function<bool(const std::string&)>& given) {
+                  long long* work_limit, const std::function<bool(const std::string&)>& given) {
   auto resolve = [&](const std::string& p) { return fs::path(p).is_absolute() ? p : (base / p).string(); };
   if (!j.is_object())
     throw SceneError{ErrorKind::kParse, "(root)", "must be an object {\"container\": ..., \"objects\": [...]}"};
-  only_keys(j, {"container", "objects", "seed", "time_limit", "params", "footprint", "max_height", "layout"},
+  only_keys(j,
+            {"container", "objects", "seed", "time_limit", "work_limit", "params", "footprint", "max_height", "layout"},
             "top-level");
   Scene scene;
   if (j.contains("layout")) {  // ipack fill
@@ -160,6 +161,10 @@ Scene parse_scene(const json& j, const fs::path& base, engine::Params& params, d
     const double limit =
         number_in(j["time_limit"], {0.0, std::numeric_limits<double>::infinity(), false}, "\"time_limit\"");
     if (!given("--time-limit")) *time_limit = limit;
+  }
+  if (j.contains("work_limit")) {  // whole units, as --work-limit
+    const double limit = number_in(j["work_limit"], {0.0, 9.0e15, true}, "\"work_limit\"");
+    if (!given("--work-limit")) *work_limit = static_cast<long long>(limit);
   }
   if (j.contains("params")) apply_params(j["params"], params, given);
   return scene;
@@ -212,7 +217,7 @@ Result<Scene> scene_from_arguments(const std::string& container, const std::vect
   return scene;
 }
 
-Result<Scene> read_scene(const std::string& path, engine::Params& params, double* time_limit,
+Result<Scene> read_scene(const std::string& path, engine::Params& params, double* time_limit, long long* work_limit,
                          const std::function<bool(const std::string&)>& given) {
   Result<std::string> text = geometry::read_input_file(path, geometry::kMaxJsonFileBytes, "scene file");
   if (!text) return text.error();
@@ -223,7 +228,7 @@ Result<Scene> read_scene(const std::string& path, engine::Params& params, double
     return make_error(ErrorKind::kParse, path + ": not valid JSON (" + std::string(e.what()) + ")");
   }
   try {
-    return parse_scene(j, fs::path(path).parent_path(), params, time_limit, given);
+    return parse_scene(j, fs::path(path).parent_path(), params, time_limit, work_limit, given);
   } catch (const SceneError& e) {
     return make_error(e.kind, path + ": " + e.key + " " + e.what);
   } catch (const json::exception& e) {

@@ -3,7 +3,7 @@
 // --container/--object flags. Format (paths relative to the scene file):
 //   {"container": "box.off",
 //    "objects": [{"mesh": "cube.off", "count": 40}, {"mesh": "bunny.off", "count": 5, "rotation": "z"}],
-//    "seed": 1, "time_limit": 120,
+//    "seed": 1, "time_limit": 120, "work_limit": 5000,
 //    "params": {"initial_coverage": 0.3, "iterations_per_barrier": 4}}
 // Strip packing: "footprint": [W, D] (and optionally "max_height": H) in
 // place of "container". `ipack fill`: "layout": "LAYOUT.json" in place of "container".
@@ -44,9 +44,10 @@ struct Scene {
 Result<Scene> scene_from_arguments(const std::string& container, const std::vector<std::string>& objects,
                                    bool strip = false);
 
-/// Reads a scene file. Settings it holds are applied to `params` and
-/// `time_limit` unless `given(flag)` says the flag was on the command line.
-Result<Scene> read_scene(const std::string& path, engine::Params& params, double* time_limit,
+/// Reads a scene file. Settings it holds are applied to `params`,
+/// `time_limit` ("time_limit", seconds) and `work_limit` ("work_limit", whole
+/// work units) unless `given(flag)` says the flag was on the command line.
+Result<Scene> read_scene(const std::string& path, engine::Params& params, double* time_limit, long long* work_limit,
                          const std::function<bool(const std::string&)>& given);
 
 }  // namespace ipack::apps

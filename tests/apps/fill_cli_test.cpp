@@ -157,6 +157,35 @@ TEST_CASE("ipack fill --work-limit: the insertions stop at the budget, reported"
   CHECK(report["work_units"].get<long long>() >= 1);
 }
 
+TEST_CASE("ipack fill: a scene file's \"work_limit\" is the budget, a --work-limit flag wins", "[fill_cli]") {
+  FillScene scene;
+  const fs::path scene_file = scene.dir() / "fill_work.json";
+  std::ofstream(scene_file) << R"({"layout": "in/layout.json", "objects": [{"mesh": "small.off", "count": 6}], "work_limit": 1})";
+  // As --work-limit 1 above: the first newcomer's first turn fits, then the budget is spent.
+  const fs::path out = scene.dir() / "out_scene_work";
+  const auto run = ipack::test::run_ipack("fill " + scene_file.string() + " -o " + out.string() + " -q");
+  INFO(run.output);
+  REQUIRE(run.exit_code == 0);
+  const auto report = nlohmann::json::parse(read_text(out / "report.json"));
+  CHECK(report["work_limit"] == 1);
+  CHECK(report["stopped"] == "work-limit");
+  CHECK(report["objects_inserted"] == 1);
+  const fs::path flagged = scene.dir() / "out_scene_flag";
+  const auto wins = ipack::test::run_ipack("fill " + scene_file.string() + " -o " + flagged.string() + " --work-limit 0 -q");
+  INFO(wins.output);
+  REQUIRE(wins.exit_code == 0);
+  const auto unlimited = nlohmann::json::parse(read_text(flagged / "report.json"));
+  CHECK(unlimited["work_limit"] == 0);
+  CHECK(unlimited["stopped"].is_null());
+  CHECK(unlimited["objects_inserted"].get<int>() > 1);
+  // Whole units only, named in the message.
+  const fs::path bad_file = scene.dir() / "fill_bad.json";
+  std::ofstream(bad_file) << R"({"layout": "in/layout.json", "objects": [{"mesh": "small.off"}], "work_limit": 2.5})";
+  const auto bad = ipack::test::run_ipack("fill " + bad_file.string() + " -o " + (scene.dir() / "out_bad").string());
+  CHECK(bad.exit_code == 2);
+  CHECK(bad.output.find("\"work_limit\"") != std::string::npos);
+}
+
 namespace {
 
 // Box [0,4]x[0,1]x[0,1], a row of cubes of 0.8 (ids 10..13) leaving a slab

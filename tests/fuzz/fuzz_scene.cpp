@@ -14,13 +14,15 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path = ipack::fuzz::write_input("scene.json", data, size);
   ipack::engine::Params params;
   double time_limit = 0.0;
+  long long work_limit = 0;
   const auto scene =
-      ipack::apps::read_scene(path, params, &time_limit, [](const std::string&) { return false; });
+      ipack::apps::read_scene(path, params, &time_limit, &work_limit, [](const std::string&) { return false; });
   if (!scene.ok()) {
     ipack::fuzz::require_names_file(scene.error().message, path);
     return 0;
   }
   if (scene->container.empty() || scene->objects.empty()) std::abort();
+  if (work_limit < 0 || !(time_limit >= 0.0)) std::abort();
   for (const auto& o : scene->objects)
     if (o.count < 1) std::abort();
   for (const ipack::apps::ParamField& f : ipack::apps::param_fields(params)) {
