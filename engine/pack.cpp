@@ -155,12 +155,12 @@ void insertion_turns(const Problem& problem, const Params& params, Observer& obs
       // Its share is what relaxation leaves (1 - --relax-time-share): the two
       // split each remainder as they did the whole budget before the turns.
       const double share = 1.0 - params.relax.time_share;
-      stage(name.c_str(), [&] { return fill_holes(problem, state, params, observer, true, share, &screen); });
+      stage(name.c_str(), [&] { return fill_holes(problem, state, params, observer, share, &screen); });
       fill_gains = full_size_coverage(problem, state) > before;
     }
   }
   if (!observer.has_budget() || observer.should_stop() || state.unplaced.empty()) return;
-  stage("hole filling (rest)", [&] { return fill_holes(problem, state, params, observer, false, 1.0, &screen); });
+  stage("hole filling (rest)", [&] { return fill_holes(problem, state, params, observer, std::nullopt, &screen); });
   if (observer.should_stop()) return;
   Params rest = params;
   rest.relax.time_share = 1.0;

@@ -205,7 +205,7 @@ State grow_with_neighbours(const Problem& problem, const State& cur, const Inser
 }  // namespace
 
 State fill_holes(const Problem& problem, const State& state, const Params& params, Observer& observer,
-                 bool turn, double turn_share, ScreenCounts* screen_counts) {
+                 std::optional<double> turn_share, ScreenCounts* screen_counts) {
   State cur = state;
   if (params.fill.max_failures <= 0) return cur;
   geometry::Rng rng(params.seed ^ 0x5bd1e995ull);
@@ -219,7 +219,8 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
   // With a time or work limit the rounds go on until it (failed holes are
   // skipped, so they end when no hole is left) unless the caller has another
   // stage for the time; without, after max_failures in a row.
-  const StageBudget budget = observer.share_of_rest(turn ? turn_share : 1.0);
+  const bool turn = turn_share.has_value();
+  const StageBudget budget = observer.share_of_rest(turn_share.value_or(1.0));
   auto give_up = [&] {
     return ((turn || !observer.has_budget()) && failures >= params.fill.max_failures) || observer.exhausted(budget);
   };

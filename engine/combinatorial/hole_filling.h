@@ -13,6 +13,8 @@
 #include "engine/problem.h"
 #include "engine/state.h"
 
+#include <optional>
+
 namespace ipack::engine {
 
 /// What the feasibility screen (feasibility.h) did in hole filling: the
@@ -49,12 +51,13 @@ struct ScreenCounts {
 /// newcomers below full size are dropped; the round is kept when the volume
 /// at full size grew, else undone. Stops at observer.should_stop(), when no
 /// candidate fits the largest hole, or — without a time or work limit, or
-/// as a `turn` — after params.fill.max_failures rounds in a row without gain.
-/// A turn also ends when it has used turn_share of the budget left at its start.
+/// as a turn — after params.fill.max_failures rounds in a row without gain.
+/// @param turn_share given: the call is one of the driver's insertion turns
+///        and also ends when it has used this share of the budget left at its start
 /// @param state an intersection-free state
 /// @param screen optional: the call's feasibility screen counts are added to it
 /// @return an intersection-free state with at least the full-size objects of `state`
 State fill_holes(const Problem& problem, const State& state, const Params& params, Observer& observer,
-                 bool turn = false, double turn_share = 1.0, ScreenCounts* screen = nullptr);
+                 std::optional<double> turn_share = std::nullopt, ScreenCounts* screen = nullptr);
 
 }  // namespace ipack::engine

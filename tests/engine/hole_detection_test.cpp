@@ -118,7 +118,7 @@ TEST_CASE("hole filling: an object that cannot fit any hole is rejected by the s
   params.fill.compaction_steps = 0;
   Recorder observer;
   ScreenCounts counts;
-  const State out = fill_holes(problem, state, params, observer, false, 1.0, &counts);
+  const State out = fill_holes(problem, state, params, observer, std::nullopt, &counts);
   CHECK(out.objects.size() == 1);
   // The counts the caller gets (pack's report.json) are the ones printed.
   CHECK(counts.pairs_checked >= 1);
@@ -138,7 +138,7 @@ TEST_CASE("hole filling: an object that cannot fit any hole is rejected by the s
   params.fill.screen = 0;
   Recorder unscreened;
   ScreenCounts off;
-  fill_holes(problem, state, params, unscreened, false, 1.0, &off);
+  fill_holes(problem, state, params, unscreened, std::nullopt, &off);
   CHECK(off.pairs_checked == 0);
   CHECK(off.trials_saved == 0);
   CHECK(off.trials_made == 1);

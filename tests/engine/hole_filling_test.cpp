@@ -53,6 +53,26 @@ TEST_CASE("hole filling puts unplaced objects into the space left, at full size,
   CHECK(filled.objects.size() + filled.unplaced.size() == 4);
 }
 
+TEST_CASE("hole filling as a turn stops at its share of the budget; called alone it uses the rest", "[fill]") {
+  auto problem = test::box_with_cubes(0.5, 0.3, 3);
+  REQUIRE(problem);
+  State state;
+  state.objects.push_back({0, 0, {1.0, geometry::Mat3::Identity(), Vec3::Constant(0.251)}});
+  state.unplaced = {1, 2, 3};
+  Params params;
+  params.lod.edge_ratios = {};
+  Observer turn;
+  turn.set_work_limit(1000000);
+  const State none = fill_holes(*problem, state, params, turn, 0.0);  // a turn with no share: no round
+  CHECK(none.objects.size() == 1);
+  CHECK(turn.work() == 0);
+  Observer alone;
+  alone.set_work_limit(1000000);
+  const State filled = fill_holes(*problem, state, params, alone, std::nullopt);
+  CHECK(count_full_size(filled) >= 2);
+  CHECK(alone.work() > 0);
+}
+
 TEST_CASE("hole filling is off with zero failures allowed", "[fill]") {
   auto problem = test::box_with_cubes(0.5, 0.3, 1);
   REQUIRE(problem);
