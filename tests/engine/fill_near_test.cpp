@@ -24,35 +24,18 @@ namespace {
 // and far one. The newcomer (shape 1) is a sphere of radius 0.2: at least
 // 0.38 wide whichever way it turns, so it fits only when the near cubes
 // move apart by ~0.05 of the 0.26 they have.
-struct Row {
-  std::unique_ptr<Problem> problem;
-  std::vector<ObjectState> fixed;
-  std::vector<RigidTransform> poses;
-  std::vector<int> unplaced;
+struct Row : test::FillInput {
+  Row() : test::FillInput(make()) { REQUIRE(problem); }
 
-  Row() {
-    auto pr = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3(4, 1, 1)),
-                            {{"cube.off", geometry::make_cube(0.8), 4}, {"sphere.off", geometry::make_sphere(0.2), 1}},
-                            test::box_scene_params());
-    REQUIRE(pr.ok());
-    problem = std::move(pr.value());
+  static test::FillInput make() {
     // A small turn about z on the far ones, so that their poses are not trivially representable.
-    const double a = 0.01;
-    Mat3 r;
-    r << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
-    poses = {{r, Vec3(0.5, 0.5, 0.5)},
-             {Mat3::Identity(), Vec3(1.43, 0.5, 0.5)},
-             {Mat3::Identity(), Vec3(2.57, 0.5, 0.5)},
-             {r.transpose(), Vec3(3.5, 0.5, 0.5 + 1e-9)}};
-    for (int i = 0; i < 4; ++i) {
-      ObjectState o;
-      o.candidate = i;
-      o.shape = 0;
-      o.pose.rotation = poses[i].rotation;
-      o.pose.position = poses[i].translation + poses[i].rotation * problem->shapes[0].centroid;
-      fixed.push_back(o);
-    }
-    unplaced = {4};
+    const Mat3 r = test::turn_about_z(0.01);
+    return test::fill_input(Vec3(4, 1, 1),
+                            {{"cube.off", geometry::make_cube(0.8), 4}, {"sphere.off", geometry::make_sphere(0.2), 1}},
+                            {{r, Vec3(0.5, 0.5, 0.5)},
+                             {Mat3::Identity(), Vec3(1.43, 0.5, 0.5)},
+                             {Mat3::Identity(), Vec3(2.57, 0.5, 0.5)},
+                             {r.transpose(), Vec3(3.5, 0.5, 0.5 + 1e-9)}});
   }
 };
 

@@ -20,31 +20,12 @@ namespace {
 
 // Box [0,3]x[0,1]x[0,1]; two fixed cubes of 0.6 in the end cells (shape 0,
 // candidates 0 and 1), and `count` new cubes of side `small` (shape 1).
-struct Scene {
-  std::unique_ptr<Problem> problem;
-  std::vector<ObjectState> fixed;
-  std::vector<RigidTransform> poses;
-  std::vector<int> unplaced;
-
-  Scene(double small, int count) {
-    auto pr = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3(3, 1, 1)),
-                            {{"cube.off", geometry::make_cube(0.6), 2}, {"small.off", geometry::make_cube(small), count}},
-                            test::box_scene_params());
-    REQUIRE(pr.ok());
-    problem = std::move(pr.value());
-    const double a = 0.3;
-    Mat3 r;
-    r << std::cos(a), -std::sin(a), 0, std::sin(a), std::cos(a), 0, 0, 0, 1;
-    poses = {{r, Vec3(0.5, 0.5 + 1e-9, 0.5)}, {Mat3::Identity(), Vec3(2.5, 0.5, 0.5)}};
-    for (int i = 0; i < 2; ++i) {
-      ObjectState o;
-      o.candidate = i;
-      o.shape = 0;
-      o.pose.rotation = poses[i].rotation;
-      o.pose.position = poses[i].translation + poses[i].rotation * problem->shapes[0].centroid;
-      fixed.push_back(o);
-    }
-    for (int c = 2; c < int(problem->candidates.size()); ++c) unplaced.push_back(c);
+struct Scene : test::FillInput {
+  Scene(double small, int count)
+      : test::FillInput(test::fill_input(
+            Vec3(3, 1, 1), {{"cube.off", geometry::make_cube(0.6), 2}, {"small.off", geometry::make_cube(small), count}},
+            {{test::turn_about_z(0.3), Vec3(0.5, 0.5 + 1e-9, 0.5)}, {Mat3::Identity(), Vec3(2.5, 0.5, 0.5)}})) {
+    REQUIRE(problem);
   }
 };
 

@@ -2,6 +2,7 @@
 
 #include "geometry/shapes.h"
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -82,6 +83,34 @@ std::unique_ptr<engine::Problem> box_with_cubes(double big, double small, int sm
                                   params);
   if (!pr.ok()) return nullptr;
   return std::move(pr.value());
+}
+
+FillInput fill_input(const geometry::Vec3& box_size, std::vector<engine::ShapeInput> shapes,
+                     std::vector<geometry::RigidTransform> poses) {
+  FillInput in;
+  auto pr = engine::build_problem("box.off", geometry::make_box(geometry::Vec3::Zero(), box_size), std::move(shapes),
+                                  box_scene_params());
+  if (!pr.ok()) return in;
+  in.problem = std::move(pr.value());
+  in.poses = std::move(poses);
+  const geometry::Vec3& centroid = in.problem->shapes[0].centroid;
+  for (std::size_t i = 0; i < in.poses.size(); ++i) {
+    engine::ObjectState o;
+    o.candidate = static_cast<int>(i);
+    o.shape = 0;
+    o.pose.rotation = in.poses[i].rotation;
+    o.pose.position = in.poses[i].translation + in.poses[i].rotation * centroid;  // the pivot is the centroid
+    in.fixed.push_back(o);
+  }
+  for (int c = static_cast<int>(in.poses.size()); c < static_cast<int>(in.problem->candidates.size()); ++c)
+    in.unplaced.push_back(c);
+  return in;
+}
+
+geometry::Mat3 turn_about_z(double angle) {
+  geometry::Mat3 r;
+  r << std::cos(angle), -std::sin(angle), 0, std::sin(angle), std::cos(angle), 0, 0, 0, 1;
+  return r;
 }
 
 geometry::Mesh reversed(geometry::Mesh mesh) {

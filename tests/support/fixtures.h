@@ -4,12 +4,14 @@
 
 #include "engine/params.h"
 #include "engine/problem.h"
+#include "engine/state.h"
 #include "engine/validate.h"
 #include "geometry/mesh.h"
 
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace ipack::test {
 
@@ -52,6 +54,23 @@ std::unique_ptr<engine::Problem> cubes_in_unit_box(double side, int count);
 ///         `small_count` cubes of side `small` (shape 1, "small.off"), no LOD
 ///         chain (null if the problem cannot be built)
 std::unique_ptr<engine::Problem> box_with_cubes(double big, double small, int small_count);
+
+/// A layout to fill, as fill_layout takes it: the problem, its items as
+/// objects at scale 1 and their poses as a layout file has them.
+struct FillInput {
+  std::unique_ptr<engine::Problem> problem;        ///< null when it cannot be built
+  std::vector<engine::ObjectState> fixed;          ///< candidates 0 .. poses.size()-1, all of shape 0
+  std::vector<geometry::RigidTransform> poses;     ///< world = R·v + t of each fixed item
+  std::vector<int> unplaced;                       ///< the other candidates
+};
+
+/// The box [0, box_size] with `shapes` (box_scene_params()); the first
+/// poses.size() candidates, which must be of shapes[0], are fixed at `poses`.
+FillInput fill_input(const geometry::Vec3& box_size, std::vector<engine::ShapeInput> shapes,
+                     std::vector<geometry::RigidTransform> poses);
+
+/// @return the rotation by `angle` radians about z
+geometry::Mat3 turn_about_z(double angle);
 
 /// @param path file to read
 /// @return its whole content, "" when it cannot be opened
