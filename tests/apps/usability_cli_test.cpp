@@ -221,13 +221,17 @@ TEST_CASE("progress shows the time left, labels regrow rounds, counts out of the
   const TempDir dir("progress_cli");
   REQUIRE(run_ipack("shapes cube --size 0.3 --out " + dir.file("c3.off")).exit_code == 0);
   // 16 cubes of 0.3 at 43 % stall in one growth iteration per barrier: regrow rounds follow.
+  // The run ends on its own (18 of 18 in 4 s on an idle machine); the time
+  // limit is there for the clock's "s left" and far enough never to end a
+  // stage (a limit of 6 s cut the run before its regrow rounds under load).
   const auto run = run_ipack("pack -c " + kScenes + "box.off --object " + dir.file("c3.off") +
-                             ":18 --initial-coverage 0.45 --iterations 1 --final-iterations 2 --time-limit 6 -o " +
+                             ":18 --initial-coverage 0.45 --iterations 1 --final-iterations 2 --time-limit 600 -o " +
                              dir.file("p"));
   INFO(run.output);
   REQUIRE(run.exit_code == 0);
   CHECK(has(run.output, " s left] "));
   CHECK(has(run.output, "regrow round 1: growth barrier 1.00 iter 1"));
+  CHECK_FALSE(has(run.output, "(stopped: time-limit)"));  // the stages ran as they would without a limit
   int progress_lines = 0;
   for (const std::string& line : lines_of(run.output)) {
     if (line.rfind("[", 0) != 0 || !has(line, "full size")) continue;
