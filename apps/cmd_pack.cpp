@@ -249,6 +249,12 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
       {"solver_proxies", solver_proxies_json(problem)},  // high-resolution shapes the solver approximates
       {"reachable_coverage", reachable_coverage(problem)},  // every candidate at full size
       {"live_coverage", engine::coverage(problem, result.grown)},  // before the finish dropped objects below full size
+      {"screen",  // hole filling's feasibility screen (README "report.json")
+       {{"on", p.fill.screen != 0},
+        {"pairs_checked", result.screen.pairs_checked},
+        {"pairs_rejected", result.screen.pairs_rejected},
+        {"trials_saved", result.screen.trials_saved},
+        {"trials_made", result.screen.trials_made}}},
       {"stages", stages},
       {"params", params_json},
   };
@@ -643,7 +649,7 @@ int run_pack(int argc, char** argv) {
       std::fprintf(stderr, "ipack pack: give either a scene file or --container/--object, not both\n");
       return kExitBadInput;
     }
-    auto loaded = read_scene(scene_path, params, &time_limit, [&](const std::string& flag) { return app.count(flag) > 0; });
+    auto loaded = read_scene(scene_path, params, &time_limit, &work_limit, [&](const std::string& flag) { return app.count(flag) > 0; });
     if (!loaded) {
       std::fprintf(stderr, "ipack pack: %s\n", loaded.error().message.c_str());
       return kExitBadInput;
