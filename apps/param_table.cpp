@@ -106,7 +106,7 @@ std::vector<ParamField> param_fields(engine::Params& p) {
        "(0 = no such stage)", &p.relax.attempts, 0, 100000},
       {"relax-evaluations", "insertion by relaxation: energy evaluations per attempt", &p.relax.max_evaluations, 1,
        1000000},
-      {"relax-turns", "insertion by relaxation: random turns per newcomer, the least overlapping starts",
+      {"relax-turns", "insertion by relaxation: random turns per newcomer, spread over the largest holes it has not failed in (at least 2 each); the least overlapping hole and turn start",
        &p.relax.turns, 1, 10000},
       {"relax-time-share", "insertion by relaxation: with --time-limit, the share of the time left at its start it "
        "may use before hole filling takes over", &p.relax.time_share, 0.0, 1.0},

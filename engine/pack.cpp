@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <set>
 
 namespace ipack::engine {
@@ -126,6 +127,28 @@ std::string turn_name(const char* stage, int turn) {
   return turn == 1 ? stage : std::string(stage) + " " + std::to_string(turn);
 }
 
+// After a relaxation turn that added objects, hole filling's turn may cost
+// what this many objects cost that turn (its time and work per object
+// added), within its share of the rest: on the mixed scenes its turn took
+// 50-95 s and placed nothing while relaxation placed one object per 10 s.
+// A hole filling that gains keeps its turns; the budget left when both sit
+// out still goes to hole filling ("hole filling (rest)").
+constexpr double kFillTurnObjects = 3.0;
+
+// The share of the budget left that hole filling's turn gets: `cap`, or less
+// when relaxation's last turn added objects at `seconds_per_object` and
+// `work_per_object` (infinite when it added none).
+double fill_turn_share(const Observer& observer, double cap, double seconds_per_object, double work_per_object) {
+  double share = cap;
+  const double time_left = observer.time_limit() - observer.seconds();
+  if (observer.has_time_limit() && time_left > 0.0)
+    share = std::min(share, kFillTurnObjects * seconds_per_object / time_left);
+  const double work_left = static_cast<double>(observer.work_limit() - observer.work());
+  if (observer.has_work_limit() && work_left > 0.0)
+    share = std::min(share, kFillTurnObjects * work_per_object / work_left);
+  return share;
+}
+
 // The insertion stages take turns while they gain (issue 11 §1: the time
 // goes where it adds objects): objects still below full size set to it, then
 // unplaced ones at full size into the largest holes, everyone near shifting
@@ -141,20 +164,29 @@ template <class Stage>
 void insertion_turns(const Problem& problem, const Params& params, Observer& observer, State& state, Stage& stage,
                      ScreenCounts& screen) {
   bool relax_gains = true, fill_gains = true;
+  const double infinity = std::numeric_limits<double>::infinity();
+  double seconds_per_object = infinity, work_per_object = infinity;  // relaxation's last turn
   for (int turn = 1; (relax_gains || fill_gains) && !observer.should_stop() && (turn == 1 || !state.unplaced.empty());
        ++turn) {
     if (relax_gains) {
       const double before = full_size_coverage(problem, state);
+      const int count = count_full_size(state);
+      const double seconds = observer.seconds();
+      const long long work = observer.work();
       const std::string name = turn_name("relaxation", turn);
       stage(name.c_str(), [&] { return insert_by_relaxation(problem, state, params, observer); });
       relax_gains = full_size_coverage(problem, state) > before;
+      const int added = count_full_size(state) - count;
+      seconds_per_object = added > 0 ? (observer.seconds() - seconds) / added : infinity;
+      work_per_object = added > 0 ? static_cast<double>(observer.work() - work) / added : infinity;
     }
     if (fill_gains && !observer.should_stop()) {
       const double before = full_size_coverage(problem, state);
       const std::string name = turn_name("hole filling", turn);
-      // Its share is what relaxation leaves (1 - --relax-time-share): the two
+      // At most what relaxation leaves (1 - --relax-time-share): the two
       // split each remainder as they did the whole budget before the turns.
-      const double share = 1.0 - params.relax.time_share;
+      const double share =
+          fill_turn_share(observer, 1.0 - params.relax.time_share, seconds_per_object, work_per_object);
       stage(name.c_str(), [&] { return fill_holes(problem, state, params, observer, share, &screen); });
       fill_gains = full_size_coverage(problem, state) > before;
     }

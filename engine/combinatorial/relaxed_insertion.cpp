@@ -172,35 +172,47 @@ State restore_stalled(const Problem& problem, const State& state, const OverlapR
   return full_size;
 }
 
-// `state` with a candidate of `shape` at full size at the hole's centre, at
-// the least overlapping of params.relax.turns random turns (its energy in
-// *start_energy).
-State with_newcomer(const Problem& problem, const State& state, int shape, const Hole& hole,
-                    const OverlapRelaxation& relaxation, const Params& params, geometry::Rng& rng,
-                    Observer& observer, double* start_energy) {
-  State trial = state;
+// A newcomer's start: `state` with a candidate of `shape` at full size at
+// the centre of one of the holes offered, at the least overlapping pair of
+// hole and turn (params.relax.turns random turns spread over the holes).
+struct NewcomerStart {
+  State trial;
+  int hole = -1;  ///< index into the holes offered
+  double energy = 0.0;
+};
+
+NewcomerStart with_newcomer(const Problem& problem, const State& state, int shape, const std::vector<Hole>& holes,
+                            const std::vector<int>& offered, const OverlapRelaxation& relaxation,
+                            const Params& params, geometry::Rng& rng, Observer& observer) {
+  NewcomerStart start;
+  start.trial = state;
+  State& trial = start.trial;
   const auto pick = std::find_if(trial.unplaced.begin(), trial.unplaced.end(),
                                  [&](int c) { return problem.candidates[c] == shape; });
   ObjectState newcomer;
   newcomer.candidate = *pick;
   newcomer.shape = shape;
-  newcomer.pose.position = hole.centre;
   trial.unplaced.erase(pick);
   trial.objects.push_back(newcomer);
-  double best = std::numeric_limits<double>::infinity();
-  Mat3 best_turn = Mat3::Identity();
+  start.energy = std::numeric_limits<double>::infinity();
+  geometry::ScaledPose best = newcomer.pose;
   // Only the newcomer's terms differ between turns.
   std::vector<char> newcomer_only(trial.objects.size(), 0);
   newcomer_only.back() = 1;
-  for (int t = 0; t < params.relax.turns; ++t) {
-    trial.objects.back().pose.rotation = random_turn(problem.shapes[shape].rotation, rng, M_PI);
-    observer.add_work(kWorkPerRelaxEvaluation);
-    const double e = relaxation.energy_of(trial, newcomer_only);
-    if (e < best) best = e, best_turn = trial.objects.back().pose.rotation;
+  // params.relax.turns in all, spread over the holes (at least 2 each).
+  const int offered_count = std::max<int>(1, static_cast<int>(offered.size()));
+  const int turns = std::max(2, (params.relax.turns + offered_count - 1) / offered_count);
+  for (int h : offered) {
+    trial.objects.back().pose.position = holes[h].centre;
+    for (int t = 0; t < turns; ++t) {
+      trial.objects.back().pose.rotation = random_turn(problem.shapes[shape].rotation, rng, M_PI);
+      observer.add_work(kWorkPerRelaxEvaluation);
+      const double e = relaxation.energy_of(trial, newcomer_only);
+      if (e < start.energy) start.energy = e, start.hole = h, best = trial.objects.back().pose;
+    }
   }
-  trial.objects.back().pose.rotation = best_turn;
-  *start_energy = best;
-  return trial;
+  trial.objects.back().pose = best;
+  return start;
 }
 
 }  // namespace
@@ -264,6 +276,9 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
   int failures = 0, inserted = 0;
   // Successive failures try the next smaller shape, then wrap around.
   std::size_t shape_cursor = 0;
+  // The holes each shape failed in since the holes were last found: the
+  // next attempt of that shape takes the best of the others.
+  std::vector<std::vector<int>> failed_in(problem.shapes.size());
   // With a time or work limit, hole filling gets a share of what is left:
   // on dense scenes (fig12's cubes) its growth-based rounds place what
   // relaxation cannot.
@@ -274,21 +289,25 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
       observer.add_work(kWorkPerGrowthStep);
       holes = find_holes(problem, cur, params.fill.probes, params.seed + 104729ull * (attempt + 1ull), 0.0, kHoles);
       holes_stale = false;
+      for (std::vector<int>& f : failed_in) f.clear();
     }
     if (holes.empty()) {
       observer.on_message("relaxation: no empty space found");
       break;
     }
-    const Hole& hole = holes[failures % holes.size()];
     const std::vector<int> shapes = unplaced_shapes(problem, cur);
-    double start_energy = 0.0;
-    const State trial = with_newcomer(problem, cur, shapes[shape_cursor % shapes.size()], hole, relaxation, params,
-                                      rng, observer, &start_energy);
+    const int shape = shapes[shape_cursor % shapes.size()];
+    std::vector<int>& failed = failed_in[shape];
+    if (failed.size() >= holes.size()) failed.clear();  // every hole tried: offer them all again
+    std::vector<int> offered;
+    for (int h = 0; h < static_cast<int>(holes.size()); ++h)
+      if (std::find(failed.begin(), failed.end(), h) == failed.end()) offered.push_back(h);
+    const NewcomerStart start = with_newcomer(problem, cur, shape, holes, offered, relaxation, params, rng, observer);
     char what[64];
-    std::snprintf(what, sizeof what, "newcomer in a hole of radius %.4g", hole.radius);
+    std::snprintf(what, sizeof what, "newcomer in a hole of radius %.4g", holes[start.hole].radius);
     std::optional<State> relaxed =
-        relax_and_check(problem, cur, trial, static_cast<int>(trial.objects.size()) - 1, relaxation, params,
-                        observer, ++attempt, what, start_energy);
+        relax_and_check(problem, cur, start.trial, static_cast<int>(start.trial.objects.size()) - 1, relaxation,
+                        params, observer, ++attempt, what, start.energy);
     if (relaxed) {
       cur = std::move(*relaxed);
       ++inserted;
@@ -296,6 +315,7 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
       shape_cursor = 0;
       holes_stale = true;
     } else {
+      failed.push_back(start.hole);
       ++failures;
       ++shape_cursor;
     }

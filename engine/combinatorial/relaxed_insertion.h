@@ -23,12 +23,14 @@ double relaxation_margin(const Problem& problem, const State& state, int j, doub
 /// else the object leaves the container (its candidate becomes unplaced).
 /// Then attempts of: the largest unplaced candidate at full size at the centre of
 /// one of the largest holes (find_holes, engine/combinatorial/
-/// hole_filling.h), at the least overlapping of params.relax.turns random
-/// turns; the newcomer and the 64 objects nearest to it move to minimize
+/// hole_detection.h) it has not failed in since they were found, at the
+/// least overlapping hole and turn of params.relax.turns random turns spread
+/// over those holes; after a failure the next smaller shape; the newcomer and the 64 objects nearest to it move to minimize
 /// the overlap energy, the rest
 /// hold still (OverlapRelaxation, params.relax.max_evaluations evaluations,
-/// margin relaxation_margin); kept when the energy reaches zero and the
-/// exact test (conflicting_objects) finds no crossing of the moved objects. Stops after params.relax.attempts
+/// margin relaxation_margin); kept when it settles and the exact test
+/// (crossing_pairs) finds no crossing of the moved objects; pairs it finds
+/// crossing relax again asking a wider margin (up to 3 rounds). Stops after params.relax.attempts
 /// failures in a row, when no candidate is left, at observer.should_stop(),
 /// or — with a time or work limit — once it has used params.relax.time_share
 /// of the budget left when the attempts began (Observer::share_of_rest).
