@@ -33,6 +33,14 @@ Vec3 rest_point(const Problem& problem, const ObjectState& object, const Vec3& w
          object.pose.rotation.transpose() * (world - object.pose.position) / object.pose.scale;
 }
 
+void nearby_surface_points(const Problem& problem, const ObjectState& object, const Vec3& world, double radius,
+                           double same_direction_cos, std::vector<Vec3>& out) {
+  const Shape& shape = problem.shapes[object.shape];
+  shape.rest_surface->query.nearby_points(rest_point(problem, object, world), radius / object.pose.scale,
+                                          same_direction_cos, out);
+  for (Vec3& c : out) c = object.pose.position + object.pose.scale * (object.pose.rotation * (c - shape.centroid));
+}
+
 double coverage(const Problem& problem, const State& state) {
   double packed = 0.0;
   for (const ObjectState& o : state.objects) packed += std::pow(o.pose.scale, 3) * problem.shapes[o.shape].volume;

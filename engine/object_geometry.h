@@ -27,6 +27,15 @@ geometry::Box3 ball_box(const Problem& problem, const ObjectState& object);
 /// c0 + Rᵀ·(x − p)/s, the inverse of x = p + s·R·(v − c0).
 Vec3 rest_point(const Problem& problem, const ObjectState& object, const Vec3& world);
 
+/// geometry::MeshQuery::nearby_points of the object's original surface at
+/// its pose (x = p + s·R·(v − c0)), asked of its shape's rest surface
+/// (Shape::rest_surface, built once): `world` and `radius` go into the rest
+/// frame and the points come back. A similarity keeps the order of distances
+/// and the angles between directions, so the answer is the placed mesh's up
+/// to rounding, without building a tree of the placed copy.
+void nearby_surface_points(const Problem& problem, const ObjectState& object, const Vec3& world, double radius,
+                           double same_direction_cos, std::vector<Vec3>& out);
+
 /// Σ s³·V(shape) / V(container).
 double coverage(const Problem& problem, const State& state);
 

@@ -44,6 +44,9 @@ Result<std::vector<geometry::LodLevel>> solver_lod_chain(const Shape& shape, con
 
 }  // namespace
 
+RestSurface::RestSurface(const Mesh& m)
+    : mesh(m), placed(geometry::make_placed_mesh(mesh, mesh.vertices)), query(placed) {}
+
 Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh container,
                                                std::vector<ShapeInput> shapes, const Params& params) {
   auto problem = std::make_unique<Problem>();
@@ -95,6 +98,7 @@ Result<std::unique_ptr<Problem>> build_problem(std::string container_path, Mesh 
       shape.lod_samples.push_back(geometry::surface_samples(level.mesh, spacing));
 
     shape.level_set = std::make_shared<vdb::LevelSet>(shape.mesh, shape.radius / params.screen_voxels_per_radius);
+    shape.rest_surface = std::make_shared<const RestSurface>(shape.mesh);
 
     const int shape_index = int(problem->shapes.size());
     problem->shapes.push_back(std::move(shape));

@@ -19,6 +19,19 @@ using geometry::Mat3;
 using geometry::Mesh;
 using geometry::Vec3;
 
+/// Exact surface queries of a shape's original mesh in its rest coordinates,
+/// built once: growth maps a world point into an object's rest frame
+/// (rest_point) and asks these, instead of building a tree of every placed
+/// copy at every step. Owns its copy of the mesh, so the Shape may move.
+struct RestSurface {
+  explicit RestSurface(const Mesh& mesh);
+  RestSurface(const RestSurface&) = delete;
+  RestSurface& operator=(const RestSurface&) = delete;
+  Mesh mesh;
+  geometry::PlacedMesh placed;  ///< `mesh` at the identity
+  geometry::MeshQuery query;    ///< on `placed`
+};
+
 /// One input shape (several candidates may share it).
 struct Shape {
   std::string source;           ///< path as given (written to the layout)
@@ -39,6 +52,8 @@ struct Shape {
   /// Signed distance field of the original mesh in rest coordinates (voxel
   /// radius / Params::screen_voxels_per_radius), for the guard's overlap screen.
   std::shared_ptr<const vdb::LevelSet> level_set;
+  /// The original mesh's exact queries in rest coordinates (growth's neighbour planes).
+  std::shared_ptr<const RestSurface> rest_surface;
   /// How every stage may turn objects of this shape (restrict_rotation).
   RotationMode rotation = RotationMode::kFree;
 };

@@ -13,7 +13,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <mutex>
 #include <numeric>
 
 namespace ipack::engine {
@@ -49,25 +48,19 @@ std::vector<Hole> keep_apart(std::vector<Hole> balls, double min_radius, int max
 
 }  // namespace
 
-// Exact queries are built for the objects some point needs them for, not
-// for all: the broad phase (ball boxes) and the shapes' level sets (a bound
-// on the distance, with its side) settle most points, so the cost follows the
+// Exact queries go to each shape's rest surface (Shape::rest_surface, built
+// once), the point mapped into the object's rest frame, instead of a tree of
+// every placed copy a point needs: those trees were 22 % of a full-resolution
+// bunny run (insertion by relaxation searches holes at every attempt). The
+// broad phase (ball boxes) and the shapes' level sets (a bound on the
+// distance, with its side) settle most points, so the cost follows the
 // points' neighbourhoods, not the scene.
 struct ExactFreeSpace::Impl {
   const Problem& problem;
   std::vector<ObjectState> objects;
   std::vector<geometry::Box3> ball;
-  std::vector<geometry::PlacedMesh> placed;
-  std::vector<std::unique_ptr<geometry::MeshQuery>> query;
-  std::unique_ptr<std::once_flag[]> built;
 
-  const geometry::MeshQuery& exact(int j) {
-    std::call_once(built[j], [&] {
-      placed[j] = placed_object(problem, objects[j]);
-      query[j] = std::make_unique<geometry::MeshQuery>(placed[j]);
-    });
-    return *query[j];
-  }
+  const geometry::MeshQuery& rest_query(int j) const { return problem.shapes[objects[j].shape].rest_surface->query; }
   // Lower bound of the signed distance from x to object j's surface (0: too close to tell).
   double bound(int j, const Vec3& x) const {
     const ObjectState& o = objects[j];
@@ -77,13 +70,10 @@ struct ExactFreeSpace::Impl {
 };
 
 ExactFreeSpace::ExactFreeSpace(const Problem& problem, const State& state)
-    : impl_(std::make_unique<Impl>(Impl{problem, state.objects, {}, {}, {}, {}})) {
+    : impl_(std::make_unique<Impl>(Impl{problem, state.objects, {}})) {
   const int n = static_cast<int>(state.objects.size());
   impl_->ball.resize(n);
   for (int j = 0; j < n; ++j) impl_->ball[j] = ball_box(problem, state.objects[j]);
-  impl_->placed.resize(n);
-  impl_->query.resize(n);
-  impl_->built = std::make_unique<std::once_flag[]>(n);
 }
 
 ExactFreeSpace::~ExactFreeSpace() = default;
@@ -97,9 +87,11 @@ double ExactFreeSpace::radius(const Vec3& x, bool check_container) const {
     const double b = m.bound(j, x);
     if (b < 0.0) return 0.0;  // inside an object for sure (its distance is at most b)
     if (b >= r) continue;     // its surface is at least b away
-    const geometry::MeshQuery& q = m.exact(j);
-    if (q.side(x) != geometry::Side::kOutside) return 0.0;  // inside an object
-    r = std::min(r, q.distance(x));
+    // In the rest frame: the side of the mapped point, the distance times the scale.
+    const geometry::MeshQuery& q = m.rest_query(j);
+    const Vec3 y = rest_point(m.problem, m.objects[j], x);
+    if (q.side(y) != geometry::Side::kOutside) return 0.0;  // inside an object
+    r = std::min(r, m.objects[j].pose.scale * q.distance(y));
   }
   return r;
 }

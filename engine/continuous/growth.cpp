@@ -108,7 +108,7 @@ struct SampleContext {
   const Problem& problem;
   const geometry::PointConstraints& cat;                                 ///< per-site CAT half-spaces
   const std::vector<geometry::PlacedMesh>& placed;                        ///< objects at their current poses
-  const std::vector<std::unique_ptr<geometry::MeshQuery>>& surfaces;     ///< queries on `placed`
+  const std::vector<ObjectState>& objects;                                ///< their poses
   double wall_reach = 0.0;
   double neighbour_reach = 0.0;
   double gap_share = 0.5;     ///< how far toward a neighbour's surface its plane lies (CAT: halfway)
@@ -178,7 +178,7 @@ void add_sample_constraints(SampleContext& ctx, int p, int i, const Vec3& x, con
     const int other = cat.planes[c].other;
     if (other <= 0 || std::find(ctx.near.begin(), ctx.near.end(), other) != ctx.near.end()) continue;
     if (ctx.placed[other - 1].box.distance(x) >= ctx.neighbour_reach) continue;
-    ctx.surfaces[other - 1]->nearby_points(x, ctx.neighbour_reach, kSameDirectionCos, ctx.nearby);
+    nearby_surface_points(ctx.problem, ctx.objects[other - 1], x, ctx.neighbour_reach, kSameDirectionCos, ctx.nearby);
     if (ctx.nearby.empty()) continue;
     ctx.near.push_back(other);
     for (const Vec3& cp : ctx.nearby) {
@@ -332,17 +332,11 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
   const geometry::PointConstraints pc = geometry::cat_point_constraints(*tets);
   st.seconds_constraints = since(t0);
 
-  // Exact surfaces of the objects at their current poses: near a neighbour,
-  // a sample gets the plane halfway to the neighbour's true surface instead
-  // of the CAT facets toward it (see kNeighbourReach).
-  t0 = Clock::now();
-  std::vector<std::unique_ptr<geometry::MeshQuery>> surface(n);
-  in_arena(params.threads, [&] {
-    tbb::parallel_for(0, n, [&](int j) {
-      if (first[j + 1] > first[j]) surface[j] = std::make_unique<geometry::MeshQuery>(placed[j]);  // in the step
-    });
-  });
-  st.seconds_constraints += seconds_placed + since(t0);
+  // Near a neighbour, a sample gets the plane halfway to the neighbour's
+  // true surface instead of the CAT facets toward it (see kNeighbourReach),
+  // asked of its shape's rest surface (nearby_surface_points): a tree of
+  // every placed copy at every step was 47 % of a full-resolution bunny run.
+  st.seconds_constraints += seconds_placed;
 
   // 3. Every object's program, in parallel; each solve depends only on its
   // own inputs, so the result does not depend on scheduling.
@@ -378,7 +372,7 @@ State grow_step(const Problem& problem, const State& state, const GrowthStepOpti
       if (static_cast<std::size_t>(hi) < pc.offsets.size()) {
         pr.constraints.reserve(pc.offsets[hi] - pc.offsets[lo]);
         const double reach = options.cdt_cells ? kCdtNeighbourReach : kNeighbourReach;
-        SampleContext ctx{problem, pc, placed, surface,
+        SampleContext ctx{problem, pc, placed, state.objects,
                           kWallReach * shape.radius * o.pose.scale + problem.asked_wall_clearance(),
                           reach * shape.radius * o.pose.scale + problem.asked_clearance(),
                           options.cdt_cells ? kCdtGapShare : 0.5, {}, {},

@@ -215,3 +215,34 @@ TEST_CASE("growth: a step that is stopped or interrupted leaves the state as it 
   CHECK(grow_step(*problem, state, options, params, at_limit).objects[0].pose.scale == 0.5);
   CHECK(at_limit.work() == kWorkPerGrowthStep);
 }
+
+TEST_CASE("nearby_surface_points at a pose are the placed mesh's nearby points, from the shape's rest surface",
+          "[growth]") {
+  // A sphere of 320 triangles (many nearby triangles, several directions)
+  // turned, scaled and moved; points around it at several distances.
+  const geometry::Mesh ball = geometry::make_sphere(0.3, 16, 10);
+  Params params = fast_params();
+  auto problem = box_problem(2.0, ball, 1, params);
+  REQUIRE(problem->shapes[0].rest_surface);
+  ObjectState o;
+  o.shape = 0;
+  o.pose.scale = 0.7;
+  o.pose.rotation = axis_rotation(Vec3(1, 2, 3), 0.8);
+  o.pose.position = Vec3(0.1, -0.2, 0.15);
+  const geometry::PlacedMesh placed = placed_object(*problem, o);
+  const geometry::MeshQuery direct(placed);
+  geometry::Rng rng(5);
+  int compared = 0;
+  for (int k = 0; k < 200; ++k) {
+    const Vec3 x = o.pose.position + Vec3(geometry::uniform(rng, -0.35, 0.35), geometry::uniform(rng, -0.35, 0.35), geometry::uniform(rng, -0.35, 0.35));
+    const double radius = 0.12;
+    std::vector<Vec3> expected, got;
+    direct.nearby_points(x, radius, 0.95, expected);
+    nearby_surface_points(*problem, o, x, radius, 0.95, got);
+    INFO("point " << k);
+    REQUIRE(got.size() == expected.size());
+    for (std::size_t i = 0; i < got.size(); ++i) CHECK((got[i] - expected[i]).norm() < 1e-12);
+    compared += static_cast<int>(got.size());
+  }
+  CHECK(compared > 200);  // most points see the surface, many in several directions
+}

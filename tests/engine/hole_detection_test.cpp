@@ -1,12 +1,16 @@
 #include "engine/combinatorial/feasibility.h"
 #include "engine/combinatorial/hole_detection.h"
 #include "engine/combinatorial/hole_filling.h"
+#include "engine/object_geometry.h"
+#include "geometry/random.h"
 #include "geometry/shapes.h"
 #include "vdb/free_space.h"
 
 #include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
+
+#include <algorithm>
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -50,6 +54,40 @@ TEST_CASE("hole detectors: each finds the known empty ball beside a corner cube,
       for (std::size_t b = a + 1; b < holes.size(); ++b)
         CHECK((holes[a].centre - holes[b].centre).norm() >= holes[a].radius + holes[b].radius);
   }
+}
+
+TEST_CASE("exact free space: radii are the distances to the placed meshes, for turned and scaled objects", "[fill]") {
+  // Two spheres of 320 triangles, turned and scaled, in the unit box: the
+  // radius at a point outside both is the least of the distances to their
+  // placed meshes and to the wall; 0 inside either.
+  Params params = test::box_scene_params();
+  auto pr = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3::Constant(1.0)),
+                          {{"ball.off", geometry::make_sphere(0.2, 16, 10), 2}}, params);
+  REQUIRE(pr.ok());
+  const Problem& problem = *pr.value();
+  State state;
+  state.objects.push_back({0, 0, {0.8, Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix(), Vec3(0.3, 0.3, 0.4)}});
+  state.objects.push_back({1, 0, {0.6, Eigen::AngleAxisd(2.1, Vec3(-1, 0, 2).normalized()).toRotationMatrix(), Vec3(0.7, 0.65, 0.6)}});
+  std::vector<geometry::PlacedMesh> placed;
+  for (const ObjectState& o : state.objects) placed.push_back(placed_object(problem, o));
+  const geometry::MeshQuery q0(placed[0]), q1(placed[1]);
+  const ExactFreeSpace exact(problem, state);
+  geometry::Rng rng(11);
+  int inside = 0, outside = 0;
+  for (int k = 0; k < 400; ++k) {
+    const Vec3 x(geometry::uniform(rng, 0.02, 0.98), geometry::uniform(rng, 0.02, 0.98), geometry::uniform(rng, 0.02, 0.98));
+    INFO("point " << k);
+    if (q0.side(x) != geometry::Side::kOutside || q1.side(x) != geometry::Side::kOutside) {
+      CHECK(exact.radius(x) == 0.0);
+      ++inside;
+      continue;
+    }
+    const double expected = std::min({problem.container_query->distance(x), q0.distance(x), q1.distance(x)});
+    CHECK(exact.radius(x) == Approx(expected).margin(1e-12));
+    ++outside;
+  }
+  CHECK(inside > 10);
+  CHECK(outside > 100);
 }
 
 TEST_CASE("free-space tracker: after objects move, come and go, its field equals one built anew", "[fill]") {
