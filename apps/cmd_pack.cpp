@@ -245,6 +245,11 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
         {"measure", result.placement.hull_measure ? "convex hull volume" : "volume"},
         {"order", p.placement.solid_first ? "most solid shapes first" : "random"},
         {"chosen_by", p.placement.initial_coverage > 0.0 ? "--initial-coverage" : "scene"}}},
+      {"pipeline",
+       {{"path", engine::pipeline_name(result.pipeline.pipeline)},
+        {"chosen_by", result.pipeline.chosen_by_scene ? "scene" : "--pipeline"},
+        {"growth_selection", result.pipeline.growth_selection},
+        {"fill_above", engine::kFillPipelineSelection}}},
       {"cannot_fit", misfits_json(problem)},  // parts left out: no pose fits them at full size
       {"solver_proxies", solver_proxies_json(problem)},  // high-resolution shapes the solver approximates
       {"reachable_coverage", reachable_coverage(problem)},  // every candidate at full size

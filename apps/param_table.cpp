@@ -121,6 +121,9 @@ std::vector<ParamField> param_fields(engine::Params& p) {
        &p.wall_clearance, -1.0, kInfinity},
       {"lod-alpha", "alpha of the level-of-detail curve rho(k) (paper: 0.05)", &p.lod.alpha, 1e-4, 1.0},
       {"lod-beta", "beta of rho(k), in (0,1) (paper: 0.5)", &p.lod.beta, 0.01, 0.99},
+      {"pipeline", "0: chosen from the scene (fill when growth's initial selection would exceed 100 objects; "
+       "report.json 'pipeline'), 1: growth from small scales (the paper's), 2: fill from the empty container, "
+       "objects settling, then settling and fill rounds", &p.pipeline, 0, 2},
       {"solver-vertices", "an input mesh with more vertices is replaced in the solver's approximations by a "
        "decimated proxy of this many; the exact checks and the certificate use the original (0 = never)",
        &p.lod.max_solver_vertices, 0, 100000000},

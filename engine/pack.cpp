@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <functional>
 #include <set>
 
 namespace ipack::engine {
@@ -166,6 +167,22 @@ void insertion_turns(const Problem& problem, const Params& params, Observer& obs
   stage("relaxation again", [&] { return insert_by_relaxation(problem, state, rest, observer); });
 }
 
+// The growth path after the initial placement: growth from small scales,
+// the paper's stages for stalled objects, then the insertion turns.
+template <class Stage>
+void growth_stages(const Problem& problem, const Params& params, Observer& observer, State& state, Stage& stage) {
+  stage("continuous growth", [&] { return continuous_growth(problem, state, params, observer); });
+  // Shrink-and-regrow rounds while some object is stalled below full size.
+  stage("regrow", [&] { return regrow_stalled(problem, state, params, observer); });
+  // Objects trade cells where their shapes fit better, then grow on (§4.3, the outer loop).
+  stage("swapping", [&] { return swap_rounds(problem, state, params, observer); });
+  // Objects still stalled grow into the room their neighbours leave (§4.4).
+  stage("enlargement", [&] { return enlarge_stalled(problem, state, params, observer); });
+  // Objects still stalled make way for better-suited unplaced ones or leave (§4.5).
+  stage("replacement", [&] { return replace_stalled(problem, state, params, observer); });
+  insertion_turns(problem, params, observer, state, stage);
+}
+
 PackResult run_stages(const Problem& problem, const Params& params, Observer& observer) {
   PackResult result;
   // The last checkpoint: the full-size objects it was made of, and what
@@ -188,27 +205,29 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
     observer.on_checkpoint(checkpoint);
   };
 
-  State state = run_stage(problem, result.stages, "initial placement", State{}, observer,
-                          [&] { return initial_placement(problem, params, observer, &result.placement); });
-  observer.on_message("initial placement: " + std::to_string(state.objects.size()) + " objects selected, " +
-                      std::to_string(result.placement.shrunk) + " shrunk below the start scale");
-
   // A stage of the combinatorial phase: run, record, checkpoint.
+  State state;
   auto stage = [&](const char* name, auto&& run) {
     state = run_stage(problem, result.stages, name, state, observer, run);
     observer.on_message(describe(result.stages.back()));
     make_checkpoint(state);
   };
-  stage("continuous growth", [&] { return continuous_growth(problem, state, params, observer); });
-  // Shrink-and-regrow rounds while some object is stalled below full size.
-  stage("regrow", [&] { return regrow_stalled(problem, state, params, observer); });
-  // Objects trade cells where their shapes fit better, then grow on (§4.3, the outer loop).
-  stage("swapping", [&] { return swap_rounds(problem, state, params, observer); });
-  // Objects still stalled grow into the room their neighbours leave (§4.4).
-  stage("enlargement", [&] { return enlarge_stalled(problem, state, params, observer); });
-  // Objects still stalled make way for better-suited unplaced ones or leave (§4.5).
-  stage("replacement", [&] { return replace_stalled(problem, state, params, observer); });
-  insertion_turns(problem, params, observer, state, stage);
+  result.pipeline = choose_pipeline(problem, params);
+  observer.on_message(std::string("pipeline: ") + pipeline_name(result.pipeline.pipeline) + " (" +
+                      (result.pipeline.chosen_by_scene ? "scene: " : "--pipeline; scene: ") +
+                      std::to_string(result.pipeline.growth_selection) + " objects in growth's selection, fill above " +
+                      std::to_string(kFillPipelineSelection) + ")");
+  if (result.pipeline.pipeline == Pipeline::kFill) {
+    for (int c = 0; c < static_cast<int>(problem.candidates.size()); ++c) state.unplaced.push_back(c);
+    fill_pipeline(problem, params, observer, state,
+                  [&](const char* name, const std::function<State()>& run) { stage(name, run); });
+  } else {
+    state = run_stage(problem, result.stages, "initial placement", State{}, observer,
+                      [&] { return initial_placement(problem, params, observer, &result.placement); });
+    observer.on_message("initial placement: " + std::to_string(state.objects.size()) + " objects selected, " +
+                        std::to_string(result.placement.shrunk) + " shrunk below the start scale");
+    growth_stages(problem, params, observer, state, stage);
+  }
   result.stop_reason = observer.stop_reason();
   result.stopped_early = result.stop_reason != StopReason::kNone;
   result.work = observer.work();

@@ -3,6 +3,7 @@
 // order of the stages. Each stage is timed and reported.
 
 #include "engine/continuous/initial_placement.h"
+#include "engine/fill/fill_pack.h"
 #include "engine/observer.h"
 #include "engine/params.h"
 #include "engine/problem.h"
@@ -32,6 +33,7 @@ struct PackResult {
   ValidationReport certificate;     ///< the exact check of `state` as the layout will define it
   std::vector<StageRecord> stages;
   PlacementStats placement;
+  PipelineChoice pipeline;          ///< the path taken and why (engine/fill/fill_pack.h)
   int below_full_size = 0;          ///< objects dropped because they did not reach scale 1
   int dropped_by_certificate = 0;   ///< objects dropped because the exact check rejected them
   bool stopped_early = false;       ///< a limit or a cancel ended the stages (stop_reason says which)
@@ -46,6 +48,8 @@ struct PackResult {
 /// insertion by relaxation, 2c hole filling (§4.6) with unplaced objects,
 /// 3 finish: keep objects at full size, certify exactly, drop any object the
 /// certificate rejects until it passes. The result is always certified.
+/// That is the growth path; when choose_pipeline (engine/fill/fill_pack.h)
+/// picks fill, stages 1-2c are deposition, fill and settling rounds instead.
 /// At observer.should_stop() every stage returns at its next safe point and
 /// the finish certifies what there is. When observer.wants_checkpoints(),
 /// the full-size objects are certified after every stage that changed them

@@ -114,6 +114,9 @@ struct Params {
   /// of it per smallest shape radius. Coarser fields screen fewer close pairs
   /// (more exact tests) but build faster (strip packing: 16).
   double screen_voxels_per_radius = 48.0;
+  /// Which pipeline pack() runs (engine/fill/fill_pack.h): 0 chosen from
+  /// the scene, 1 growth from small scales (the paper's), 2 fill and settling.
+  int pipeline = 0;
   std::uint64_t seed = 1;  ///< every random choice derives from it
   int threads = 0;         ///< pack() and grow_step() run their parallel loops in a task arena of this many threads (0 = TBB's default: all cores, or what a tbb::global_control allows)
 };

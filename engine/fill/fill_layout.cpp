@@ -66,7 +66,7 @@ NearMoveParams near_params(const FillLayoutParams& fill) {
 
 class Filler {
  public:
-  Filler(const Problem& problem, const FillLayoutParams& fill, const Params& params, FillObserver& observer,
+  Filler(const Problem& problem, const FillLayoutParams& fill, const Params& params, Observer& observer,
          PlacedScene& scene, Pool& pool)
       : problem_(problem), fill_(fill), params_(params), observer_(observer), scene_(scene), pool_(pool),
         rng_(fill.seed ^ 0x2545f4914f6cdd1dull), near_(problem, scene, params, near_params(fill), observer) {}
@@ -212,6 +212,11 @@ class Filler {
     return false;
   }
 
+  // `placed` after falling and sliding among the scene's objects (FillLayoutParams::settle).
+  ObjectState settled(const ObjectState& placed) {
+    return settle(problem_, scene_, placed, {}, fill_.settling, rng_, observer_);
+  }
+
   int growth_attempts = 0;
   int near_attempts() const { return near_.attempts(); }
   int near_settled() const { return near_.settled(); }
@@ -220,7 +225,7 @@ class Filler {
   const Problem& problem_;
   const FillLayoutParams& fill_;
   const Params& params_;
-  FillObserver& observer_;
+  Observer& observer_;
   PlacedScene& scene_;
   Pool& pool_;
   geometry::Rng rng_;
@@ -248,6 +253,14 @@ std::vector<int> apply_moves(const NearMove& near, PlacedScene& scene, HoleSourc
 FillLayoutResult fill_layout(const Problem& problem, const std::vector<ObjectState>& fixed,
                              const std::vector<geometry::RigidTransform>& fixed_poses, const std::vector<int>& unplaced,
                              const FillLayoutParams& fill, const Params& params, FillObserver& observer) {
+  return fill_layout(problem, fixed, fixed_poses, unplaced, fill, params, observer,
+                     [&](const FillProgress& p) { observer.on_fill_progress(p); });
+}
+
+FillLayoutResult fill_layout(const Problem& problem, const std::vector<ObjectState>& fixed,
+                             const std::vector<geometry::RigidTransform>& fixed_poses, const std::vector<int>& unplaced,
+                             const FillLayoutParams& fill, const Params& params, Observer& observer,
+                             const std::function<void(const FillProgress&)>& progress) {
   FillLayoutResult result;
   result.fixed = static_cast<int>(fixed.size());
   result.moved.assign(fixed.size(), 0);
@@ -306,6 +319,8 @@ FillLayoutResult fill_layout(const Problem& problem, const std::vector<ObjectSta
     p.inserted = static_cast<int>(result.insertions.size());
     p.holes_tried = result.holes_tried;
     p.unplaced = pool.size();
+    p.fixed = result.fixed;
+    p.volume_added = result.volume_added;
     p.seconds = now - loop_start;
     p.near_pass = near_pass;
     if (pool.size() == 0) p.holes_left = 0;
@@ -314,7 +329,7 @@ FillLayoutResult fill_layout(const Problem& problem, const std::vector<ObjectSta
     p.rate = p.seconds > 0.0 ? p.inserted / p.seconds : 0.0;
     const double per_hole = p.holes_tried > 0 ? p.seconds / p.holes_tried : -1.0;
     p.eta = per_hole >= 0.0 ? per_hole * p.holes_left : -1.0;
-    observer.on_fill_progress(p);
+    progress(p);
   };
   report(true);
   while (pool.size() > 0 && !observer.should_stop()) {
@@ -345,6 +360,7 @@ FillLayoutResult fill_layout(const Problem& problem, const std::vector<ObjectSta
       report(false);
       continue;
     }
+    if (fill.settle && way != Way::kNear) placed = filler.settled(placed);
     std::vector<int>& list = pool.by_shape[placed.shape];
     list.pop_back();
     if (list.empty()) pool.by_shape.erase(placed.shape);

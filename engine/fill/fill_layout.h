@@ -11,6 +11,7 @@
 // reach of the hole shift and turn rigidly to make room (near_insertion.h).
 // Items move only there; those that do not come back bit for bit.
 
+#include "engine/fill/settle.h"
 #include "engine/observer.h"
 #include "engine/params.h"
 #include "engine/problem.h"
@@ -18,6 +19,7 @@
 #include "engine/validate.h"
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace ipack::engine {
@@ -47,6 +49,11 @@ struct FillLayoutParams {
   int near_evaluations = 400;     ///< energy evaluations per relaxation
   int near_shapes = 1;            ///< distinct shapes tried by moving items, per hole, largest first
   double near_margin = 0.03;      ///< the relaxation's clearance, times the smallest shape's bounding radius (NearMoveParams::margin)
+  /// Newcomers that fit at once or by growth fall and slide (settle.h)
+  /// before they are added, so that the room they leave in their hole is
+  /// offered again (the large pack; `ipack fill` keeps them where they fit).
+  bool settle = false;
+  SettleParams settling;
 };
 
 /// One object inserted.
@@ -84,6 +91,8 @@ struct FillProgress {
   int inserted = 0;
   int holes_tried = 0;
   int unplaced = 0;       ///< candidates left
+  int fixed = 0;          ///< the fixed items
+  double volume_added = 0.0;  ///< by the newcomers so far
   double seconds = 0.0;   ///< since the loop began
   double rate = 0.0;      ///< insertions per second so far
   double eta = -1.0;      ///< seconds until the holes left are tried at the current pace (< 0: unknown)
@@ -108,6 +117,11 @@ class FillObserver : public Observer {
 FillLayoutResult fill_layout(const Problem& problem, const std::vector<ObjectState>& fixed,
                              const std::vector<geometry::RigidTransform>& fixed_poses, const std::vector<int>& unplaced,
                              const FillLayoutParams& fill, const Params& params, FillObserver& observer);
+/// The same with any observer, fill's progress going to `progress` (the large pack's stages).
+FillLayoutResult fill_layout(const Problem& problem, const std::vector<ObjectState>& fixed,
+                             const std::vector<geometry::RigidTransform>& fixed_poses, const std::vector<int>& unplaced,
+                             const FillLayoutParams& fill, const Params& params, Observer& observer,
+                             const std::function<void(const FillProgress&)>& progress);
 
 /// Item j's pose as the layout will define it: fixed_poses[j] for a fixed
 /// item that did not move, else state.objects[j].pose.rigid(centroid).

@@ -1,0 +1,134 @@
+#include "engine/fill/fill_pack.h"
+
+#include "engine/continuous/initial_placement.h"
+#include "engine/fill/deposit.h"
+#include "engine/fill/fill_layout.h"
+#include "engine/fill/placed_scene.h"
+#include "engine/fill/settle.h"
+#include "engine/object_geometry.h"
+
+#include <algorithm>
+#include <string>
+
+namespace ipack::engine {
+namespace {
+
+// Without a time or work limit the rounds stop after this many.
+constexpr int kMaxFillRounds = 20;
+// Rounds in a row that add nothing before the pipeline stops.
+constexpr int kFruitlessRounds = 2;
+
+double largest_radius(const Problem& problem) {
+  double r = 0.0;
+  for (const Shape& s : problem.shapes) r = std::max(r, s.radius);
+  return r;
+}
+
+// A seed per round: each round's turns and slides differ.
+std::uint64_t round_seed(const Params& params, int round) {
+  return params.seed ^ (0x9e3779b97f4a7c15ull * static_cast<std::uint64_t>(round + 1));
+}
+
+}  // namespace
+
+const char* pipeline_name(Pipeline pipeline) { return pipeline == Pipeline::kFill ? "fill" : "growth"; }
+
+PipelineChoice choose_pipeline(const Problem& problem, const Params& params) {
+  PipelineChoice choice;
+  geometry::Rng rng(params.seed);  // the draw initial_placement makes
+  choice.growth_selection = static_cast<int>(select_for_growth(problem, params, rng, nullptr).size());
+  if (params.pipeline != 0) {
+    choice.chosen_by_scene = false;
+    choice.pipeline = params.pipeline == 2 ? Pipeline::kFill : Pipeline::kGrowth;
+    return choice;
+  }
+  choice.pipeline = choice.growth_selection > kFillPipelineSelection ? Pipeline::kFill : Pipeline::kGrowth;
+  return choice;
+}
+
+State fill_round(const Problem& problem, const State& state, const Params& params, int round, Observer& observer) {
+  std::vector<ObjectState> fixed;
+  std::vector<geometry::RigidTransform> poses;
+  double fixed_volume = 0.0;
+  for (const ObjectState& o : state.objects) {
+    fixed.push_back(o);
+    fixed.back().contacts.clear();
+    poses.push_back(o.pose.rigid(problem.shapes[o.shape].centroid));
+    fixed_volume += problem.shapes[o.shape].volume;
+  }
+  FillLayoutParams fill;
+  fill.settle = true;
+  fill.seed = round_seed(params, round);
+  const std::string name = round == 1 ? "fill" : "fill " + std::to_string(round);
+  auto progress = [&](const FillProgress& p) {
+    Progress pg;
+    pg.stage = name;
+    pg.within = observer.stage();
+    pg.iteration = p.inserted;
+    pg.full_size = pg.objects = p.fixed + p.inserted;
+    pg.requested = problem.requested();
+    pg.coverage = (fixed_volume + p.volume_added) / problem.container_volume;
+    pg.seconds = observer.seconds();
+    pg.detail = std::to_string(p.holes_left) + " holes left, " + std::to_string(p.unplaced) + " candidates left";
+    observer.on_progress(pg);
+  };
+  FillLayoutResult result = fill_layout(problem, fixed, poses, state.unplaced, fill, params, observer, progress);
+  return std::move(result.state);
+}
+
+State settle_round(const Problem& problem, const State& state, const Params& params, int round, Observer& observer) {
+  PlacedScene scene(problem, 2.0 * largest_radius(problem));
+  std::vector<geometry::RigidTransform> poses;
+  for (const ObjectState& o : state.objects) poses.push_back(o.pose.rigid(problem.shapes[o.shape].centroid));
+  scene.add_all(state.objects, poses);
+  geometry::Rng rng(round_seed(params, round) ^ 0x5bd1e995ull);
+  settle_all(problem, scene, SettleParams{}, rng, observer);
+  State out;
+  out.unplaced = state.unplaced;
+  for (int i = 0; i < scene.size(); ++i) out.objects.push_back(scene.object(i));
+  observer.on_progress(progress_of(problem, out, "settling", 0.0, round, observer));
+  return out;
+}
+
+namespace {
+
+// Stage "deposition": the unplaced candidates dropped on `state`'s objects.
+State deposit_round(const Problem& problem, const State& state, const Params& params, int round, Observer& observer) {
+  DepositParams deposit_params;
+  deposit_params.seed = round_seed(params, round) ^ 0x94d049bb133111ebull;
+  const std::string name = round == 1 ? "deposition" : "deposition " + std::to_string(round);
+  auto progress = [&](const DepositProgress& p) {
+    Progress pg;
+    pg.stage = name;
+    pg.within = observer.stage();
+    pg.iteration = p.added;
+    pg.full_size = pg.objects = p.placed;
+    pg.requested = problem.requested();
+    pg.coverage = p.volume / problem.container_volume;
+    pg.seconds = observer.seconds();
+    observer.on_progress(pg);
+  };
+  return deposit(problem, state, deposit_params, observer, progress);
+}
+
+}  // namespace
+
+void fill_pipeline(const Problem& problem, const Params& params, Observer& observer, State& state,
+                   const StageRunner& stage) {
+  stage("deposition", [&] { return deposit_round(problem, state, params, 1, observer); });
+  stage("fill", [&] { return fill_round(problem, state, params, 1, observer); });
+  int fruitless = 0;
+  for (int round = 2; fruitless < kFruitlessRounds && !state.unplaced.empty() && !observer.should_stop() &&
+                      (observer.has_budget() || round <= kMaxFillRounds);
+       ++round) {
+    const std::size_t before = state.objects.size();
+    const std::string settling = "settling " + std::to_string(round);
+    stage(settling.c_str(), [&] { return settle_round(problem, state, params, round, observer); });
+    if (observer.should_stop()) break;
+    const std::string filling = "fill " + std::to_string(round);
+    stage(filling.c_str(), [&] { return fill_round(problem, state, params, round, observer); });
+    fruitless = state.objects.size() > before ? 0 : fruitless + 1;
+  }
+}
+
+}  // namespace ipack::engine

@@ -1,0 +1,72 @@
+#pragma once
+// The large pack's pipeline (issue 12 §5). Growth from small scales moves
+// every selected object in every iteration (about n log n per iteration,
+// 100+ iterations): on 600 candidates it took 860 of 900 s to grow the 145
+// it selected, and nothing after it got time. A scene whose growth path
+// would start that many objects is packed at full size from the start:
+// deposition drops the candidates in, most voluminous shapes first, each
+// at the lowest of a few landings (deposit.h); fill puts more into the
+// free-space field's holes, each newcomer settling (settle.h); then rounds
+// in which every object settles again, gathering free space at the top,
+// and fill takes the holes found there. Every object is at full size and
+// free at every step, so every stage's state certifies, and a stop keeps
+// the most objects reached (the stages only add).
+
+#include "engine/observer.h"
+#include "engine/params.h"
+#include "engine/problem.h"
+#include "engine/state.h"
+
+#include <functional>
+
+namespace ipack::engine {
+
+/// Which pipeline pack() runs.
+enum class Pipeline {
+  kGrowth,  ///< the paper's: selection, power diagram, growth from small scales, then the insertion stages
+  kFill,    ///< fill from the empty container, settling rounds (this file)
+};
+
+/// "growth" or "fill".
+const char* pipeline_name(Pipeline pipeline);
+
+struct PipelineChoice {
+  Pipeline pipeline = Pipeline::kGrowth;
+  int growth_selection = 0;   ///< objects the growth path's initial selection takes (select_for_growth)
+  bool chosen_by_scene = true;  ///< false: Params::pipeline asked for it
+};
+
+/// Objects in the growth path's initial selection above which the scene
+/// rule picks fill (measured: BENCHMARKS.md "Session 11, large pack").
+inline constexpr int kFillPipelineSelection = 100;
+
+/// Params::pipeline 1 or 2 asks for growth or fill; 0 (the default) picks
+/// fill when the growth path's initial selection (select_for_growth, with
+/// the seed's draw) would take more than kFillPipelineSelection objects,
+/// else growth.
+PipelineChoice choose_pipeline(const Problem& problem, const Params& params);
+
+/// Runs a stage and records it (pack.cpp's driver: timing, checkpoint).
+using StageRunner = std::function<void(const char* name, const std::function<State()>& run)>;
+
+/// The fill pipeline on `state` (every candidate unplaced at the start):
+/// stage "deposition" into the empty container, "fill", then "settling N" and "fill N"
+/// rounds until two rounds in a row add nothing, the candidates run out or
+/// the observer says stop (without a time or work limit, at most
+/// kMaxFillRounds rounds). Each stage goes through `stage`.
+void fill_pipeline(const Problem& problem, const Params& params, Observer& observer, State& state,
+                   const StageRunner& stage);
+
+/// One fill stage: the unplaced candidates into the holes of `state` (its
+/// objects at full size, held still), each newcomer settling. Progress as
+/// stage `name`.
+/// @param state objects at scale 1, free of one another
+/// @return `state`'s objects unchanged, then the newcomers at scale 1
+State fill_round(const Problem& problem, const State& state, const Params& params, int round, Observer& observer);
+
+/// One settling stage: every object falls and slides (-z), lowest first.
+/// @param state objects at scale 1, free of one another
+/// @return the same objects, in the same order, free of one another
+State settle_round(const Problem& problem, const State& state, const Params& params, int round, Observer& observer);
+
+}  // namespace ipack::engine
