@@ -7,7 +7,8 @@
 # Environment: TIME_LIMIT (default 900), THREADS (default 2), SEED (default 1), COUNT (default 100),
 # WORK_LIMIT (optional --work-limit), OUT (default out/bench/large), MESHES (default below).
 # Prints: the command, certified coverage and counts, peak RSS (report.json), the stages and
-# full-size count / grown coverage over time (from the -v progress lines).
+# full-size count / grown coverage over time (from the -v progress lines), and the pipeline
+# the scene chose (report.json "pipeline").
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 source "$root/bench/bench_lib.sh"
@@ -45,7 +46,7 @@ c = r["counts"]
 print(f"\ncertified {r['certified']} (validate exit {sys.argv[3]}), coverage {100 * r['coverage']:.2f} %, "
       f"{c['placed']} placed of {c['candidates']} candidates ({c['selected']} selected, "
       f"{c['dropped_below_full_size']} dropped below full size), {r['seconds']:.0f} s, "
-      f"peak RSS {r['peak_rss_bytes'] / 2**30:.2f} GB\n")
+      f"peak RSS {r['peak_rss_bytes'] / 2**30:.2f} GB, pipeline {r.get('pipeline', {}).get('path', 'growth')}\n")
 print("| stage | seconds | full size before → after | full-size coverage after |")
 print("|---|---|---|---|")
 for s in r["stages"]:
@@ -55,7 +56,8 @@ for s in r["stages"]:
 line = re.compile(r"^\[\s*([\d.]+) s.*full size\s+(\d+)/(\d+).*coverage\s+([\d.]+) %")
 series, next_t = [], 0.0
 for l in open(sys.argv[2]):
-    m = line.match(l)
+    # A fill newcomer's growth among its neighbours reports that local scene's counts.
+    m = None if "fill growth" in l else line.match(l)
     if m and float(m.group(1)) >= next_t:
         series.append(m.groups()); next_t = float(m.group(1)) + 60.0
 print("\n| time | full size / in play | coverage (grown) |")
