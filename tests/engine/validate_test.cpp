@@ -377,6 +377,17 @@ TEST_CASE("validate_layout_file: --threads bounds the mesh checks while loading 
   for (int i = 0; i < 4; ++i) layout.items.push_back({i, "ball.off", {Mat3::Identity(), Vec3(1 + 2 * (i % 2), 1 + 2 * (i / 2), 2)}});
   const std::string path = (dir / "layout.json").string();
   REQUIRE(write_layout(path, layout).ok());
+  // The bounded run first: a worker of the control's loops that wakes late
+  // (a loaded machine) would otherwise enter while the bounded run is watched.
+  {
+    ValidateOptions one;
+    one.threads = 1;
+    test::DefaultArenaWorkers workers;
+    auto report = validate_layout_file(path, one);
+    REQUIRE(report.ok());
+    CHECK(report->certified);
+    CHECK(workers.entries() == 0);
+  }
   if (std::thread::hardware_concurrency() > 1) {  // the control: unbounded, workers join in
     // (On a loaded machine the calling thread may finish a loop before a
     // sleeping worker wakes: a few tries.)
@@ -384,12 +395,5 @@ TEST_CASE("validate_layout_file: --threads bounds the mesh checks while loading 
     for (int k = 0; k < 5 && workers.entries() == 0; ++k) REQUIRE(validate_layout_file(path, {}).ok());
     CHECK(workers.entries() > 0);
   }
-  ValidateOptions one;
-  one.threads = 1;
-  test::DefaultArenaWorkers workers;
-  auto report = validate_layout_file(path, one);
-  REQUIRE(report.ok());
-  CHECK(report->certified);
-  CHECK(workers.entries() == 0);
   fs::remove_all(dir);
 }
