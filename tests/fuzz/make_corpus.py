@@ -147,6 +147,10 @@ def scene_files():
     put("scene", "bad_params.json", '{"container":"c.off","objects":[{"mesh":"m.off"}],'
         '"params":{"initial_coverage":7,"seeed":1,"lloyd_rounds":1e300}}')
     put("scene", "not_object.json", '[{"container":"c.off"}]')
+    # The two kinds without a container: `ipack fill` and strip packing.
+    put("scene", "fill.json", '{"layout":"layout.json","objects":[{"mesh":"m.off","count":3}],"work_limit":500}')
+    put("scene", "strip.json", '{"footprint":[2,1.5],"max_height":3,"objects":[{"mesh":"m.off","rotation":"z"}]}')
+    put("scene", "two_kinds.json", '{"layout":"l.json","container":"c.off","max_height":2,"objects":[{"mesh":"m.off"}]}')
 
 
 if __name__ == "__main__":
