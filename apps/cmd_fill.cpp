@@ -259,6 +259,7 @@ nlohmann::json fill_report(const engine::Problem& problem, const engine::FillLay
       {"move", run.move},
       {"near_attempts", result.near_attempts},  // relaxations tried with items near a hole moving
       {"near_settled", result.near_settled},    // ... that reached no overlap (the exact test then decided)
+      {"near_rescued", result.near_rescued},    // ... kept after widening rounds (the first exact test refused them)
       {"items_moved", moved.size()},            // input items whose pose changed (the others are bit for bit)
       {"moved_item_ids", moved},
       {"dropped_by_certificate", dropped},

@@ -2,6 +2,7 @@
 
 #include "engine/combinatorial/hole_filling.h"
 #include "engine/combinatorial/overlap_relaxation.h"
+#include "engine/combinatorial/widening_rounds.h"
 #include "engine/continuous/initial_placement.h"
 #include "engine/continuous/overlap_guard.h"
 #include "engine/object_geometry.h"
@@ -39,25 +40,6 @@ constexpr double kMinMarginShare = 0.25;
 constexpr double kFreeSpaceReach = 2.0;
 // Lattice points per axis of the container's share of that ball.
 constexpr int kFreeSpaceLattice = 8;
-// A relaxation can settle with two thin parts crossing between the samples
-// (or inside a voxel of the grids): the exact test refuses it. Then the pairs
-// it found crossing relax again, from there, asking kWidenFactor times their
-// margin (compounding per round, up to kWidenRounds rounds), which the grids
-// can see. On the mixed torus (work 15,000, seed 1) 54 of 94 attempts ended
-// so, against 21 kept; with the rounds 29 kept, 23 of them rescued.
-constexpr int kWidenRounds = 3;
-constexpr double kWidenFactor = 2.5;
-
-// `widened` with every pair of `crossing` asking kWidenFactor times more.
-void widen(std::vector<WidenedPair>& widened, const std::vector<std::pair<int, int>>& crossing) {
-  for (const auto& [a, b] : crossing) {
-    auto it = std::find_if(widened.begin(), widened.end(),
-                           [&](const WidenedPair& w) { return w.a == a && w.b == b; });
-    if (it == widened.end()) widened.push_back({a, b, kWidenFactor});
-    else it->factor *= kWidenFactor;
-  }
-}
-
 // Objects an attempt that changes object j moves (kMovers).
 std::vector<char> neighbourhood(const Problem& problem, const State& state, int j) {
   const ObjectState& o = state.objects[j];
@@ -100,28 +82,17 @@ std::optional<State> relax_and_check(const Problem& problem, const State& before
                                      double start_energy) {
   const std::vector<char> movable = neighbourhood(problem, trial, j);
   const double margin = relaxation_margin(problem, trial, j, relaxation.margin());
-  std::vector<WidenedPair> widened;
-  RelaxationResult relaxed;
-  relaxed.state = trial;
-  bool kept = false;
-  int evaluations = 0, rounds = 0;
-  for (;;) {
-    relaxed = relaxation.relax(relaxed.state, movable, params.relax.max_evaluations, &observer,
-                               OverlapRelaxation::kNoCeiling, margin, widened);
-    evaluations += relaxed.evaluations;
-    // Interrupted (signal, time limit): the exact test is skipped and the attempt fails.
-    if (!relaxed.settled || observer.interrupted()) break;
-    const std::vector<std::pair<int, int>> crossing = crossing_pairs(problem, relaxed.state, movable);
-    kept = crossing.empty();
-    if (kept || rounds == kWidenRounds) break;
-    widen(widened, crossing);
-    ++rounds;
-  }
+  const WideningOutcome outcome =
+      relax_with_widening(relaxation, trial, movable, params.relax.max_evaluations, observer, margin,
+                          [&](const State& relaxed) { return ExactFindings{crossing_pairs(problem, relaxed, movable)}; });
+  const RelaxationResult& relaxed = outcome.relaxed;
+  const bool kept = outcome.kept;
+  const int evaluations = outcome.evaluations, rounds = outcome.rounds;
   Progress pg = progress_of(problem, kept ? relaxed.state : before, "relaxation", 0.0, attempt, observer);
   char detail[360];
   const int moved = static_cast<int>(std::count(movable.begin(), movable.end(), 1));
   char widening[64] = "";
-  if (rounds > 0) std::snprintf(widening, sizeof widening, ", %d rounds widening %zu pairs", rounds, widened.size());
+  if (rounds > 0) std::snprintf(widening, sizeof widening, ", %d rounds widening %zu pairs", rounds, outcome.widened_pairs);
   std::snprintf(detail, sizeof detail,
                 "%s, %d objects moving, margin %.3g, start energy %.3g, after %d evaluations%s %.3g (deepest %.3g)%s",
                 what.c_str(), moved, margin, start_energy, evaluations, widening, relaxed.energy, relaxed.deepest,

@@ -220,6 +220,7 @@ class Filler {
   int growth_attempts = 0;
   int near_attempts() const { return near_.attempts(); }
   int near_settled() const { return near_.settled(); }
+  int near_rescued() const { return near_.rescued(); }
 
  private:
   const Problem& problem_;
@@ -379,6 +380,7 @@ FillLayoutResult fill_layout(const Problem& problem, const std::vector<ObjectSta
   result.growth_attempts = filler.growth_attempts;
   result.near_attempts = filler.near_attempts();
   result.near_settled = filler.near_settled();
+  result.near_rescued = filler.near_rescued();
   result.seconds_inserting = observer.seconds() - loop_start;
   result.stop_reason = observer.stop_reason();
   report(true);

@@ -74,6 +74,7 @@ struct FillLayoutResult {
   int growth_attempts = 0;   ///< holes where a newcomer grew in its cell
   int near_attempts = 0;     ///< relaxations of a newcomer with the items near its hole (move_near)
   int near_settled = 0;      ///< ... that reached no overlap (the exact test then decided)
+  int near_rescued = 0;      ///< ... kept after widening rounds (the first exact test refused them)
   /// Per fixed item: 1 when it moved (move_near). A moved item's pose is
   /// state.objects[i].pose.rigid(centroid); the others keep their input pose.
   std::vector<char> moved;

@@ -2,6 +2,7 @@
 
 #include "engine/combinatorial/overlap_relaxation.h"
 #include "engine/combinatorial/relaxed_insertion.h"  // relaxation_margin
+#include "engine/combinatorial/widening_rounds.h"
 #include "engine/continuous/overlap_guard.h"
 #include "engine/continuous/overlap_screen.h"
 #include "engine/object_geometry.h"
@@ -60,24 +61,59 @@ std::vector<int> NearMover::movers_for(const Hole& hole, double newcomer_radius)
   return out;
 }
 
-// The newcomer and every moved item against the scene without the moved
-// items' old poses, and against one another, exactly at the solver's clearance.
-bool NearMover::exactly_free(const NearMove& move) const {
-  std::vector<int> ignored;
+// The exact test of a settled relaxation, at the solver's clearance: the
+// newcomer and every moved item against the scene without the moved items'
+// old poses, against the container and against one another. Pairs in the
+// local state's indices (`scene_index`: local -> scene, ascending; the
+// newcomer after them); a crossing with an item outside the local state,
+// which the relaxation does not see, is beyond its reach.
+ExactFindings NearMover::exact_findings(const NearMove& move, const std::vector<int>& scene_index) const {
+  auto local_of = [&](int i) {
+    const auto it = std::lower_bound(scene_index.begin(), scene_index.end(), i);
+    return it != scene_index.end() && *it == i ? static_cast<int>(it - scene_index.begin()) : -1;
+  };
+  std::vector<int> ignored, local{static_cast<int>(scene_index.size())};
   std::vector<ObjectState> objects{move.newcomer};
-  for (const auto& [i, o] : move.moved) ignored.push_back(i), objects.push_back(o);
+  for (const auto& [i, o] : move.moved) ignored.push_back(i), local.push_back(local_of(i)), objects.push_back(o);
   std::vector<geometry::PlacedMesh> placed;
   for (const ObjectState& o : objects) placed.push_back(placed_object(problem_, o));
   const double gap = problem_.solver_clearance();
+  ExactFindings found;
+  auto crossing = [&](int a, int b) { found.crossing.emplace_back(std::min(a, b), std::max(a, b)); };
   for (std::size_t a = 0; a < objects.size(); ++a) {
-    if (!scene_.is_free(objects[a], placed[a], ignored)) return false;
+    for (int i : scene_.crossed(objects[a], placed[a], ignored)) {
+      if (i < 0) found.crossing.emplace_back(local[a], -1);
+      else if (const int k = local_of(i); k >= 0) crossing(local[a], k);
+      else found.beyond_reach = true;
+    }
     for (std::size_t b = a + 1; b < objects.size(); ++b) {
       if (!placed[a].box.overlaps(placed[b].box, gap)) continue;
       if (screen_apart(problem_, objects[a], placed[a], objects[b], placed[b])) continue;
-      if (!objects_disjoint(placed[a], placed[b], gap)) return false;
+      if (!objects_disjoint(placed[a], placed[b], gap)) crossing(local[a], local[b]);
     }
   }
-  return true;
+  return found;
+}
+
+// The insertion a relaxed local state makes: the newcomer (local index
+// `me`) and the movers that moved, at scale 1; a mover that barely moved
+// keeps its exact pose.
+NearMove NearMover::move_of(const State& local, const State& relaxed, const std::vector<char>& movable,
+                            const std::vector<int>& scene_index, int me) const {
+  NearMove move;
+  move.newcomer = relaxed.objects[me];
+  move.newcomer.pose.scale = 1.0;
+  for (int k = 0; k < me; ++k) {
+    if (!movable[k]) continue;
+    const ObjectState& before = local.objects[k];
+    const ObjectState& after = relaxed.objects[k];
+    if (barely_moved(before, after, problem_.shapes[before.shape].radius)) continue;
+    ObjectState o = after;
+    o.pose.scale = 1.0;
+    o.contacts.clear();
+    move.moved.push_back({scene_index[k], o});
+  }
+  return move;
 }
 
 bool NearMover::insert(ObjectState newcomer, const Hole& hole, geometry::Rng& rng, NearMove* out) {
@@ -120,24 +156,18 @@ bool NearMover::insert(ObjectState newcomer, const Hole& hole, geometry::Rng& rn
   local.objects[me].pose.rotation = best_turn;
 
   const double margin = relaxation_margin(problem_, local, me, relaxation_->margin());
-  const RelaxationResult relaxed = relaxation_->relax(local, movable, near_.max_evaluations, &observer_,
-                                                      OverlapRelaxation::kNoCeiling, margin);
-  if (!relaxed.settled || observer_.interrupted()) return false;
-  ++settled_;
+  // Pairs the exact test finds crossing relax again, wider (widening_rounds.h).
   NearMove move;
-  move.newcomer = relaxed.state.objects[me];
-  move.newcomer.pose.scale = 1.0;
-  for (int k = 0; k < me; ++k) {
-    if (!movable[k]) continue;
-    const ObjectState& before = local.objects[k];
-    const ObjectState& after = relaxed.state.objects[k];
-    if (barely_moved(before, after, problem_.shapes[before.shape].radius)) continue;
-    ObjectState o = after;
-    o.pose.scale = 1.0;
-    o.contacts.clear();
-    move.moved.push_back({scene_index[k], o});
-  }
-  if (!exactly_free(move)) return false;
+  bool settled = false;
+  const WideningOutcome outcome = relax_with_widening(
+      *relaxation_, local, movable, near_.max_evaluations, observer_, margin, [&](const State& relaxed) {
+        settled = true;
+        move = move_of(local, relaxed, movable, scene_index, me);
+        return exact_findings(move, scene_index);
+      });
+  settled_ += settled ? 1 : 0;
+  if (!outcome.kept) return false;
+  if (outcome.rounds > 0) ++rescued_;
   *out = std::move(move);
   return true;
 }

@@ -5,7 +5,9 @@
 // (engine/combinatorial/overlap_relaxation.h) of the newcomer and those
 // items, everything else holding still, kept only when the exact test finds
 // the newcomer and every moved item free of all the others and inside the
-// container. Nothing leaves, nothing shrinks.
+// container; pairs it finds crossing relax again asking a wider margin (up
+// to 3 rounds, engine/combinatorial/widening_rounds.h). Nothing leaves,
+// nothing shrinks.
 
 #include "engine/combinatorial/hole_detection.h"  // Hole
 #include "engine/fill/placed_scene.h"
@@ -20,6 +22,7 @@
 namespace ipack::engine {
 
 class OverlapRelaxation;
+struct ExactFindings;
 
 struct NearMoveParams {
   /// Items whose box comes within the hole's radius plus `reach` times the
@@ -58,12 +61,15 @@ class NearMover {
   bool insert(ObjectState newcomer, const Hole& hole, geometry::Rng& rng, NearMove* out);
 
   int attempts() const { return attempts_; }
-  int settled() const { return settled_; }  ///< relaxations that reached no overlap (before the exact test)
+  int settled() const { return settled_; }  ///< attempts whose relaxation reached no overlap (before the exact test)
+  int rescued() const { return rescued_; }  ///< insertions kept after widening rounds (the first exact test refused them)
 
  private:
   bool ready();
   std::vector<int> movers_for(const Hole& hole, double newcomer_radius) const;
-  bool exactly_free(const NearMove& move) const;
+  NearMove move_of(const State& local, const State& relaxed, const std::vector<char>& movable,
+                   const std::vector<int>& scene_index, int me) const;
+  ExactFindings exact_findings(const NearMove& move, const std::vector<int>& scene_index) const;
 
   const Problem& problem_;
   const PlacedScene& scene_;
@@ -74,6 +80,7 @@ class NearMover {
   double largest_radius_ = 0.0;
   int attempts_ = 0;
   int settled_ = 0;
+  int rescued_ = 0;
 };
 
 }  // namespace ipack::engine

@@ -134,16 +134,29 @@ bool PlacedScene::is_free(const ObjectState& object, const geometry::PlacedMesh&
 
 bool PlacedScene::is_free(const ObjectState& object, const geometry::PlacedMesh& placed,
                           const std::vector<int>& ignored) const {
+  return crossings(object, placed, ignored, false).empty();
+}
+
+std::vector<int> PlacedScene::crossed(const ObjectState& object, const geometry::PlacedMesh& placed,
+                                      const std::vector<int>& ignored) const {
+  return crossings(object, placed, ignored, true);
+}
+
+std::vector<int> PlacedScene::crossings(const ObjectState& object, const geometry::PlacedMesh& placed,
+                                        const std::vector<int>& ignored, bool all) const {
   const double gap = problem_.solver_clearance();
+  std::vector<int> out;
   // Neighbours first: a crossing there is the common failure and cheaper to
   // find than the container's tests.
   for (int i : near(placed.box, gap)) {
     if (std::binary_search(ignored.begin(), ignored.end(), i)) continue;
     if (screen_apart(problem_, object, placed, objects_[i], *placed_[i])) continue;
-    if (!objects_disjoint(placed, *placed_[i], gap)) return false;
+    if (objects_disjoint(placed, *placed_[i], gap)) continue;
+    out.push_back(i);
+    if (!all) return out;
   }
-  if (screen_inside_container(problem_, placed)) return true;
-  return inside_container(problem_, placed);
+  if (!screen_inside_container(problem_, placed) && !inside_container(problem_, placed)) out.push_back(-1);
+  return out;
 }
 
 }  // namespace ipack::engine

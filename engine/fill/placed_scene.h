@@ -60,6 +60,11 @@ class PlacedScene {
   /// is_free ignoring the scene's objects listed in `ignored` (ascending):
   /// those that move with `object` and are checked at their new poses.
   bool is_free(const ObjectState& object, const geometry::PlacedMesh& placed, const std::vector<int>& ignored) const;
+  /// What is_free(object, placed, ignored) tests, all of it: the objects
+  /// `object` comes within the clearance of, ascending, then -1 when it is
+  /// not inside the container (empty: free).
+  std::vector<int> crossed(const ObjectState& object, const geometry::PlacedMesh& placed,
+                           const std::vector<int>& ignored) const;
 
  private:
   using Key = long long;
@@ -67,6 +72,9 @@ class PlacedScene {
   void insert_into_grid(int index);
   void remove_from_grid(int index);
   std::array<int, 3> cell_of(const Vec3& p) const;
+  /// crossed(), or only the first crossing found when !all.
+  std::vector<int> crossings(const ObjectState& object, const geometry::PlacedMesh& placed,
+                             const std::vector<int>& ignored, bool all) const;
 
   const Problem& problem_;
   double cell_;

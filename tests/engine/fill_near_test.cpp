@@ -23,15 +23,17 @@ namespace {
 // between the near ones (a hole of radius 0.17) and 0.13 between each near
 // and far one. The newcomer (shape 1) is a sphere of radius 0.2: at least
 // 0.38 wide whichever way it turns, so it fits only when the near cubes
-// move apart by ~0.05 of the 0.26 they have.
+// move apart by ~0.05 of the 0.26 they have. `sphere_segments` around z
+// (half as many rings): 8 makes a coarse polyhedron whose vertices poke out
+// between sparse relaxation samples.
 struct Row : test::FillInput {
-  Row() : test::FillInput(make()) { REQUIRE(problem); }
+  explicit Row(int sphere_segments = 24) : test::FillInput(make(sphere_segments)) { REQUIRE(problem); }
 
-  static test::FillInput make() {
+  static test::FillInput make(int sphere_segments) {
     // A small turn about z on the far ones, so that their poses are not trivially representable.
     const Mat3 r = test::turn_about_z(0.01);
     return test::fill_input(Vec3(4, 1, 1),
-                            {{"cube.off", geometry::make_cube(0.8), 4}, {"sphere.off", geometry::make_sphere(0.2), 1}},
+                            {{"cube.off", geometry::make_cube(0.8), 4}, {"sphere.off", geometry::make_sphere(0.2, sphere_segments, sphere_segments / 2), 1}},
                             {{r, Vec3(0.5, 0.5, 0.5)},
                              {Mat3::Identity(), Vec3(1.43, 0.5, 0.5)},
                              {Mat3::Identity(), Vec3(2.57, 0.5, 0.5)},
@@ -39,9 +41,9 @@ struct Row : test::FillInput {
   }
 };
 
-FillLayoutResult run(const Row& row, const FillLayoutParams& fill) {
+FillLayoutResult run(const Row& row, const FillLayoutParams& fill, const Params& params = test::box_scene_params()) {
   FillObserver observer;
-  return fill_layout(*row.problem, row.fixed, row.poses, row.unplaced, fill, test::box_scene_params(), observer);
+  return fill_layout(*row.problem, row.fixed, row.poses, row.unplaced, fill, params, observer);
 }
 
 }  // namespace
@@ -95,6 +97,35 @@ TEST_CASE("fill --move near: the near items shift, the newcomer goes in, the far
   CHECK(result.state.objects.size() == 5);
 }
 
+TEST_CASE("fill --move near: a relaxation the exact test refuses relaxes again, wider, and goes in",
+          "[fill][near][widen]") {
+  // Samples half a bounding radius apart and a margin of 0.01 radii: the
+  // relaxation settles with a vertex of the coarse sphere across a cube's
+  // face between the samples (the exact test refuses it); the widening
+  // rounds (widening_rounds.h) push the pair apart until it passes, in the
+  // first attempt. Without them that attempt fails and another is needed.
+  Row row(8);
+  FillLayoutParams fill;
+  fill.move_near = true;
+  fill.near_margin = 0.01;
+  Params params = test::box_scene_params();
+  params.relax.sample_spacing = 0.5;
+  FillLayoutResult result = run(row, fill, params);
+  CHECK(result.near_attempts == 1);
+  CHECK(result.near_rescued == 1);
+  REQUIRE(result.insertions.size() == 1);
+  CHECK(result.insertions[0].near);
+  for (int i : {0, 3}) {
+    CHECK(result.state.objects[i].pose.rotation == row.fixed[i].pose.rotation);
+    CHECK(result.state.objects[i].pose.position == row.fixed[i].pose.position);
+  }
+  ValidateOptions options;
+  options.clearance = row.problem->clearance;
+  int dropped = -1;
+  CHECK(certify_fill(*row.problem, result, row.poses, options, &dropped).certified);
+  CHECK(dropped == 0);
+}
+
 TEST_CASE("placed scene: a moved item is found where it went, not where it was, and can be ignored", "[fill][near]") {
   Row row;
   PlacedScene scene(*row.problem, 1.6);
@@ -119,4 +150,23 @@ TEST_CASE("placed scene: a moved item is found where it went, not where it was, 
   CHECK_FALSE(scene.is_free(onto, placed, {}));
   CHECK_FALSE(scene.is_free(onto, placed, {2}));
   CHECK(scene.is_free(onto, placed, {1, 2}));
+}
+
+TEST_CASE("placed scene: crossed lists every item an object crosses and the container, is_free stops at one",
+          "[fill][near]") {
+  Row row;
+  PlacedScene scene(*row.problem, 1.6);
+  scene.add_all(row.fixed, row.poses);
+  // A cube between items 1 and 2, overlapping both and sticking out of the box's top.
+  ObjectState across = row.fixed[1];
+  across.pose.position = Vec3(2.0, 0.5, 0.7);
+  const geometry::PlacedMesh placed = placed_object(*row.problem, across);
+  CHECK(scene.crossed(across, placed, {}) == std::vector<int>{1, 2, -1});
+  CHECK(scene.crossed(across, placed, {1}) == std::vector<int>{2, -1});
+  CHECK_FALSE(scene.is_free(across, placed, {1}));
+  // Inside the box, ignoring both: free.
+  across.pose.position = Vec3(2.0, 0.5, 0.5);
+  const geometry::PlacedMesh inside = placed_object(*row.problem, across);
+  CHECK(scene.crossed(across, inside, {1, 2}).empty());
+  CHECK(scene.is_free(across, inside, {1, 2}));
 }
