@@ -170,22 +170,26 @@ TEST_CASE("a part that can never fit is refused at once, not tried until the tim
   REQUIRE(run_ipack("shapes box --size 2 2 2 --out " + dir.file("box.off")).exit_code == 0);
   REQUIRE(run_ipack("shapes box --size 4 0.1 0.1 --out " + dir.file("rod.off")).exit_code == 0);
   REQUIRE(run_ipack("shapes cube --size 0.5 --out " + dir.file("cube.off")).exit_code == 0);
-  auto start = Clock::now();
+  // Refused while loading, before the output directory is made: a run that
+  // tried the rod would make it and go on to the time limit. The wall-clock
+  // bound is half that limit (a refusal takes ~0.3 s on an idle machine), so
+  // that a loaded machine cannot fail it, and trying until the limit still does.
+  const auto start = Clock::now();
   const auto alone = run_ipack("pack --container " + dir.file("box.off") + " --object " + dir.file("rod.off") +
-                               " --time-limit 4 --quiet --out " + dir.file("out"));
+                               " --time-limit 60 --quiet --out " + dir.file("out"));
   INFO(alone.output);
   CHECK(alone.exit_code == 2);  // nothing to pack
   CHECK(alone.output.find("rod.off: it is 4 long") != std::string::npos);
-  CHECK(seconds_since(start) < 2.0);
-  // Beside a part that fits, the rod is left out and the run ends long before the limit.
-  start = Clock::now();
+  CHECK_FALSE(fs::exists(dir.file("out")));
+  CHECK(seconds_since(start) < 30.0);
+  // Beside a part that fits, the rod is left out and the stages run to their
+  // end ("stopped": null), not to the time limit (~1.5 s idle against 60).
   const auto run = run_ipack("pack --container " + dir.file("box.off") + " --object " + dir.file("rod.off") +
-                             " --object " + dir.file("cube.off") + " --time-limit 20 --quiet --out " + dir.file("out"));
-  const double took = seconds_since(start);
+                             " --object " + dir.file("cube.off") + " --time-limit 60 --quiet --out " + dir.file("out"));
   INFO(run.output);
   CHECK(run.exit_code == 0);
-  CHECK(took < 10.0);
   const auto report = read_json(dir.file("out") + "/report.json");
+  CHECK(report["stopped"].is_null());
   CHECK(report["counts"]["placed"] == 1);
   CHECK(report["counts"]["cannot_fit"] == 1);
 }
