@@ -82,9 +82,9 @@ std::optional<State> relax_and_check(const Problem& problem, const State& before
                                      double start_energy) {
   const std::vector<char> movable = neighbourhood(problem, trial, j);
   const double margin = relaxation_margin(problem, trial, j, relaxation.margin());
-  const WideningOutcome outcome =
-      relax_with_widening(relaxation, trial, movable, params.relax.max_evaluations, observer, margin,
-                          [&](const State& relaxed) { return ExactFindings{crossing_pairs(problem, relaxed, movable)}; });
+  const WideningOutcome outcome = relax_with_widening(
+      relaxation, trial, movable, params.relax.max_evaluations, observer, margin,
+      [&](const State& relaxed) { return ExactFindings{crossing_pairs(problem, relaxed, movable)}; });
   const RelaxationResult& relaxed = outcome.relaxed;
   const bool kept = outcome.kept;
   const int evaluations = outcome.evaluations, rounds = outcome.rounds;
@@ -92,7 +92,8 @@ std::optional<State> relax_and_check(const Problem& problem, const State& before
   char detail[360];
   const int moved = static_cast<int>(std::count(movable.begin(), movable.end(), 1));
   char widening[64] = "";
-  if (rounds > 0) std::snprintf(widening, sizeof widening, ", %d rounds widening %zu pairs", rounds, outcome.widened_pairs);
+  if (rounds > 0)
+    std::snprintf(widening, sizeof widening, ", %d rounds widening %zu pairs", rounds, outcome.widened_pairs);
   std::snprintf(detail, sizeof detail,
                 "%s, %d objects moving, margin %.3g, start energy %.3g, after %d evaluations%s %.3g (deepest %.3g)%s",
                 what.c_str(), moved, margin, start_energy, evaluations, widening, relaxed.energy, relaxed.deepest,

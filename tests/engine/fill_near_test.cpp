@@ -33,7 +33,8 @@ struct Row : test::FillInput {
     // A small turn about z on the far ones, so that their poses are not trivially representable.
     const Mat3 r = test::turn_about_z(0.01);
     return test::fill_input(Vec3(4, 1, 1),
-                            {{"cube.off", geometry::make_cube(0.8), 4}, {"sphere.off", geometry::make_sphere(0.2, sphere_segments, sphere_segments / 2), 1}},
+                            {{"cube.off", geometry::make_cube(0.8), 4},
+                             {"sphere.off", geometry::make_sphere(0.2, sphere_segments, sphere_segments / 2), 1}},
                             {{r, Vec3(0.5, 0.5, 0.5)},
                              {Mat3::Identity(), Vec3(1.43, 0.5, 0.5)},
                              {Mat3::Identity(), Vec3(2.57, 0.5, 0.5)},

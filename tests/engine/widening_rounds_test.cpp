@@ -4,12 +4,12 @@
 // closer than one margin), as thin parts between samples make the real one.
 
 #include "engine/combinatorial/widening_rounds.h"
-#include "engine/object_geometry.h"
-#include "geometry/exact_intersect.h"
-
-#include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
+
+#include "engine/object_geometry.h"
+#include "geometry/exact_intersect.h"
+#include "support/fixtures.h"
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -37,7 +37,8 @@ struct CloseCubes {
     state.objects = {cube_at(0, Vec3(0.25, 0.5, 0.5)), cube_at(1, Vec3(0.65 + 0.5 * m, 0.5, 0.5))};
   }
   double gap(const State& s) const {
-    return geometry::surface_distance(placed_object(*problem, s.objects[0]), placed_object(*problem, s.objects[1]), 1.0);
+    return geometry::surface_distance(placed_object(*problem, s.objects[0]), placed_object(*problem, s.objects[1]),
+                                      1.0);
   }
 };
 
@@ -47,12 +48,13 @@ TEST_CASE("widening rounds: a pair the exact test refuses relaxes again, wider, 
   CloseCubes c;
   const double m = c.relaxation.margin();
   int tests = 0;
-  const WideningOutcome out = relax_with_widening(c.relaxation, c.state, {1, 1}, 2000, c.observer, 0.0, [&](const State& s) {
-    ++tests;
-    ExactFindings found;
-    if (c.gap(s) < m) found.crossing = {{0, 1}};
-    return found;
-  });
+  const WideningOutcome out =
+      relax_with_widening(c.relaxation, c.state, {1, 1}, 2000, c.observer, 0.0, [&](const State& s) {
+        ++tests;
+        ExactFindings found;
+        if (c.gap(s) < m) found.crossing = {{0, 1}};
+        return found;
+      });
   CHECK(out.kept);
   CHECK(out.rounds >= 1);
   CHECK(out.rounds <= 3);
@@ -65,10 +67,11 @@ TEST_CASE("widening rounds: a pair the exact test refuses relaxes again, wider, 
 TEST_CASE("widening rounds: at most three, then the attempt is refused", "[relax][widen]") {
   CloseCubes c;
   int tests = 0;
-  const WideningOutcome out = relax_with_widening(c.relaxation, c.state, {1, 1}, 2000, c.observer, 0.0, [&](const State&) {
-    ++tests;
-    return ExactFindings{{{0, 1}, {1, -1}}};
-  });
+  const WideningOutcome out =
+      relax_with_widening(c.relaxation, c.state, {1, 1}, 2000, c.observer, 0.0, [&](const State&) {
+        ++tests;
+        return ExactFindings{{{0, 1}, {1, -1}}};
+      });
   CHECK_FALSE(out.kept);
   CHECK(out.rounds == 3);
   CHECK(tests == 4);
@@ -78,12 +81,13 @@ TEST_CASE("widening rounds: at most three, then the attempt is refused", "[relax
 TEST_CASE("widening rounds: a crossing beyond the relaxation's reach ends the attempt at once", "[relax][widen]") {
   CloseCubes c;
   int tests = 0;
-  const WideningOutcome out = relax_with_widening(c.relaxation, c.state, {1, 1}, 2000, c.observer, 0.0, [&](const State&) {
-    ++tests;
-    ExactFindings found;
-    found.beyond_reach = true;
-    return found;
-  });
+  const WideningOutcome out =
+      relax_with_widening(c.relaxation, c.state, {1, 1}, 2000, c.observer, 0.0, [&](const State&) {
+        ++tests;
+        ExactFindings found;
+        found.beyond_reach = true;
+        return found;
+      });
   CHECK_FALSE(out.kept);
   CHECK(out.rounds == 0);
   CHECK(tests == 1);
