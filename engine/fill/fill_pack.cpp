@@ -29,6 +29,22 @@ std::uint64_t round_seed(const Params& params, int round) {
   return params.seed ^ (0x9e3779b97f4a7c15ull * static_cast<std::uint64_t>(round + 1));
 }
 
+// The progress a round of stage `name` reports (within the driver's stage):
+// `objects` in the container, all at full size, `added` of them by the
+// round, `volume` their volume.
+Progress round_progress(const Problem& problem, const Observer& observer, const std::string& name, int added,
+                        int objects, double volume) {
+  Progress pg;
+  pg.stage = name;
+  pg.within = observer.stage();
+  pg.iteration = added;
+  pg.full_size = pg.objects = objects;
+  pg.requested = problem.requested();
+  pg.coverage = volume / problem.container_volume;
+  pg.seconds = observer.seconds();
+  return pg;
+}
+
 }  // namespace
 
 const char* pipeline_name(Pipeline pipeline) { return pipeline == Pipeline::kFill ? "fill" : "growth"; }
@@ -61,14 +77,8 @@ State fill_round(const Problem& problem, const State& state, const Params& param
   fill.seed = round_seed(params, round);
   const std::string name = round == 1 ? "fill" : "fill " + std::to_string(round);
   auto progress = [&](const FillProgress& p) {
-    Progress pg;
-    pg.stage = name;
-    pg.within = observer.stage();
-    pg.iteration = p.inserted;
-    pg.full_size = pg.objects = p.fixed + p.inserted;
-    pg.requested = problem.requested();
-    pg.coverage = (fixed_volume + p.volume_added) / problem.container_volume;
-    pg.seconds = observer.seconds();
+    Progress pg =
+        round_progress(problem, observer, name, p.inserted, p.fixed + p.inserted, fixed_volume + p.volume_added);
     pg.detail = std::to_string(p.holes_left) + " holes left, " + std::to_string(p.unplaced) + " candidates left";
     observer.on_progress(pg);
   };
@@ -98,15 +108,7 @@ State deposit_round(const Problem& problem, const State& state, const Params& pa
   deposit_params.seed = round_seed(params, round) ^ 0x94d049bb133111ebull;
   const std::string name = round == 1 ? "deposition" : "deposition " + std::to_string(round);
   auto progress = [&](const DepositProgress& p) {
-    Progress pg;
-    pg.stage = name;
-    pg.within = observer.stage();
-    pg.iteration = p.added;
-    pg.full_size = pg.objects = p.placed;
-    pg.requested = problem.requested();
-    pg.coverage = p.volume / problem.container_volume;
-    pg.seconds = observer.seconds();
-    observer.on_progress(pg);
+    observer.on_progress(round_progress(problem, observer, name, p.added, p.placed, p.volume));
   };
   return deposit(problem, state, deposit_params, observer, progress);
 }

@@ -15,10 +15,9 @@
 using ipack::test::CliRun;
 using ipack::test::run_ipack;
 using ipack::test::TempDir;
+using ipack::test::kScenes;
 
 namespace {
-
-const std::string kScenes = std::string(IPACK_SOURCE_DIR) + "/data/scenes/";
 
 bool mentions(const CliRun& run, const std::string& text) { return run.output.find(text) != std::string::npos; }
 

@@ -10,12 +10,7 @@
 
 using ipack::test::run_ipack;
 using ipack::test::TempDir;
-
-namespace {
-
-const std::string kScenes = std::string(IPACK_SOURCE_DIR) + "/data/scenes/";
-
-}  // namespace
+using ipack::test::kScenes;
 
 TEST_CASE("ipack pack writes a certified layout, meshes and a report", "[pack_cli]") {
   TempDir dir("pack_cli");

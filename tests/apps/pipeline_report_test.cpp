@@ -10,14 +10,8 @@
 
 using ipack::test::run_ipack;
 using ipack::test::TempDir;
-
-namespace {
-
-const std::string kScenes = std::string(IPACK_SOURCE_DIR) + "/data/scenes/";
-
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
-}  // namespace
+using ipack::test::kScenes;
+using ipack::test::has;
 
 TEST_CASE("pack reports the pipeline: growth for a small scene, fill when asked", "[pipeline]") {
   const TempDir dir("pipeline_report");

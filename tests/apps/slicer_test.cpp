@@ -15,10 +15,9 @@
 
 using ipack::test::run_ipack;
 using ipack::test::TempDir;
+using ipack::test::kScenes;
 
 namespace {
-
-const std::string kScenes = std::string(IPACK_SOURCE_DIR) + "/data/scenes/";
 
 bool slicer_installed() { return std::system("command -v prusa-slicer > /dev/null 2>&1") == 0; }
 

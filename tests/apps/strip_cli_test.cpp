@@ -16,10 +16,10 @@
 
 using ipack::test::run_ipack;
 using ipack::test::TempDir;
+using ipack::test::kScenes;
 
 namespace {
 
-const std::string kScenes = std::string(IPACK_SOURCE_DIR) + "/data/scenes/";
 // 6 cubes of side 0.2 and 3 tetrahedra in a 0.5 x 0.5 footprint; a small
 // work limit keeps the run to a few seconds.
 const std::string kStripObjects = "--object " + kScenes + "cube.off:6 --object " + kScenes + "tetrahedron.off:3";

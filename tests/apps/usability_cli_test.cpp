@@ -17,14 +17,8 @@
 namespace fs = std::filesystem;
 using ipack::test::run_ipack;
 using ipack::test::TempDir;
-
-namespace {
-
-const std::string kScenes = std::string(IPACK_SOURCE_DIR) + "/data/scenes/";
-
-bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
-
-}  // namespace
+using ipack::test::kScenes;
+using ipack::test::has;
 
 TEST_CASE("ipack shapes refuses an option its kind does not take, naming both", "[usability]") {
   const TempDir dir("shapes_options");

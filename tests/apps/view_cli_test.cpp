@@ -11,11 +11,10 @@
 
 using ipack::test::run_ipack;
 using ipack::test::TempDir;
+using ipack::test::kScenes;
 namespace fs = std::filesystem;
 
 namespace {
-
-const std::string kScenes = std::string(IPACK_SOURCE_DIR) + "/data/scenes/";
 
 size_t occurrences(const std::string& text, const std::string& what) {
   size_t n = 0;

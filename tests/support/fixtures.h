@@ -82,6 +82,13 @@ struct CliRun {
   std::string output;  ///< stdout and stderr together, in the order written
 };
 
+/// The repository's data/scenes/ folder, with its trailing '/' (an inline
+/// variable: initialized before the constants of any file that includes this).
+inline const std::string kScenes = std::string(IPACK_SOURCE_DIR) + "/data/scenes/";
+
+/// True when `part` occurs in `text` (a run's output, a file's content).
+inline bool has(const std::string& text, const std::string& part) { return text.find(part) != std::string::npos; }
+
 /// Runs the built ipack binary (IPACK_BINARY) through the shell and waits for it.
 /// @param args command-line arguments, already quoted for the shell
 /// @return its exit code and everything it printed

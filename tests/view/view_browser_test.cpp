@@ -16,10 +16,9 @@
 
 using ipack::test::run_ipack;
 using ipack::test::TempDir;
+using ipack::test::kScenes;
 
 namespace {
-
-const std::string kScenes = std::string(IPACK_SOURCE_DIR) + "/data/scenes/";
 
 std::string chromium() {
   const char* path = std::getenv("IPACK_CHROMIUM");
