@@ -244,7 +244,8 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
        {{"initial_coverage", result.placement.coverage_target},
         {"measure", result.placement.hull_measure ? "convex hull volume" : "volume"},
         {"order", p.placement.solid_first ? "most solid shapes first" : "random"},
-        {"chosen_by", p.placement.initial_coverage > 0.0 ? "--initial-coverage" : "scene"}}},
+        {"chosen_by", p.placement.initial_coverage > 0.0 ? "--initial-coverage" : "scene"},
+        {"sparse_convex_scene", result.placement.sparse_convex}}},  // r = 0.4: all convex, candidates <= 0.6 of V(C)
       {"pipeline",
        {{"path", engine::pipeline_name(result.pipeline.pipeline)},
         {"chosen_by", result.pipeline.chosen_by_scene ? "scene" : "--pipeline"},

@@ -30,8 +30,9 @@ constexpr double kSceneCoverage = 0.3;
 constexpr double kConvexSceneCoverage = 0.4;
 constexpr double kConvexSolidity = 0.95;
 constexpr double kSparseScene = 0.6;
-// Solidity classes of the solid-first order (PlacementParams::solid_first).
-constexpr double kSolidityStep = 0.05;
+// Solidity classes of the solid-first order (PlacementParams::solid_first):
+// solidities within this of each other are one class.
+constexpr double kSolidityTolerance = 0.02;
 constexpr int kWeightIterations = 12;
 constexpr int kMaxShrinkSteps = 8;
 // Finest grid tried for the start sites (cells along the longest side).
@@ -75,6 +76,22 @@ Mat3 start_orientation(const Problem& problem, const ObjectState& object, const 
 }
 
 }  // namespace
+
+std::vector<int> solidity_classes(const Problem& problem) {
+  std::vector<int> by_solidity(problem.shapes.size());
+  std::iota(by_solidity.begin(), by_solidity.end(), 0);
+  auto solid = [&](int shape) { return solidity(problem.shapes[shape]); };
+  std::stable_sort(by_solidity.begin(), by_solidity.end(), [&](int a, int b) { return solid(a) > solid(b); });
+  // A gap wider than the tolerance between neighbours in that order starts
+  // the next class. Rounding to a grid instead would split two equal shapes
+  // whose solidities straddle a grid line (e.g. 0.9749 and 0.9751 at 0.05).
+  std::vector<int> rank(problem.shapes.size(), 0);
+  for (size_t k = 1; k < by_solidity.size(); ++k) {
+    const bool gap = solid(by_solidity[k - 1]) - solid(by_solidity[k]) > kSolidityTolerance;
+    rank[by_solidity[k]] = rank[by_solidity[k - 1]] + (gap ? 1 : 0);
+  }
+  return rank;
+}
 
 Mat3 random_rotation(geometry::Rng& rng, double max_angle) {
   // One draw per statement: the order of a constructor's arguments is unspecified.
@@ -190,13 +207,10 @@ std::vector<int> select_for_growth(const Problem& problem, const Params& params,
   std::iota(order.begin(), order.end(), 0);
   geometry::shuffle(order.begin(), order.end(), rng);
   if (params.placement.solid_first) {
-    // Solidities compare rounded to kSolidityStep: shapes about as solid
-    // (all convex ones, whose hull volume differs from the volume by rounding)
-    // stay in random order, not sorted by noise.
-    auto step = [&](int candidate) {
-      return std::round(solidity(problem.shapes[problem.candidates[candidate]]) / kSolidityStep);
-    };
-    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return step(a) > step(b); });
+    const std::vector<int> rank = solidity_classes(problem);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      return rank[problem.candidates[a]] < rank[problem.candidates[b]];
+    });
   }
   const bool hull = params.placement.initial_coverage <= 0.0;
   double candidate_volume = 0.0;
@@ -216,7 +230,7 @@ std::vector<int> select_for_growth(const Problem& problem, const Params& params,
     if (measure + v <= budget) selected.push_back(candidate), measure += v;
   }
   if (selected.empty() && !order.empty()) selected.push_back(order.front());  // r too small for even one object
-  if (stats) stats->coverage_target = r, stats->hull_measure = hull;
+  if (stats) stats->coverage_target = r, stats->hull_measure = hull, stats->sparse_convex = hull && sparse_convex;
   return selected;
 }
 

@@ -17,6 +17,7 @@ struct PlacementStats {
   int selected = 0;               ///< objects selected
   double coverage_target = 0.0;   ///< r used: Σ measure ≤ r·V(C)
   bool hull_measure = false;      ///< the selection counted convex hull volumes (else volumes)
+  bool sparse_convex = false;     ///< scene-chosen r = 0.4: all shapes convex, candidates ≤ 0.6 of V(C)
   int interior_samples = 0;       ///< points of the discrete diagram
   double worst_capacity_error = 0.0;  ///< max_j |cell_j − c_j| / c_j after the last round
   int shrunk = 0;                 ///< objects shrunk below the initial scale to start free of overlaps
@@ -29,12 +30,24 @@ struct PlacementStats {
 /// volumes, so that spindly or branching shapes, which keep room far beyond
 /// their volume from each other, start fewer (issue 11's mixed torus: 113
 /// selected by volume jam and stall; r = 0.15 on volumes tripled the
-/// result). Convex shapes select as in the paper. (Selecting all when the
+/// result). Convex shapes select as in the paper, and more (r = 0.4) when
+/// every shape is convex (solidity ≥ 0.95) and the candidates' volume is at
+/// most 0.6 of the container's: growth brings nearly all of them to full size
+/// there (polyhedra), while a dense scene (fig12: 0.96) jams with 0.4. (Selecting all when the
 /// candidates nearly fill the container was measured and rejected: fig12
 /// with random rotations, 11 / 64 against 34 / 64 at r = 0.3, 180 s.)
 /// At least one candidate is selected.
 std::vector<int> select_for_growth(const Problem& problem, const Params& params, geometry::Rng& rng,
                                    PlacementStats* stats);
+
+/// Solidity class of every shape of `problem` (index into problem.shapes),
+/// 0 for the most solid: shapes sorted by solidity (volume / hull volume)
+/// from the most solid down, each gap wider than 0.02 between neighbours
+/// starts the next class. Shapes whose solidities differ by at most 0.02 so
+/// share a class (a run of such steps may span more), so the solid-first
+/// order keeps equally solid shapes (all convex ones: 1 up to rounding) in
+/// the shuffled order instead of sorting them by float noise.
+std::vector<int> solidity_classes(const Problem& problem);
 
 /// Discrete capacity-constrained power diagram over `points`: sites move to
 /// their cells' centroids (Lloyd), weights are solved so that cell j holds

@@ -31,6 +31,8 @@ TEST_CASE("pack reports the pipeline: growth for a small scene, fill when asked"
   CHECK(g["pipeline"]["chosen_by"] == "scene");
   CHECK(g["pipeline"]["growth_selection"] == 3);
   CHECK(g["params"]["pipeline"] == 0);
+  CHECK(g["selection"]["sparse_convex_scene"] == true);  // 3 cubes of 0.008 in a unit box: r = 0.4
+  CHECK(g["selection"]["initial_coverage"] == 0.4);
 
   const auto filled = run_ipack(scene + "--pipeline 2 -o " + dir.file("f"));
   INFO(filled.output);

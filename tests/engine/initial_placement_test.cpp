@@ -189,6 +189,88 @@ TEST_CASE("the scene-chosen selection takes r = 0.4 for convex shapes in a spars
   CHECK(target(100) == 0.3);  // 0.8 of the box: dense, as fig12
 }
 
+TEST_CASE("the scene-chosen selection keeps r = 0.3 when one shape is not convex, or r is asked for", "[placement]") {
+  auto stats_of = [](int l_pieces, double asked) {
+    Params params;
+    params.placement.initial_coverage = asked;
+    std::vector<ShapeInput> shapes;
+    shapes.push_back({"cube.off", geometry::make_cube(0.2), 40});  // 0.32 of the box
+    if (l_pieces > 0) shapes.push_back({"l.off", geometry::make_l_piece(0.25, 0), l_pieces});
+    auto built = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3::Ones()), std::move(shapes), params);
+    REQUIRE(built.ok());
+    if (l_pieces > 0) REQUIRE(solidity(built.value()->shapes[1]) < 0.95);
+    geometry::Rng rng(1);
+    PlacementStats stats;
+    select_for_growth(*built.value(), params, rng, &stats);
+    return stats;
+  };
+  const PlacementStats convex = stats_of(0, 0.0);
+  CHECK(convex.coverage_target == 0.4);
+  CHECK(convex.sparse_convex);
+  const PlacementStats mixed = stats_of(2, 0.0);  // 2 L-pieces: still sparse (0.34 of the box), not all convex
+  CHECK(mixed.coverage_target == 0.3);
+  CHECK_FALSE(mixed.sparse_convex);
+  const PlacementStats asked = stats_of(0, 0.25);  // --initial-coverage 0.25 on the sparse convex scene
+  CHECK(asked.coverage_target == 0.25);
+  CHECK_FALSE(asked.sparse_convex);
+}
+
+namespace {
+
+// Candidates of shapes "a" and "b" (50 cubes of side 0.2 each, in a unit box)
+// among the first 12 of the solid-first order (r = 0.1 of volume), after
+// setting their solidities by their hull volumes.
+std::pair<int, int> solid_first_pick(double solidity_a, double solidity_b) {
+  Params params;
+  params.placement.initial_coverage = 0.1;
+  std::vector<ShapeInput> shapes;
+  shapes.push_back({"a.off", geometry::make_cube(0.2), 50});
+  shapes.push_back({"b.off", geometry::make_cube(0.2), 50});
+  auto built = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3::Ones()), std::move(shapes), params);
+  REQUIRE(built.ok());
+  Problem& problem = *built.value();
+  problem.shapes[0].hull_volume = problem.shapes[0].volume / solidity_a;
+  problem.shapes[1].hull_volume = problem.shapes[1].volume / solidity_b;
+  geometry::Rng rng(5);
+  int a = 0, b = 0;
+  for (int c : select_for_growth(problem, params, rng, nullptr)) (problem.candidates[c] == 0 ? a : b) += 1;
+  CHECK(a + b == 12);
+  return {a, b};
+}
+
+}  // namespace
+
+TEST_CASE("the solid-first order keeps shapes whose solidities differ by rounding noise in the shuffled order",
+          "[placement]") {
+  // 1 and the next double below it (1 − 1.1e-16): sorted by value, all 12 would be a's.
+  const auto [a, b] = solid_first_pick(1.0, std::nextafter(1.0, 0.0));
+  CHECK(a > 0);
+  CHECK(b > 0);
+  // 0.9751 and 0.9749 straddle a line of a 0.05 grid (0.975): rounding to the
+  // grid would sort them apart, the tolerance keeps them mixed.
+  const auto [high, low] = solid_first_pick(0.9751, 0.9749);
+  CHECK(high > 0);
+  CHECK(low > 0);
+  // A real difference still sorts: 1 before 0.9.
+  const auto [solid, hollow] = solid_first_pick(1.0, 0.9);
+  CHECK(solid == 12);
+  CHECK(hollow == 0);
+}
+
+TEST_CASE("solidity classes split where neighbouring solidities differ by more than 0.02", "[placement]") {
+  Params params;
+  std::vector<ShapeInput> shapes;
+  for (const char* name : {"s0.off", "s1.off", "s2.off", "s3.off", "s4.off"})
+    shapes.push_back({name, geometry::make_cube(0.1), 1});
+  auto built = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3::Ones()), std::move(shapes), params);
+  REQUIRE(built.ok());
+  Problem& problem = *built.value();
+  const std::array<double, 5> solidities = {0.9, 1.0, 0.985, 0.5, 0.97};
+  for (int s = 0; s < 5; ++s) problem.shapes[s].hull_volume = problem.shapes[s].volume / solidities[s];
+  // 1.0, 0.985, 0.97 chain within 0.015 steps: one class; 0.9 and 0.5 each their own.
+  CHECK(solidity_classes(problem) == std::vector<int>{1, 0, 0, 2, 0});
+}
+
 TEST_CASE("the selection takes the most solid shapes first; shapes about as solid stay mixed", "[placement]") {
   // 50 L-pieces (solidity 0.75 or less) and 50 cubes (1) in a unit box; r = 0.1
   // of volume holds 12 cubes.
