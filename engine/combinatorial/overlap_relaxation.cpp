@@ -178,7 +178,12 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, const Scorin
   const double ceiling = scoring.ceiling;
   // The margin beyond the asked clearances: a shortfall of at most
   // kSettledShare of the margin still keeps them. A widened term asks its
-  // factor times the margin, and its shortfall counts in units of that.
+  // factor times the margin, and its shortfall counts in length units like
+  // any other: settled is then within kSettledShare of the plain margin of
+  // the widened one. (Counted in units of the widened margin, a pair widened
+  // 2.5× settled 0.625 margins apart, where the grids of the mixed scene's
+  // sharp parts read up to 1.3 margins for points exactly inside: the
+  // widening round started settled and moved nothing.)
   const double margin = scoring.margin;
   auto pair_factor = [&](int i, int j) {
     return scoring.widen ? scoring.widen->pair[static_cast<std::size_t>(i) * n + j] : 1.0;
@@ -238,7 +243,7 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, const Scorin
           const double ww = weights ? w * weights->wall[i] : w;
           t.energy += ww * short_by * short_by;
           t.wall_energy += w * short_by * short_by;
-          t.worst = std::max(t.worst, short_by / wall_factor);
+          t.worst = std::max(t.worst, short_by);
           de += 2.0 * ww * short_by * outward;
         };
         Vec3 g;
@@ -259,7 +264,7 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, const Scorin
         const double ww = weights ? w * weights->pair[static_cast<std::size_t>(i) * n + near[k]] : w;
         t.energy += ww * short_by * short_by;
         t.pushes[k].energy += w * short_by * short_by;
-        t.worst = std::max(t.worst, short_by / near_factor[k]);
+        t.worst = std::max(t.worst, short_by);
         const Vec3 dp = -2.0 * ww * short_by * (b.rotation * g);  // dE/dp through b's field
         de += dp;
         t.pushes[k].force -= dp;

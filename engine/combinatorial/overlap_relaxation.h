@@ -35,7 +35,7 @@ struct WidenedPair {
 struct RelaxationResult {
   State state;          ///< the objects after relaxation (contacts of moved ones cleared)
   double energy = 0.0;  ///< Σ weight · shortfall² at the end (0: every sample keeps the margin)
-  double deepest = 0.0; ///< the largest shortfall of one sample, length units (0 when energy is 0)
+  double deepest = 0.0; ///< the largest shortfall of one sample, length units, widened terms' included (0 when energy is 0)
   bool settled = false; ///< no sample deeper than 3/4 of the margin into another surface's margin
   int evaluations = 0;
 };
@@ -82,8 +82,10 @@ class OverlapRelaxation {
   /// @param margin the clearance asked between surfaces in this relaxation,
   ///        at most margin() (0: margin()); a smaller one where the room is tight
   /// @param widened pairs the exact test found crossing where the grids saw
-  ///        none (thin parts between samples): each asks `factor` times the
-  ///        margin, and counts as settled a quarter of that apart
+  ///        none (the grids' trilinear error at sharp edges reaches the
+  ///        margin; thin parts between samples): each asks `factor` times the
+  ///        margin, and counts as settled within 3/4 of the plain margin of
+  ///        that (factor − 3/4 margins apart as far as the grids tell)
   RelaxationResult relax(const State& state, const std::vector<char>& movable, int max_evaluations,
                          Observer* observer = nullptr, double ceiling = kNoCeiling, double margin = 0.0,
                          const std::vector<WidenedPair>& widened = {}) const;
@@ -108,8 +110,8 @@ class OverlapRelaxation {
     double margin = 0.0;                ///< the clearance asked (margin_ or less)
   };
   /// The energy of `bodies` and optionally its gradient (world force and
-  /// torque per body), the deepest shortfall (in units of each term's
-  /// margin factor) and each pair's unweighted share. Terms between two
+  /// torque per body), the deepest shortfall (length units, a widened
+  /// term's too) and each pair's unweighted share. Terms between two
   /// held bodies are left out.
   double evaluate(const std::vector<Body>& bodies, const Scoring& scoring, std::vector<Vec3>* force,
                   std::vector<Vec3>* torque, double* deepest, Penalties* overlap) const;

@@ -123,8 +123,31 @@ TEST_CASE("a widened pair relaxes to its wider margin; the others keep theirs", 
   CHECK(wide.settled);
   const double gap = geometry::surface_distance(placed_object(*problem, wide.state.objects[0]),
                                                 placed_object(*problem, wide.state.objects[1]), 1.0);
-  // Settled means no sample deeper than 3/4 of its margin: 4 m − 3 m apart.
-  CHECK(gap >= 0.99 * m);
+  // Settled means no sample deeper than 3/4 of the plain margin into the
+  // pair's four: 4 m − 3/4 m apart (not 4 m − 3 m: then a pair widened 2.5×
+  // settled 0.625 m apart, inside the grids' error at sharp edges, and its
+  // widening round moved nothing).
+  CHECK(gap >= 3.2 * m);
+  CHECK(wide.deepest <= 0.75 * m);
+}
+
+TEST_CASE("a widened pair the grids read as settled for the plain margin moves apart", "[relax]") {
+  const auto problem = cubes_in_unit_box(0.4, 2);
+  REQUIRE(problem);
+  const OverlapRelaxation relaxation(*problem, 24, 0.08, 0.01);
+  const double m = relaxation.margin();
+  State state;
+  // Faces 1.2 margins apart: what the mixed scene's crossing pairs read
+  // (grid values of 0.4–1.3 margins at points exactly inside a sharp part).
+  // Widened 2.5×, the pair must not count as settled where it stands.
+  state.objects = {cube_at(0, Vec3(0.25, 0.5, 0.5)), cube_at(1, Vec3(0.65 + 1.2 * m, 0.5, 0.5))};
+  const RelaxationResult wide = relaxation.relax(state, {1, 1}, 2000, nullptr, OverlapRelaxation::kNoCeiling, 0.0,
+                                                 {WidenedPair{0, 1, 2.5}});
+  CHECK(wide.settled);
+  CHECK(wide.evaluations > 1);
+  const double gap = geometry::surface_distance(placed_object(*problem, wide.state.objects[0]),
+                                                placed_object(*problem, wide.state.objects[1]), 1.0);
+  CHECK(gap >= 1.7 * m);
 }
 
 TEST_CASE("crossing_pairs names each crossing pair and the container", "[relax]") {
