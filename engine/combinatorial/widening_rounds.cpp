@@ -8,7 +8,9 @@ namespace {
 // Rounds and the factor by which each asks more (session 11, insertion by
 // relaxation): on the mixed torus (work 15,000, seed 1) 54 of 94 attempts
 // settled with a crossing, against 21 kept; with the rounds 29 kept, 23 of
-// them rescued.
+// them rescued. 6 rounds instead of 3 (session 12, before widened pairs
+// settled in the plain margin) gained on the polyhedra (median 72 -> 76 of
+// 80) but cost fig12 seed 1 65 % more work; not measured since.
 constexpr int kWidenRounds = 3;
 constexpr double kWidenFactor = 2.5;
 

@@ -1,9 +1,10 @@
 #pragma once
 // A relaxation followed by the exact test, with widening rounds: a
-// relaxation can settle with two thin parts crossing between the samples (or
-// inside a voxel of the grids), which the exact test refuses; then the pairs
-// it found crossing relax again, from there, asking a wider margin, which the
-// grids can see. Shared by insertion by relaxation (relaxed_insertion.h) and
+// relaxation can settle with two parts crossing where the distance grids
+// read them apart (their trilinear error at sharp edges and thin parts
+// reaches about one margin: BENCHMARKS.md "Session 12, why relaxed pairs
+// still cross"), which the exact test refuses; then the pairs it found
+// crossing relax again, from there, asking a wider margin than that error. Shared by insertion by relaxation (relaxed_insertion.h) and
 // `ipack fill --move near` (engine/fill/near_insertion.h), which differ only
 // in their exact test.
 
