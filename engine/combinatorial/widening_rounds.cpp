@@ -8,9 +8,10 @@ namespace {
 // Rounds and the factor by which each asks more (session 11, insertion by
 // relaxation): on the mixed torus (work 15,000, seed 1) 54 of 94 attempts
 // settled with a crossing, against 21 kept; with the rounds 29 kept, 23 of
-// them rescued. 6 rounds instead of 3 (session 12, before widened pairs
-// settled in the plain margin) gained on the polyhedra (median 72 -> 76 of
-// 80) but cost fig12 seed 1 65 % more work; not measured since.
+// them rescued. 6 rounds instead of 3 gained on the polyhedra (session 12,
+// before widened pairs settled in the plain margin: median 72 -> 76 of 80)
+// and a little on the mixed torus with it (28.35 -> 29.00 %), but cost
+// fig12 seed 1 65 % more work, not re-measured with the settle rule.
 constexpr int kWidenRounds = 3;
 constexpr double kWidenFactor = 2.5;
 

@@ -26,6 +26,12 @@ ObjectState cube_at(int candidate, const Vec3& centre, double angle = 0.0) {
   return o;
 }
 
+// The exact gap between the surfaces of objects 0 and 1 of `state`.
+double gap_between_first_two(const Problem& problem, const State& state) {
+  return geometry::surface_distance(placed_object(problem, state.objects[0]), placed_object(problem, state.objects[1]),
+                                    1.0);
+}
+
 }  // namespace
 
 TEST_CASE("relaxation separates two overlapping cubes inside the box", "[relax]") {
@@ -121,8 +127,7 @@ TEST_CASE("a widened pair relaxes to its wider margin; the others keep theirs", 
   const RelaxationResult wide = relaxation.relax(state, {1, 1}, 2000, nullptr, OverlapRelaxation::kNoCeiling, 0.0,
                                                  {WidenedPair{0, 1, 4.0}});
   CHECK(wide.settled);
-  const double gap = geometry::surface_distance(placed_object(*problem, wide.state.objects[0]),
-                                                placed_object(*problem, wide.state.objects[1]), 1.0);
+  const double gap = gap_between_first_two(*problem, wide.state);
   // Settled means no sample deeper than 3/4 of the plain margin into the
   // pair's four: 4 m − 3/4 m apart (not 4 m − 3 m: then a pair widened 2.5×
   // settled 0.625 m apart, inside the grids' error at sharp edges, and its
@@ -145,8 +150,7 @@ TEST_CASE("a widened pair the grids read as settled for the plain margin moves a
                                                  {WidenedPair{0, 1, 2.5}});
   CHECK(wide.settled);
   CHECK(wide.evaluations > 1);
-  const double gap = geometry::surface_distance(placed_object(*problem, wide.state.objects[0]),
-                                                placed_object(*problem, wide.state.objects[1]), 1.0);
+  const double gap = gap_between_first_two(*problem, wide.state);
   CHECK(gap >= 1.7 * m);
 }
 
