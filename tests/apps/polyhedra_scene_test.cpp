@@ -4,6 +4,7 @@
 #include "geometry/convex_hull.h"
 #include "geometry/mesh.h"
 #include "geometry/mesh_check.h"
+#include "support/fixtures.h"
 
 #include <catch2/catch.hpp>
 #include <nlohmann/json.hpp>
@@ -15,7 +16,7 @@
 
 namespace {
 
-const std::string kDir = std::string(IPACK_SOURCE_DIR) + "/data/scenes/polyhedra/";
+const std::string kDir = ipack::test::kScenes + "polyhedra/";
 
 struct SceneObject {
   std::string mesh;  ///< path

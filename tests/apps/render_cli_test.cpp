@@ -39,7 +39,7 @@ Picture read_png(const std::string& path) {
 
 // One cube of side 0.4 centred at (0.25, -0.25, 0) in the box [-0.5, 0.5]^3.
 std::string one_cube_layout(const TempDir& dir) {
-  dir.write("box.off", ipack::test::read_text(std::string(IPACK_SOURCE_DIR) + "/data/scenes/box.off"));
+  dir.write("box.off", ipack::test::read_text(ipack::test::kScenes + "box.off"));
   REQUIRE(run_ipack("shapes cube --size 0.4 --out " + dir.file("cube.off")).exit_code == 0);
   ipack::engine::Layout layout;
   layout.container_mesh = "box.off";

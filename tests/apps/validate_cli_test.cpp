@@ -121,7 +121,7 @@ TEST_CASE("ipack validate FILE.3mf --container: a build certified as written", "
 
 TEST_CASE("ipack pack's packed.3mf can be validated as written", "[validate_cli]") {
   const ipack::test::TempDir tmp("validate_cli_packed");
-  const std::string scenes = std::string(IPACK_SOURCE_DIR) + "/data/scenes/";
+  const std::string& scenes = ipack::test::kScenes;
   const std::string out = tmp.file("out");
   const auto pack = ipack::test::run_ipack("pack --container " + scenes + "box.off --object " + scenes +
                                            "cube.off:6 --iterations 2 --regrow-rounds 1 --quiet --seed 3 --out " + out);
