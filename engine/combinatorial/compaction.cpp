@@ -15,13 +15,13 @@ constexpr double kSettled = 0.01;
 }  // namespace
 
 State compact(const Problem& problem, const State& state, const Vec3& direction, int iterations, const Params& params,
-              Observer& observer) {
+              Observer& observer, const StageBudget& budget) {
   State cur = state;
   if (cur.objects.empty() || direction.isZero(0.0)) return cur;
   GrowthStepOptions options;
   options.barrier = 1.0;
   options.drift = direction.normalized();
-  for (int it = 0; it < iterations; ++it) {
+  for (int it = 0; it < iterations && !observer.exhausted(budget); ++it) {
     GrowthStats gs;
     State next = grow_step(problem, cur, options, params, observer, &gs);
     double moved = 0.0;  // largest move relative to the object's radius

@@ -13,11 +13,13 @@ namespace ipack::engine {
 
 /// Up to `iterations` growth steps at barrier 1 with GrowthStepOptions::drift
 /// = `direction` (objects below full size keep growing), stopping early when
-/// no object moved by more than 1 % of its radius. Progress per step (stage
-/// "compaction").
+/// no object moved by more than 1 % of its radius, or when the caller's
+/// `budget` is used up (a hole-filling turn's share: a step there costs 1-2 s
+/// on the mixed scenes, ten of them most of the turn). Progress per step
+/// (stage "compaction").
 /// @param state an intersection-free state
 /// @return an intersection-free state with the same objects, none smaller
 State compact(const Problem& problem, const State& state, const Vec3& direction, int iterations, const Params& params,
-              Observer& observer);
+              Observer& observer, const StageBudget& budget = {});
 
 }  // namespace ipack::engine

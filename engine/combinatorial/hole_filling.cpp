@@ -230,8 +230,11 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
     // Objects at full size settle downward first: the room spread evenly
     // between them gathers at the top into holes that can take an object.
     if (params.fill.compaction_steps > 0) {
-      cur = compact(problem, cur, Vec3(0, 0, -1), params.fill.compaction_steps, params, observer);
-      if (observer.should_stop()) break;
+      // The turn's share is checked per step, not only per round: on the
+      // mixed torus a round's ten steps took 15 s and the turn, checked
+      // between rounds, 40.6 s of a 20 s share.
+      cur = compact(problem, cur, Vec3(0, 0, -1), params.fill.compaction_steps, params, observer, budget);
+      if (observer.should_stop() || observer.exhausted(budget)) break;
     }
     // Holes that can take the smallest unplaced object, largest first,
     // pairwise apart, away from those that failed before: the state there
@@ -264,6 +267,7 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
     bool short_alone = false;
     if (batch == 1) {
       for (const Hole& hole : holes) {
+        if (observer.exhausted(budget)) break;  // a probe is 12 growth steps
         Insertion probe = insert(problem, cur, {hole}, rng, params, observer, screening);
         if (probe.newcomers.empty()) continue;
         tried.push_back(hole);

@@ -53,7 +53,8 @@ struct ScreenCounts {
 /// candidate fits the largest hole, or — without a time or work limit, or
 /// as a turn — after params.fill.max_failures rounds in a row without gain.
 /// @param turn_share given: the call is one of the driver's insertion turns
-///        and also ends when it has used this share of the budget left at its start
+///        and also ends when it has used this share of the budget left at its start,
+///        checked before each compaction step and each probe (not only between rounds)
 /// @param state an intersection-free state
 /// @param screen optional: the call's feasibility screen counts are added to it
 /// @return an intersection-free state with at least the full-size objects of `state`

@@ -1,6 +1,7 @@
 #include "engine/combinatorial/hole_filling.h"
 #include "engine/continuous/overlap_guard.h"
 #include "engine/object_geometry.h"
+#include "engine/work_units.h"
 #include "geometry/shapes.h"
 
 #include "support/fixtures.h"
@@ -71,6 +72,34 @@ TEST_CASE("hole filling as a turn stops at its share of the budget; called alone
   const State filled = fill_holes(*problem, state, params, alone, std::nullopt);
   CHECK(count_full_size(filled) >= 2);
   CHECK(alone.work() > 0);
+}
+
+TEST_CASE("hole filling as a turn whose share is spent mid-round stops within one growth step", "[fill]") {
+  // The big cube high in the box: compaction has steps to make (it settles
+  // downward), then the small cubes' probes would follow. A share of one
+  // growth step's work ends the turn after the first compaction step; the
+  // share was checked only between rounds, so the whole round ran (on the
+  // mixed torus 40.6 s of a 20 s share).
+  auto problem = test::box_with_cubes(0.5, 0.3, 3);
+  REQUIRE(problem);
+  State state;
+  state.objects.push_back({0, 0, {1.0, geometry::Mat3::Identity(), Vec3(0.5, 0.5, 0.7)}});
+  state.unplaced = {1, 2, 3};
+  Params params;
+  params.lod.edge_ratios = {};
+  constexpr long long kLimit = 1000000;
+  Observer turn;
+  turn.set_work_limit(kLimit);
+  const State out = fill_holes(*problem, state, params, turn, double(kWorkPerGrowthStep) / double(kLimit));
+  CHECK(turn.work() > 0);
+  CHECK(turn.work() <= kWorkPerGrowthStep);
+  CHECK(out.objects.size() == 1);
+  CHECK(out.objects.front().pose.scale == 1.0);
+  // Unbounded, the same call runs a round: compaction steps and probes.
+  Observer alone;
+  alone.set_work_limit(kLimit);
+  fill_holes(*problem, state, params, alone, std::nullopt);
+  CHECK(alone.work() > 2 * kWorkPerGrowthStep);
 }
 
 TEST_CASE("hole filling is off with zero failures allowed", "[fill]") {
