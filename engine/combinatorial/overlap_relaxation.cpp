@@ -39,6 +39,28 @@ constexpr double kSurfaceWeight = 1.0 / (2.0 * kInteriorSpacing * kInteriorSpaci
 constexpr double kSettledShare = 0.75;
 // Rounds of raised weights on the pairs that still overlap.
 constexpr int kGuidedRounds = 4;
+// A shape's grid is refined (voxel halved, up to kGridRefinements times)
+// while the 99th percentile of what it reads at kSurfaceProbes points of the
+// shape's surface (where the distance is 0) exceeds kSurfaceErrorShare of the
+// margin: trilinear reads at sharp edges and thin parts lie outside, and a
+// point that reads a margin out may be exactly inside. At 24 voxels per
+// radius the mixed scene's anchor, cactus, dino, rotor and spool read
+// 1.1-1.6 margins at the 99th percentile (knot1 0.33), at 48 0.4-0.6.
+constexpr int kGridRefinements = 1;
+constexpr int kSurfaceProbes = 4000;
+constexpr double kSurfaceErrorShare = 0.5;
+
+// The 99th percentile of the grid's reads at `probes` (points on the
+// surface it was built from), 0 when they read inside.
+double surface_overread(const vdb::DistanceGrid& grid, const std::vector<Vec3>& probes) {
+  if (probes.empty()) return 0.0;
+  std::vector<double> reads;
+  reads.reserve(probes.size());
+  for (const Vec3& p : probes) reads.push_back(std::max(0.0, grid.value(p, nullptr)));
+  const auto at = reads.begin() + static_cast<std::ptrdiff_t>(0.99 * (reads.size() - 1));
+  std::nth_element(reads.begin(), at, reads.end());
+  return *at;
+}
 
 Mat3 cross_matrix(const Vec3& w) {
   Mat3 m;
@@ -77,11 +99,19 @@ OverlapRelaxation::OverlapRelaxation(const Problem& problem, double voxels_per_r
   item_gap_ = problem.asked_clearance();
   wall_gap_ = problem.asked_wall_clearance();
   for (const Shape& shape : problem.shapes) {
-    const double h = shape.radius / voxels_per_radius;
     // Exact to the margin outside, through the whole inside (a sample may
     // arrive deep inside a newcomer put at full size into a gap).
-    grids_.emplace_back(shape.mesh, h, margin_ + item_gap_ + 2.0 * h, shape.radius, interrupted);
-    if (grids_.back().empty()) return;  // interrupted
+    const std::vector<Vec3> probes = geometry::random_surface_points(shape.mesh, kSurfaceProbes, 0x5eedull);
+    double h = shape.radius / voxels_per_radius;
+    vdb::DistanceGrid grid(shape.mesh, h, margin_ + item_gap_ + 2.0 * h, shape.radius, interrupted);
+    for (int refined = 0; refined < kGridRefinements && !grid.empty() &&
+                          surface_overread(grid, probes) > kSurfaceErrorShare * margin_;
+         ++refined) {
+      h *= 0.5;
+      grid = vdb::DistanceGrid(shape.mesh, h, margin_ + item_gap_ + 2.0 * h, shape.radius, interrupted);
+    }
+    if (grid.empty()) return;  // interrupted
+    grids_.push_back(std::move(grid));
     const double spacing = sample_spacing * shape.radius;
     // The solver's finest level (a proxy of a high-resolution input): the
     // grid above is the original's, so the samples need only its spacing.

@@ -44,7 +44,11 @@ class OverlapRelaxation {
  public:
   /// Builds a distance grid and surface samples per shape and one for the
   /// container (none for an axis-aligned box container, whose distance is
-  /// exact): `voxels_per_radius` grid points per bounding radius,
+  /// exact): `voxels_per_radius` grid points per bounding radius (twice
+  /// that for a shape whose grid at that resolution reads its own surface
+  /// more than half the margin outside at the 99th percentile: sharp edges
+  /// and thin parts, where the exact test would find crossings the grid
+  /// does not see),
   /// samples `sample_spacing` bounding radii apart; the margin is
   /// `margin` times the smallest shape's bounding radius.
   /// @param observer optional: at observer->interrupted() the construction
@@ -93,6 +97,8 @@ class OverlapRelaxation {
   static constexpr double kNoCeiling = std::numeric_limits<double>::infinity();
 
   double margin() const { return margin_; }
+  /// The spacing of shape `shape`'s distance grid (see the constructor).
+  double grid_voxel(int shape) const { return grids_[shape].voxel_size(); }
 
  private:
   struct Body;

@@ -8,6 +8,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <cmath>
+
 using namespace ipack;
 using namespace ipack::engine;
 using geometry::Mat3;
@@ -152,6 +154,49 @@ TEST_CASE("a widened pair the grids read as settled for the plain margin moves a
   CHECK(wide.evaluations > 1);
   const double gap = gap_between_first_two(*problem, wide.state);
   CHECK(gap >= 1.7 * m);
+}
+
+TEST_CASE("a thin plate's distance grid is refined; a sphere's keeps the asked resolution", "[relax]") {
+  // The plate (0.012 thick) is thinner than its 24-per-radius voxel (0.018):
+  // trilinear reads at its faces lie several margins outside, and points
+  // inside it read outside. The sphere's grid reads its surface within half
+  // a margin.
+  engine::Params params;
+  params.lod.edge_ratios = {};
+  auto pr = engine::build_problem(
+      "box.off", geometry::make_box(Vec3::Zero(), Vec3::Constant(1.0)),
+      {{"plate.off", geometry::make_box(Vec3(-0.3, -0.3, -0.006), Vec3(0.3, 0.3, 0.006)), 1},
+       {"sphere.off", geometry::make_sphere(0.2, 48, 24), 1}},
+      params);
+  REQUIRE(pr.ok());
+  const Problem& problem = *pr.value();
+  const OverlapRelaxation relaxation(problem, 24, 0.08, 0.01);
+  CHECK(relaxation.grid_voxel(0) == Approx(problem.shapes[0].radius / 48));
+  CHECK(relaxation.grid_voxel(1) == Approx(problem.shapes[1].radius / 24));
+}
+
+TEST_CASE("two thin plates the coarse grid reads apart though one sinks into the other end apart exactly",
+          "[relax]") {
+  // Plate B stands on plate A, its lower face 0.004 inside A (0.012 thick).
+  // At 24 voxels per radius (voxel 0.018, thicker than the plate) A's grid
+  // reads the points inside it as outside, and B's grid A's points under
+  // its foot: the relaxation counts the pair as settled while the exact test
+  // finds it crossing. The refined grids (voxel 0.009) see the sunk foot.
+  engine::Params params;
+  params.lod.edge_ratios = {};
+  auto pr = engine::build_problem(
+      "box.off", geometry::make_box(Vec3::Zero(), Vec3::Constant(1.0)),
+      {{"plate.off", geometry::make_box(Vec3(-0.3, -0.3, -0.006), Vec3(0.3, 0.3, 0.006)), 2}}, params);
+  REQUIRE(pr.ok());
+  const Problem& problem = *pr.value();
+  State state;
+  state.objects = {cube_at(0, Vec3(0.5, 0.5, 0.3)), cube_at(1, Vec3(0.5, 0.5, 0.3 + 0.006 - 0.004 + 0.3))};
+  state.objects[1].pose.rotation = Eigen::AngleAxisd(M_PI / 2, Vec3::UnitX()).toRotationMatrix();
+  REQUIRE(crossing_pairs(problem, state, {1, 1}) == std::vector<std::pair<int, int>>{{0, 1}});
+  const OverlapRelaxation relaxation(problem, 24, 0.08, 0.01);
+  const RelaxationResult r = relaxation.relax(state, {1, 1}, 2000);
+  CHECK(r.settled);
+  CHECK(crossing_pairs(problem, r.state, {1, 1}).empty());
 }
 
 TEST_CASE("crossing_pairs names each crossing pair and the container", "[relax]") {
