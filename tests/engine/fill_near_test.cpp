@@ -100,17 +100,21 @@ TEST_CASE("fill --move near: the near items shift, the newcomer goes in, the far
 
 TEST_CASE("fill --move near: a relaxation the exact test refuses relaxes again, wider, and goes in",
           "[fill][near][widen]") {
-  // Samples half a bounding radius apart and a margin of 0.01 radii: the
-  // relaxation settles with a vertex of the coarse sphere across a cube's
-  // face between the samples (the exact test refuses it); the widening
-  // rounds (widening_rounds.h) push the pair apart until it passes, in the
-  // first attempt. Without them that attempt fails and another is needed.
+  // Samples half a bounding radius apart, a margin of 0.01 radii and coarse
+  // grids (12 voxels per radius asked, before OverlapRelaxation's refinement):
+  // the relaxation settles with a vertex of the coarse sphere across a
+  // cube's face (the exact test refuses it); the widening rounds
+  // (widening_rounds.h) push the pair apart until it passes, in the first
+  // attempt. Without them that attempt fails and another is needed. (At 24
+  // asked, the refined grids read the vertex and the first relaxation
+  // already passes.)
   Row row(8);
   FillLayoutParams fill;
   fill.move_near = true;
   fill.near_margin = 0.01;
   Params params = test::box_scene_params();
   params.relax.sample_spacing = 0.5;
+  params.relax.voxels_per_radius = 12;
   FillLayoutResult result = run(row, fill, params);
   CHECK(result.near_attempts == 1);
   CHECK(result.near_rescued == 1);
