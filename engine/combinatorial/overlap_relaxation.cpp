@@ -39,6 +39,10 @@ constexpr double kSurfaceWeight = 1.0 / (2.0 * kInteriorSpacing * kInteriorSpaci
 constexpr double kSettledShare = 0.75;
 // Rounds of raised weights on the pairs that still overlap.
 constexpr int kGuidedRounds = 4;
+// The broad phase skips a lookup only when its bound clears the margin by
+// this much (length, rest coordinates): a trilinear value may round a few
+// ulps below the least of its grid points.
+constexpr double kBoundSlack = 1e-9;
 
 Mat3 cross_matrix(const Vec3& w) {
   Mat3 m;
@@ -82,6 +86,7 @@ OverlapRelaxation::OverlapRelaxation(const Problem& problem, double voxels_per_r
     // arrive deep inside a newcomer put at full size into a gap).
     grids_.emplace_back(shape.mesh, h, margin_ + item_gap_ + 2.0 * h, shape.radius, interrupted);
     if (grids_.back().empty()) return;  // interrupted
+    bounds_.emplace_back(grids_.back());
     const double spacing = sample_spacing * shape.radius;
     // The solver's finest level (a proxy of a high-resolution input): the
     // grid above is the original's, so the samples need only its spacing.
@@ -114,6 +119,7 @@ OverlapRelaxation::OverlapRelaxation(const Problem& problem, double voxels_per_r
   const double wall_margin = margin_ + wall_gap_;
   container_grid_ = vdb::DistanceGrid(problem.container, h, largest + wall_margin,
                                       1.1 * largest + wall_margin + 2.0 * h, interrupted);
+  container_bounds_ = GridBounds(container_grid_);
   ready_ = !container_grid_.empty();
 }
 
@@ -246,9 +252,13 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, const Scorin
           t.worst = std::max(t.worst, short_by);
           de += 2.0 * ww * short_by * outward;
         };
-        Vec3 g;
-        const double inside = -container_distance(p, &g);
-        wall_term(inside, g);
+        // Broad phase: a sample whose block of the container's grid lies
+        // deeper than the wall margin has no wall term (a box reads exactly).
+        if (box_ || container_bounds_.upper_at(p) + kBoundSlack > -mw) {
+          Vec3 g;
+          const double inside = -container_distance(p, &g);
+          wall_term(inside, g);
+        }
         wall_term(ceiling - p.z(), Vec3::UnitZ());
       }
       for (std::size_t k = 0; k < near.size(); ++k) {
@@ -256,9 +266,12 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, const Scorin
         const double m = near_factor[k] * margin + item_gap_;
         const Vec3 r = p - b.position;
         if (r.squaredNorm() >= (b.reach + m) * (b.reach + m)) continue;
+        const Vec3 rest = b.rotation.transpose() * r / b.scale + problem_.shapes[b.shape].centroid;
+        // Broad phase: where b's grid reads at least the margin in the
+        // whole block around the sample, the lookup would add no term.
+        if (b.scale * (bounds_[b.shape].lower_at(rest) - kBoundSlack) >= m) continue;
         Vec3 g;
-        const double d =
-            b.scale * grids_[b.shape].value(b.rotation.transpose() * r / b.scale + problem_.shapes[b.shape].centroid, &g);
+        const double d = b.scale * grids_[b.shape].value(rest, &g);
         if (d >= m) continue;
         const double short_by = m - d;
         const double ww = weights ? w * weights->pair[static_cast<std::size_t>(i) * n + near[k]] : w;

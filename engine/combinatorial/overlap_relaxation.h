@@ -14,6 +14,7 @@
 // overlap-minimization moves of irregular nesting), where growth in fixed
 // cells cannot.
 
+#include "engine/combinatorial/grid_bounds.h"
 #include "engine/observer.h"
 #include "engine/problem.h"
 #include "engine/state.h"
@@ -132,9 +133,11 @@ class OverlapRelaxation {
 
   const Problem& problem_;
   std::vector<vdb::DistanceGrid> grids_;          ///< per shape, rest coordinates
+  std::vector<GridBounds> bounds_;                ///< per shape, of grids_: the broad phase of a sample's pair terms
   std::vector<std::size_t> surface_counts_;       ///< per shape: how many of samples_ lie on the surface
   std::vector<std::vector<Vec3>> samples_;        ///< per shape: surface samples, then interior points; rest coordinates minus the centroid
   vdb::DistanceGrid container_grid_;             ///< exact to the largest radius inside, so a body's centre tells whether any sample can reach the wall
+  GridBounds container_bounds_;                  ///< of container_grid_: the broad phase of a sample's wall term
   std::optional<geometry::Box3> box_;            ///< the container when it is an axis-aligned box (then no grid)
   double margin_ = 0.0;
   /// The asked clearances (Problem::asked_clearance, asked_wall_clearance):

@@ -59,7 +59,6 @@ std::vector<char> neighbourhood(const Problem& problem, const State& state, int 
   return movable;
 }
 
-
 // The unplaced candidates' shapes, largest volume first.
 std::vector<int> unplaced_shapes(const Problem& problem, const State& state) {
   std::vector<int> shapes;
@@ -84,7 +83,7 @@ std::optional<State> relax_and_check(const Problem& problem, const State& before
   const double margin = relaxation_margin(problem, trial, j, relaxation.margin());
   const WideningOutcome outcome = relax_with_widening(
       relaxation, trial, movable, params.relax.max_evaluations, observer, margin,
-      [&](const State& relaxed) { return ExactFindings{crossing_pairs(problem, relaxed, movable)}; });
+      [&](const State& relaxed) { return ExactFindings{crossing_pairs(problem, relaxed, objects_moved(trial, relaxed, j))}; });
   const RelaxationResult& relaxed = outcome.relaxed;
   const bool kept = outcome.kept;
   const int evaluations = outcome.evaluations, rounds = outcome.rounds;
@@ -188,6 +187,19 @@ NewcomerStart with_newcomer(const Problem& problem, const State& state, int shap
 }
 
 }  // namespace
+
+std::vector<char> objects_moved(const State& trial, const State& relaxed, int j) {
+  // A rotation the relaxation hands back unmoved differs from its start
+  // only by the rounding of its orthonormalization.
+  constexpr double kRoundingOnly = 1e-12;
+  std::vector<char> moved(relaxed.objects.size(), 0);
+  for (std::size_t k = 0; k < relaxed.objects.size(); ++k) {
+    const geometry::ScaledPose &a = trial.objects[k].pose, &b = relaxed.objects[k].pose;
+    moved[k] = static_cast<int>(k) == j || a.scale != b.scale || a.position != b.position ||
+               (a.rotation - b.rotation).cwiseAbs().maxCoeff() > kRoundingOnly;
+  }
+  return moved;
+}
 
 // The free share φ of the ball of kFreeSpaceReach radii around object j
 // (lattice points inside the container and outside every object, by the

@@ -9,6 +9,8 @@
 #include "engine/problem.h"
 #include "engine/state.h"
 
+#include <vector>
+
 namespace ipack::engine {
 
 /// The clearance a relaxation that changes object j asks (issue 11 §3): the
@@ -17,6 +19,16 @@ namespace ipack::engine {
 /// neighbours if the free share of the ball of two bounding radii around it
 /// were spread evenly over the surfaces of such objects.
 double relaxation_margin(const Problem& problem, const State& state, int j, double margin);
+
+/// The objects of `relaxed` whose pose differs from `trial`'s (a rotation
+/// by more than rounding), and j (the object the attempt changed): what an
+/// attempt's exact test checks against every object. The state an attempt
+/// starts from is intersection-free, and of the kMovers neighbours L-BFGS
+/// moves only those the overlap reaches (the others' gradient is exactly
+/// zero): on the mixed torus the exact test of all of them cost as much as
+/// the relaxation (issue 11).
+/// @param trial the state relaxed (the same objects as `relaxed`)
+std::vector<char> objects_moved(const State& trial, const State& relaxed, int j);
 
 /// First every object below full size, largest first, is set to full size
 /// where it is and it and its 64 nearest objects relax; kept if that succeeds (below),

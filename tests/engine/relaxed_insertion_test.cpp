@@ -1,4 +1,5 @@
 #include "engine/combinatorial/relaxed_insertion.h"
+#include "engine/combinatorial/overlap_relaxation.h"
 #include "engine/object_geometry.h"
 #include "engine/pack.h"
 #include "engine/validate.h"
@@ -79,4 +80,28 @@ TEST_CASE("insertion by relaxation returns at once when time is up", "[relax]") 
   const State out = insert_by_relaxation(*problem, state, params, observer);
   CHECK(out.objects.empty());
   CHECK(out.unplaced == state.unplaced);
+}
+
+TEST_CASE("an attempt's exact test takes only the objects the relaxation moved", "[relax]") {
+  // Two cubes overlap; a third, movable too, sits far from both in a corner:
+  // its gradient is zero, so it holds exactly still and needs no exact test.
+  const auto problem = cubes_in_unit_box(0.3, 3);
+  REQUIRE(problem);
+  State state;
+  for (int k = 0; k < 3; ++k) {
+    ObjectState o;
+    o.candidate = k;
+    o.shape = 0;
+    state.objects.push_back(o);
+  }
+  state.objects[0].pose.position = Vec3(0.3, 0.3, 0.5);
+  state.objects[1].pose.position = Vec3(0.5, 0.32, 0.5);
+  state.objects[2].pose.position = Vec3(0.8, 0.8, 0.8);
+  const OverlapRelaxation relaxation(*problem, 24, 0.08, 0.01);
+  const RelaxationResult r = relaxation.relax(state, {1, 1, 1}, 2000);
+  REQUIRE(r.settled);
+  CHECK(objects_moved(state, r.state, 1) == std::vector<char>{1, 1, 0});
+  CHECK(r.state.objects[2].pose.position == state.objects[2].pose.position);
+  // j counts as moved even where it held still.
+  CHECK(objects_moved(state, state, 2) == std::vector<char>{0, 0, 1});
 }
