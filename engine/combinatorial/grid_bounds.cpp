@@ -86,9 +86,10 @@ const float* GridBounds::block_of(const Vec3& p, bool inside_only, const std::ve
 
 double GridBounds::lower_at(const Vec3& p) const {
   if (levels_.empty()) return -std::numeric_limits<double>::infinity();
+  const double least = *block_of(p, false, &Level::lo);
   // Beyond the grid the value grows by the distance to it.
-  const Vec3 below = origin_ - p, above = p - origin_ - extent_;
-  return *block_of(p, false, &Level::lo) + below.cwiseMax(above).cwiseMax(0.0).norm();
+  const Vec3 beyond = (origin_ - p).cwiseMax(p - origin_ - extent_);
+  return beyond.maxCoeff() > 0.0 ? least + beyond.cwiseMax(0.0).norm() : least;
 }
 
 double GridBounds::upper_at(const Vec3& p) const {

@@ -208,10 +208,18 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, const Scorin
   };
   struct Terms {
     double energy = 0.0, worst = 0.0, wall_energy = 0.0;
+    int opened = 0;  // pairs read
     Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
     std::vector<Push> pushes;
   };
   std::vector<Terms> terms(n);
+  SilentTerms* silent = scoring.silent;
+  std::vector<char> same(n, 0);  // body i holds the pose the silent terms were found at
+  if (silent) {
+    for (int i = 0; i < n; ++i) same[i] = silent->same(i, bodies[i].position, bodies[i].rotation);
+    silent->pair.resize(static_cast<std::size_t>(n) * n, 0);
+    silent->wall.resize(n, 0);
+  }
   tbb::parallel_for(0, n, [&](int i) {
     const Body& a = bodies[i];
     Terms& t = terms[i];
@@ -220,18 +228,38 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, const Scorin
     const double wall_factor = scoring.widen ? scoring.widen->wall[i] : 1.0;
     const double mw = wall_factor * margin + wall_gap_;
     // A held body's wall term and its terms against other held bodies do not change.
-    const bool wall = !a.held && (container_distance(a.position, nullptr) > -(a.reach + mw) ||
-                                  a.position.z() + a.reach + mw > ceiling);
+    const bool reaches_wall = !a.held && (container_distance(a.position, nullptr) > -(a.reach + mw) ||
+                                          a.position.z() + a.reach + mw > ceiling);
+    char* silent_pair = silent ? &silent->pair[static_cast<std::size_t>(i) * n] : nullptr;
+    // A term found silent at the poses both bodies still hold stays silent.
+    const bool wall = reaches_wall && !(same[i] && silent->wall[i]);
     std::vector<int> near;
     std::vector<double> near_factor;  // each near pair's margin factor
+    std::vector<char> near_open;      // 0: silent, skipped
+    std::vector<char> near_heard;     // the pair added a term
     for (int j = 0; j < n; ++j)
       if (j != i && !(a.held && bodies[j].held) &&
           (bodies[j].position - a.position).norm() < a.reach + bodies[j].reach + m_reach) {
         near.push_back(j);
         near_factor.push_back(pair_factor(i, j));
+        near_open.push_back(!(same[i] && same[j] && silent_pair[j]));
         t.pushes.push_back({j, Vec3::Zero(), Vec3::Zero()});
       }
-    if (!wall && near.empty()) return;
+    near_heard.assign(near.size(), 0);
+    bool wall_heard = false;
+    // Renews the silent terms of body i (those of skipped pairs stay).
+    auto record = [&] {
+      if (!silent) return;
+      if (!reaches_wall || wall) silent->wall[i] = !wall_heard;
+      std::fill(silent_pair, silent_pair + n, 1);  // pairs out of reach add nothing
+      for (std::size_t k = 0; k < near.size(); ++k) silent_pair[near[k]] = near_open[k] ? !near_heard[k] : 1;
+    };
+    t.opened = static_cast<int>(std::count(near_open.begin(), near_open.end(), 1));
+    const bool any_open = t.opened > 0;
+    if (!wall && !any_open) {
+      record();
+      return;
+    }
     const Mat3 ra = a.scale * a.rotation;
     const std::vector<Vec3>& samples = samples_[a.shape];
     for (std::size_t q = 0; q < samples.size(); ++q) {
@@ -245,6 +273,7 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, const Scorin
         // grows along -`outward` (the container's wall, the strip's ceiling).
         auto wall_term = [&](double room, const Vec3& outward) {
           if (room >= mw) return;
+          wall_heard = true;
           const double short_by = mw - room;
           const double ww = weights ? w * weights->wall[i] : w;
           t.energy += ww * short_by * short_by;
@@ -262,6 +291,7 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, const Scorin
         wall_term(ceiling - p.z(), Vec3::UnitZ());
       }
       for (std::size_t k = 0; k < near.size(); ++k) {
+        if (!near_open[k]) continue;
         const Body& b = bodies[near[k]];
         const double m = near_factor[k] * margin + item_gap_;
         const Vec3 r = p - b.position;
@@ -274,6 +304,7 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, const Scorin
         const double d = b.scale * grids_[b.shape].value(rest, &g);
         if (d >= m) continue;
         const double short_by = m - d;
+        near_heard[k] = 1;
         const double ww = weights ? w * weights->pair[static_cast<std::size_t>(i) * n + near[k]] : w;
         t.energy += ww * short_by * short_by;
         t.pushes[k].energy += w * short_by * short_by;
@@ -286,7 +317,16 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, const Scorin
       t.force += de;
       t.torque += (p - a.position).cross(de);
     }
+    record();
   });
+  if (silent) {
+    silent->position.resize(n);
+    silent->rotation.resize(n);
+    for (int i = 0; i < n; ++i) {
+      silent->position[i] = bodies[i].position, silent->rotation[i] = bodies[i].rotation;
+      silent->opened += terms[i].opened;
+    }
+  }
   if (force) force->assign(n, Vec3::Zero());
   if (torque) torque->assign(n, Vec3::Zero());
   if (overlap) {
@@ -436,8 +476,15 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
   // no sample is deeper than kSettledShare of the margin.
   run.settled = kSettledShare * run.scoring.margin;
   const double settled = run.settled;
+  // Silent terms carry over between the evaluations of one minimization
+  // (its scoring fixed).
+  SilentTerms silent;
+  run.scoring.silent = &silent;
+  long long pairs_read = 0;
   auto minimize = [&](int budget) {
     if (dims == 0 || budget <= 0) return;
+    pairs_read += silent.opened;
+    silent = SilentTerms{};
     nlopt_opt opt = nlopt_create(NLOPT_LD_LBFGS, dims);
     run.opt = opt;
     run.settled_at.clear();
@@ -474,6 +521,7 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
     double deepest = 0.0;
     Scoring plain = run.scoring;
     plain.weights = nullptr;
+    plain.silent = nullptr;
     if (evaluate(run.bodies, plain, nullptr, nullptr, &deepest, &overlap) <= 0.0 || deepest <= settled) break;
     const double worst = std::max(*std::max_element(overlap.pair.begin(), overlap.pair.end()),
                                   *std::max_element(overlap.wall.begin(), overlap.wall.end()));
@@ -490,9 +538,11 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
   result.state = state;
   Scoring plain = run.scoring;
   plain.weights = nullptr;
+  plain.silent = nullptr;
   result.energy = evaluate(run.bodies, plain, nullptr, nullptr, &result.deepest, nullptr);
   result.settled = result.deepest <= run.settled;
   result.evaluations = run.evaluations;
+  result.pairs_read = pairs_read + silent.opened;
   for (int b : run.moving) {
     ObjectState& o = result.state.objects[index[b]];
     o.pose.position = run.bodies[b].position;

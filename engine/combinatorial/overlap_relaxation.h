@@ -39,6 +39,10 @@ struct RelaxationResult {
   double deepest = 0.0; ///< the largest shortfall of one sample, length units, widened terms' included (0 when energy is 0)
   bool settled = false; ///< no sample deeper than 3/4 of the margin into another surface's margin
   int evaluations = 0;
+  /// Directed pairs (one body's samples in another's field) read by the
+  /// minimizations' evaluations, summed: a pair found silent whose bodies
+  /// hold still is not read again (its reads follow the bodies that move).
+  long long pairs_read = 0;
 };
 
 class OverlapRelaxation {
@@ -102,6 +106,21 @@ class OverlapRelaxation {
   struct Penalties {
     std::vector<double> pair, wall;
   };
+  /// What the last evaluation of a run found silent: the directed pairs
+  /// (row-major, n × n: body i's samples in body j's field) and the wall
+  /// terms that added nothing, at the poses it read. An evaluation skips a
+  /// silent term of bodies that hold those poses bit for bit (L-BFGS leaves
+  /// a body whose gradient is zero exactly where it is): it would add
+  /// nothing again, so the cost follows the bodies that move.
+  struct SilentTerms {
+    std::vector<char> pair, wall;
+    std::vector<Vec3> position;
+    std::vector<Mat3> rotation;
+    long long opened = 0;  ///< directed pairs read, summed over the evaluations
+    bool same(std::size_t i, const Vec3& p, const Mat3& r) const {
+      return i < position.size() && position[i] == p && rotation[i] == r;
+    }
+  };
   /// What an evaluation counts.
   struct Scoring {
     bool volume_only = false;           ///< interior points alone (a shape without any keeps its surface samples)
@@ -109,6 +128,9 @@ class OverlapRelaxation {
     const Penalties* widen = nullptr;   ///< margin factors per pair and per wall term (1 when null)
     double ceiling = kNoCeiling;        ///< the plane z = ceiling is a wall too
     double margin = 0.0;                ///< the clearance asked (margin_ or less)
+    /// Optional, read and renewed by the evaluation; valid only for the
+    /// same bodies and the same scoring (volume_only, widen, margin).
+    SilentTerms* silent = nullptr;
   };
   /// The energy of `bodies` and optionally its gradient (world force and
   /// torque per body), the deepest shortfall (length units, a widened
