@@ -14,6 +14,7 @@
 // overlap-minimization moves of irregular nesting), where growth in fixed
 // cells cannot.
 
+#include "engine/combinatorial/grid_bounds.h"
 #include "engine/observer.h"
 #include "engine/problem.h"
 #include "engine/state.h"
@@ -38,6 +39,10 @@ struct RelaxationResult {
   double deepest = 0.0; ///< the largest shortfall of one sample, length units, widened terms' included (0 when energy is 0)
   bool settled = false; ///< no sample deeper than 3/4 of the margin into another surface's margin
   int evaluations = 0;
+  /// Directed pairs (one body's samples in another's field) read by the
+  /// minimizations' evaluations, summed: a pair found silent whose bodies
+  /// hold still is not read again (its reads follow the bodies that move).
+  long long pairs_read = 0;
 };
 
 class OverlapRelaxation {
@@ -107,6 +112,21 @@ class OverlapRelaxation {
   struct Penalties {
     std::vector<double> pair, wall;
   };
+  /// What the last evaluation of a run found silent: the directed pairs
+  /// (row-major, n × n: body i's samples in body j's field) and the wall
+  /// terms that added nothing, at the poses it read. An evaluation skips a
+  /// silent term of bodies that hold those poses bit for bit (L-BFGS leaves
+  /// a body whose gradient is zero exactly where it is): it would add
+  /// nothing again, so the cost follows the bodies that move.
+  struct SilentTerms {
+    std::vector<char> pair, wall;
+    std::vector<Vec3> position;
+    std::vector<Mat3> rotation;
+    long long opened = 0;  ///< directed pairs read, summed over the evaluations
+    bool same(std::size_t i, const Vec3& p, const Mat3& r) const {
+      return i < position.size() && position[i] == p && rotation[i] == r;
+    }
+  };
   /// What an evaluation counts.
   struct Scoring {
     bool volume_only = false;           ///< interior points alone (a shape without any keeps its surface samples)
@@ -114,6 +134,9 @@ class OverlapRelaxation {
     const Penalties* widen = nullptr;   ///< margin factors per pair and per wall term (1 when null)
     double ceiling = kNoCeiling;        ///< the plane z = ceiling is a wall too
     double margin = 0.0;                ///< the clearance asked (margin_ or less)
+    /// Optional, read and renewed by the evaluation; valid only for the
+    /// same bodies and the same scoring (volume_only, widen, margin).
+    SilentTerms* silent = nullptr;
   };
   /// The energy of `bodies` and optionally its gradient (world force and
   /// torque per body), the deepest shortfall (length units, a widened
@@ -138,9 +161,11 @@ class OverlapRelaxation {
 
   const Problem& problem_;
   std::vector<vdb::DistanceGrid> grids_;          ///< per shape, rest coordinates
+  std::vector<GridBounds> bounds_;                ///< per shape, of grids_: the broad phase of a sample's pair terms
   std::vector<std::size_t> surface_counts_;       ///< per shape: how many of samples_ lie on the surface
   std::vector<std::vector<Vec3>> samples_;        ///< per shape: surface samples, then interior points; rest coordinates minus the centroid
   vdb::DistanceGrid container_grid_;             ///< exact to the largest radius inside, so a body's centre tells whether any sample can reach the wall
+  GridBounds container_bounds_;                  ///< of container_grid_: the broad phase of a sample's wall term
   std::optional<geometry::Box3> box_;            ///< the container when it is an axis-aligned box (then no grid)
   double margin_ = 0.0;
   /// The asked clearances (Problem::asked_clearance, asked_wall_clearance):
