@@ -39,7 +39,8 @@ GridBounds::GridBounds(const vdb::DistanceGrid& grid) {
     Level coarse;
     coarse.nx = (fine.nx + 1) / 2, coarse.ny = (fine.ny + 1) / 2, coarse.nz = (fine.nz + 1) / 2;
     coarse.cell = 2.0 * fine.cell;
-    coarse.lo.assign(static_cast<std::size_t>(coarse.nx) * coarse.ny * coarse.nz, std::numeric_limits<float>::infinity());
+    const std::size_t cells = static_cast<std::size_t>(coarse.nx) * coarse.ny * coarse.nz;
+    coarse.lo.assign(cells, std::numeric_limits<float>::infinity());
     coarse.hi.assign(coarse.lo.size(), -std::numeric_limits<float>::infinity());
     for (int k = 0; k < fine.nz; ++k)
       for (int j = 0; j < fine.ny; ++j)

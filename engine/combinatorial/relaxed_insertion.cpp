@@ -83,7 +83,9 @@ std::optional<State> relax_and_check(const Problem& problem, const State& before
   const double margin = relaxation_margin(problem, trial, j, relaxation.margin());
   const WideningOutcome outcome = relax_with_widening(
       relaxation, trial, movable, params.relax.max_evaluations, observer, margin,
-      [&](const State& relaxed) { return ExactFindings{crossing_pairs(problem, relaxed, objects_moved(trial, relaxed, j))}; });
+      [&](const State& relaxed) {
+        return ExactFindings{crossing_pairs(problem, relaxed, objects_moved(trial, relaxed, j))};
+      });
   const RelaxationResult& relaxed = outcome.relaxed;
   const bool kept = outcome.kept;
   const int evaluations = outcome.evaluations, rounds = outcome.rounds;
