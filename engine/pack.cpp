@@ -165,6 +165,7 @@ template <class Stage>
 void insertion_turns(const Problem& problem, const Params& params, Observer& observer, State& state, Stage& stage,
                      ScreenCounts& screen) {
   bool relax_gains = true, fill_gains = true;
+  RelaxationGrids grids;  // built at the first relaxation turn, kept for the others
   const double infinity = std::numeric_limits<double>::infinity();
   double seconds_per_object = infinity, work_per_object = infinity;  // relaxation's last turn
   for (int turn = 1; (relax_gains || fill_gains) && !observer.should_stop() && (turn == 1 || !state.unplaced.empty());
@@ -175,7 +176,7 @@ void insertion_turns(const Problem& problem, const Params& params, Observer& obs
       const double seconds = observer.seconds();
       const long long work = observer.work();
       const std::string name = turn_name("relaxation", turn);
-      stage(name.c_str(), [&] { return insert_by_relaxation(problem, state, params, observer); });
+      stage(name.c_str(), [&] { return insert_by_relaxation(problem, state, params, observer, &grids); });
       relax_gains = full_size_coverage(problem, state) > before;
       const int added = count_full_size(state) - count;
       seconds_per_object = added > 0 ? (observer.seconds() - seconds) / added : infinity;
@@ -197,7 +198,7 @@ void insertion_turns(const Problem& problem, const Params& params, Observer& obs
   if (observer.should_stop()) return;
   Params rest = params;
   rest.relax.time_share = 1.0;
-  stage("relaxation again", [&] { return insert_by_relaxation(problem, state, rest, observer); });
+  stage("relaxation again", [&] { return insert_by_relaxation(problem, state, rest, observer, &grids); });
 }
 
 // The growth path after the initial placement: growth from small scales,

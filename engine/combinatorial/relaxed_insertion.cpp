@@ -246,13 +246,34 @@ double relaxation_margin(const Problem& problem, const State& state, int j, doub
   return std::clamp(kGapShare * gap, kMinMarginShare * margin, margin);
 }
 
-State insert_by_relaxation(const Problem& problem, const State& state, const Params& params, Observer& observer) {
+RelaxationGrids::RelaxationGrids() = default;
+RelaxationGrids::~RelaxationGrids() = default;
+
+const OverlapRelaxation* RelaxationGrids::get(const Problem& problem, const Params& params,
+                                              const Observer& observer) {
+  const bool same = relaxation_ && relaxation_->ready() && problem_ == &problem &&
+                    voxels_per_radius_ == params.relax.voxels_per_radius &&
+                    sample_spacing_ == params.relax.sample_spacing && margin_ == params.relax.margin;
+  if (!same) {
+    relaxation_ = std::make_unique<OverlapRelaxation>(problem, params.relax.voxels_per_radius,
+                                                      params.relax.sample_spacing, params.relax.margin, &observer);
+    problem_ = &problem;
+    voxels_per_radius_ = params.relax.voxels_per_radius;
+    sample_spacing_ = params.relax.sample_spacing;
+    margin_ = params.relax.margin;
+  }
+  return relaxation_->ready() ? relaxation_.get() : nullptr;
+}
+
+State insert_by_relaxation(const Problem& problem, const State& state, const Params& params, Observer& observer,
+                           RelaxationGrids* grids) {
   const bool stalled = std::any_of(state.objects.begin(), state.objects.end(),
                                    [](const ObjectState& o) { return o.pose.scale < 1.0; });
   if (params.relax.attempts <= 0 || observer.should_stop() || (!stalled && state.unplaced.empty())) return state;
-  const OverlapRelaxation relaxation(problem, params.relax.voxels_per_radius, params.relax.sample_spacing,
-                                     params.relax.margin, &observer);
-  if (!relaxation.ready()) return state;  // interrupted while building its grids
+  RelaxationGrids own;
+  const OverlapRelaxation* built = (grids ? grids : &own)->get(problem, params, observer);
+  if (!built) return state;  // interrupted while building its grids
+  const OverlapRelaxation& relaxation = *built;
   int attempt = 0;
   State cur = restore_stalled(problem, state, relaxation, params, observer, attempt);
 

@@ -9,9 +9,36 @@
 #include "engine/problem.h"
 #include "engine/state.h"
 
+#include <memory>
 #include <vector>
 
 namespace ipack::engine {
+
+class OverlapRelaxation;
+
+/// The overlap relaxation's grids kept from one insertion turn to the next
+/// (pack's insertion turns): the problem and the relaxation's parameters do
+/// not change between turns, and one build on the mixed torus (seven real
+/// shapes, the container's grid) took 14 s of one thread, 6 s of two —
+/// three turns of a 300 s run rebuilt them twice for nothing.
+class RelaxationGrids {
+ public:
+  RelaxationGrids();
+  ~RelaxationGrids();
+  RelaxationGrids(const RelaxationGrids&) = delete;
+  RelaxationGrids& operator=(const RelaxationGrids&) = delete;
+
+  /// The relaxation of `problem` for params.relax's voxels, sample spacing
+  /// and margin: built at the first call, or again when an earlier build
+  /// was interrupted or those parameters differ; null when this build is
+  /// interrupted (Observer::interrupted).
+  const OverlapRelaxation* get(const Problem& problem, const Params& params, const Observer& observer);
+
+ private:
+  std::unique_ptr<OverlapRelaxation> relaxation_;
+  const Problem* problem_ = nullptr;
+  double voxels_per_radius_ = 0.0, sample_spacing_ = 0.0, margin_ = 0.0;
+};
 
 /// The clearance a relaxation that changes object j asks (issue 11 §3): the
 /// relaxation's `margin` where the room around j is ample, down to a quarter
@@ -50,6 +77,8 @@ std::vector<char> objects_moved(const State& trial, const State& relaxed, int j)
 /// Progress per attempt under stage "relaxation".
 /// @param state an intersection-free state
 /// @return an intersection-free state of full-size objects only: those of `state` (moved), the restored and the kept newcomers
-State insert_by_relaxation(const Problem& problem, const State& state, const Params& params, Observer& observer);
+/// @param grids optional: the relaxation's grids kept between calls (built here when null)
+State insert_by_relaxation(const Problem& problem, const State& state, const Params& params, Observer& observer,
+                           RelaxationGrids* grids = nullptr);
 
 }  // namespace ipack::engine

@@ -105,3 +105,49 @@ TEST_CASE("an attempt's exact test takes only the objects the relaxation moved",
   // j counts as moved even where it held still.
   CHECK(objects_moved(state, state, 2) == std::vector<char>{0, 0, 1});
 }
+
+TEST_CASE("relaxation grids are built once for the turns of one problem and again when the margin changes",
+          "[relax]") {
+  const auto problem = cubes_in_unit_box(0.46, 8);
+  REQUIRE(problem);
+  Params params;
+  params.lod.edge_ratios = {};
+  Observer observer;
+  RelaxationGrids grids;
+  const OverlapRelaxation* first = grids.get(*problem, params, observer);
+  REQUIRE(first);
+  CHECK(grids.get(*problem, params, observer) == first);
+  const double margin = first->margin();
+  params.relax.margin *= 2.0;
+  const OverlapRelaxation* wider = grids.get(*problem, params, observer);
+  REQUIRE(wider);
+  CHECK(wider->margin() == Approx(2.0 * margin));
+}
+
+TEST_CASE("insertion by relaxation with kept grids inserts as with its own", "[relax]") {
+  const auto problem = cubes_in_unit_box(0.46, 8);
+  REQUIRE(problem);
+  State state;
+  for (int k = 0; k < 6; ++k) {
+    ObjectState o;
+    o.candidate = k;
+    o.shape = 0;
+    o.pose.position = Vec3::Constant(0.25) + 0.5 * Vec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+    state.objects.push_back(o);
+  }
+  state.unplaced = {6, 7};
+  Params params;
+  params.lod.edge_ratios = {};
+  Observer own_observer, kept_observer;
+  RelaxationGrids grids;
+  REQUIRE(grids.get(*problem, params, kept_observer));
+  const State own = insert_by_relaxation(*problem, state, params, own_observer);
+  const State kept = insert_by_relaxation(*problem, state, params, kept_observer, &grids);
+  REQUIRE(kept.objects.size() == own.objects.size());
+  CHECK(kept.objects.size() == 8);
+  for (std::size_t i = 0; i < own.objects.size(); ++i) {
+    CHECK(kept.objects[i].candidate == own.objects[i].candidate);
+    CHECK(kept.objects[i].pose.position == own.objects[i].pose.position);
+    CHECK(kept.objects[i].pose.rotation == own.objects[i].pose.rotation);
+  }
+}
