@@ -71,34 +71,6 @@ const GridBounds::Level& GridBounds::level_for(const Vec3& lo, const Vec3& hi, i
   return level;
 }
 
-const float* GridBounds::block_of(const Vec3& p, bool inside_only, const std::vector<float> Level::*which) const {
-  const int level = std::min<int>(kBlockLevel, static_cast<int>(levels_.size()) - 1);
-  // The cell as DistanceGrid::value finds it.
-  const Vec3 g = (p - origin_) / voxel_;
-  const Vec3 top(nx_ - 1, ny_ - 1, nz_ - 1);
-  if (inside_only && ((g.array() < 0.0).any() || (g.array() > top.array()).any())) return nullptr;
-  const Vec3 c = g.cwiseMax(Vec3::Zero()).cwiseMin(top);
-  const int i = std::min(static_cast<int>(c.x()), nx_ - 2) >> level;
-  const int j = std::min(static_cast<int>(c.y()), ny_ - 2) >> level;
-  const int k = std::min(static_cast<int>(c.z()), nz_ - 2) >> level;
-  const Level& l = levels_[level];
-  return &(l.*which)[l.at(i, j, k)];
-}
-
-double GridBounds::lower_at(const Vec3& p) const {
-  if (levels_.empty()) return -std::numeric_limits<double>::infinity();
-  const double least = *block_of(p, false, &Level::lo);
-  // Beyond the grid the value grows by the distance to it.
-  const Vec3 beyond = (origin_ - p).cwiseMax(p - origin_ - extent_);
-  return beyond.maxCoeff() > 0.0 ? least + beyond.cwiseMax(0.0).norm() : least;
-}
-
-double GridBounds::upper_at(const Vec3& p) const {
-  if (levels_.empty()) return std::numeric_limits<double>::infinity();
-  const float* v = block_of(p, true, &Level::hi);
-  return v ? *v : std::numeric_limits<double>::infinity();
-}
-
 double GridBounds::lower(const Vec3& lo, const Vec3& hi) const {
   if (levels_.empty()) return -std::numeric_limits<double>::infinity();
   int r[3][2];

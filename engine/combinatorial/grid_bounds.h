@@ -8,6 +8,9 @@
 
 #include "vdb/distance_grid.h"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 namespace ipack::engine {
@@ -60,5 +63,37 @@ class GridBounds {
   geometry::Vec3 origin_ = geometry::Vec3::Zero();
   geometry::Vec3 extent_ = geometry::Vec3::Zero();  ///< of the grid's points
 };
+
+// Inline: the relaxation's evaluation asks these once per sample and
+// neighbour (6 % of a mixed-torus run's CPU as calls).
+
+inline const float* GridBounds::block_of(const geometry::Vec3& p, bool inside_only,
+                                         const std::vector<float> Level::*which) const {
+  const int level = std::min<int>(kBlockLevel, static_cast<int>(levels_.size()) - 1);
+  // The cell as DistanceGrid::value finds it.
+  const geometry::Vec3 g = (p - origin_) / voxel_;
+  const geometry::Vec3 top(nx_ - 1, ny_ - 1, nz_ - 1);
+  if (inside_only && ((g.array() < 0.0).any() || (g.array() > top.array()).any())) return nullptr;
+  const geometry::Vec3 c = g.cwiseMax(geometry::Vec3::Zero()).cwiseMin(top);
+  const int i = std::min(static_cast<int>(c.x()), nx_ - 2) >> level;
+  const int j = std::min(static_cast<int>(c.y()), ny_ - 2) >> level;
+  const int k = std::min(static_cast<int>(c.z()), nz_ - 2) >> level;
+  const Level& l = levels_[level];
+  return &(l.*which)[l.at(i, j, k)];
+}
+
+inline double GridBounds::lower_at(const geometry::Vec3& p) const {
+  if (levels_.empty()) return -std::numeric_limits<double>::infinity();
+  const double least = *block_of(p, false, &Level::lo);
+  // Beyond the grid the value grows by the distance to it.
+  const geometry::Vec3 beyond = (origin_ - p).cwiseMax(p - origin_ - extent_);
+  return beyond.maxCoeff() > 0.0 ? least + beyond.cwiseMax(0.0).norm() : least;
+}
+
+inline double GridBounds::upper_at(const geometry::Vec3& p) const {
+  if (levels_.empty()) return std::numeric_limits<double>::infinity();
+  const float* v = block_of(p, true, &Level::hi);
+  return v ? *v : std::numeric_limits<double>::infinity();
+}
 
 }  // namespace ipack::engine
