@@ -59,6 +59,13 @@ std::vector<char> neighbourhood(const Problem& problem, const State& state, int 
   return movable;
 }
 
+// A shape as the attempt's detail names it: its file name without folders.
+std::string shape_label(const Problem& problem, int shape) {
+  const std::string& source = problem.shapes[shape].source;
+  const std::size_t slash = source.find_last_of('/');
+  return slash == std::string::npos ? source : source.substr(slash + 1);
+}
+
 // The unplaced candidates' shapes, largest volume first.
 std::vector<int> unplaced_shapes(const Problem& problem, const State& state) {
   std::vector<int> shapes;
@@ -81,23 +88,31 @@ std::optional<State> relax_and_check(const Problem& problem, const State& before
                                      double start_energy) {
   const std::vector<char> movable = neighbourhood(problem, trial, j);
   const double margin = relaxation_margin(problem, trial, j, relaxation.margin());
+  const double started = observer.seconds();
+  double exact_seconds = 0.0;  // of the exact tests, for the detail
   const WideningOutcome outcome = relax_with_widening(
       relaxation, trial, movable, params.relax.max_evaluations, observer, margin,
       [&](const State& relaxed) {
-        return ExactFindings{crossing_pairs(problem, relaxed, objects_moved(trial, relaxed, j))};
+        const double t = observer.seconds();
+        ExactFindings found{crossing_pairs(problem, relaxed, objects_moved(trial, relaxed, j))};
+        exact_seconds += observer.seconds() - t;
+        return found;
       });
+  const double seconds = observer.seconds() - started;
   const RelaxationResult& relaxed = outcome.relaxed;
   const bool kept = outcome.kept;
   const int evaluations = outcome.evaluations, rounds = outcome.rounds;
   Progress pg = progress_of(problem, kept ? relaxed.state : before, "relaxation", 0.0, attempt, observer);
-  char detail[360];
+  char detail[480];
   const int moved = static_cast<int>(std::count(movable.begin(), movable.end(), 1));
   char widening[64] = "";
   if (rounds > 0)
     std::snprintf(widening, sizeof widening, ", %d rounds widening %zu pairs", rounds, outcome.widened_pairs);
   std::snprintf(detail, sizeof detail,
-                "%s, %d objects moving, margin %.3g, start energy %.3g, after %d evaluations%s %.3g (deepest %.3g)%s",
+                "%s, %d objects moving, margin %.3g, start energy %.3g, after %d evaluations%s %.3g (deepest %.3g), "
+                "%.2f s (exact test %.2f s)%s",
                 what.c_str(), moved, margin, start_energy, evaluations, widening, relaxed.energy, relaxed.deepest,
+                seconds, exact_seconds,
                 kept ? ": kept" : relaxed.settled ? ": but objects cross exactly" : ": overlap left");
   pg.detail = detail;
   observer.on_progress(pg);
@@ -289,8 +304,9 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
     for (int h = 0; h < static_cast<int>(holes.size()); ++h)
       if (std::find(failed.begin(), failed.end(), h) == failed.end()) offered.push_back(h);
     const NewcomerStart start = with_newcomer(problem, cur, shape, holes, offered, relaxation, params, rng, observer);
-    char what[64];
-    std::snprintf(what, sizeof what, "newcomer in a hole of radius %.4g", holes[start.hole].radius);
+    char what[160];
+    std::snprintf(what, sizeof what, "newcomer %s in a hole of radius %.4g", shape_label(problem, shape).c_str(),
+                  holes[start.hole].radius);
     std::optional<State> relaxed =
         relax_and_check(problem, cur, start.trial, static_cast<int>(start.trial.objects.size()) - 1, relaxation,
                         params, observer, ++attempt, what, start.energy);

@@ -105,3 +105,31 @@ TEST_CASE("an attempt's exact test takes only the objects the relaxation moved",
   // j counts as moved even where it held still.
   CHECK(objects_moved(state, state, 2) == std::vector<char>{0, 0, 1});
 }
+
+TEST_CASE("an insertion attempt's detail names the newcomer's shape and the time it took", "[relax]") {
+  // What `pack -v` shows per attempt: which shape it tried, and where its
+  // wall time went (issue 11, session 14: the trace of the mixed scenes).
+  auto problem = cubes_in_unit_box(0.46, 8);
+  REQUIRE(problem);
+  problem->shapes[0].source = "some/folder/cube.off";
+  State state;
+  for (int k = 0; k < 7; ++k) {
+    ObjectState o;
+    o.candidate = k;
+    o.shape = 0;
+    o.pose.position = Vec3::Constant(0.25) + 0.5 * Vec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+    state.objects.push_back(o);
+  }
+  state.unplaced = {7};
+  Params params;
+  params.lod.edge_ratios = {};
+  struct Details : Observer {
+    std::vector<std::string> seen;
+    void on_progress(const Progress& p) override { seen.push_back(p.detail); }
+  } observer;
+  insert_by_relaxation(*problem, state, params, observer);
+  REQUIRE_FALSE(observer.seen.empty());
+  const std::string& detail = observer.seen.front();
+  CHECK(detail.rfind("newcomer cube.off in a hole of radius ", 0) == 0);
+  CHECK(detail.find(" s (exact test ") != std::string::npos);
+}
