@@ -2,6 +2,7 @@
 
 #include "engine/combinatorial/hole_filling.h"
 #include "engine/combinatorial/overlap_relaxation.h"
+#include "engine/combinatorial/shape_choice.h"
 #include "engine/combinatorial/widening_rounds.h"
 #include "engine/continuous/initial_placement.h"
 #include "engine/continuous/overlap_guard.h"
@@ -275,8 +276,11 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
   std::vector<Hole> holes;
   bool holes_stale = true;
   int failures = 0, inserted = 0;
-  // Successive failures try the next smaller shape, then wrap around.
-  std::size_t shape_cursor = 0;
+  // The shape of each attempt: the most volume expected from what its
+  // recent attempts gained (shape_choice.h).
+  std::vector<double> volumes;
+  for (const Shape& s : problem.shapes) volumes.push_back(s.volume);
+  ShapeChoice choice(std::move(volumes));
   // The holes each shape failed in since the holes were last found: the
   // next attempt of that shape takes the best of the others.
   std::vector<std::vector<int>> failed_in(problem.shapes.size());
@@ -297,7 +301,7 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
       break;
     }
     const std::vector<int> shapes = unplaced_shapes(problem, cur);
-    const int shape = shapes[shape_cursor % shapes.size()];
+    const int shape = choice.choose(shapes);
     std::vector<int>& failed = failed_in[shape];
     if (failed.size() >= holes.size()) failed.clear();  // every hole tried: offer them all again
     std::vector<int> offered;
@@ -310,16 +314,15 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
     std::optional<State> relaxed =
         relax_and_check(problem, cur, start.trial, static_cast<int>(start.trial.objects.size()) - 1, relaxation,
                         params, observer, ++attempt, what, start.energy);
+    choice.record(shape, relaxed.has_value());
     if (relaxed) {
       cur = std::move(*relaxed);
       ++inserted;
       failures = 0;
-      shape_cursor = 0;
       holes_stale = true;
     } else {
       failed.push_back(start.hole);
       ++failures;
-      ++shape_cursor;
     }
   }
   observer.on_message("relaxation: " + std::to_string(inserted) + " objects inserted");

@@ -33,11 +33,13 @@ std::vector<char> objects_moved(const State& trial, const State& relaxed, int j)
 /// First every object below full size, largest first, is set to full size
 /// where it is and it and its 64 nearest objects relax; kept if that succeeds (below),
 /// else the object leaves the container (its candidate becomes unplaced).
-/// Then attempts of: the largest unplaced candidate at full size at the centre of
+/// Then attempts of: an unplaced candidate at full size at the centre of
 /// one of the largest holes (find_holes, engine/combinatorial/
 /// hole_detection.h) it has not failed in since they were found, at the
 /// least overlapping hole and turn of params.relax.turns random turns spread
-/// over those holes; after a failure the next smaller shape; the newcomer and the 64 objects nearest to it move to minimize
+/// over those holes; its shape the one with the most volume an attempt is
+/// expected to place from the shapes' recent attempts (ShapeChoice,
+/// shape_choice.h: untried, the largest first); the newcomer and the 64 objects nearest to it move to minimize
 /// the overlap energy, the rest
 /// hold still (OverlapRelaxation, params.relax.max_evaluations evaluations,
 /// margin relaxation_margin); kept when it settles and the exact test
