@@ -16,6 +16,7 @@
 #include <functional>
 #include <limits>
 #include <set>
+#include <unordered_map>
 
 namespace ipack::engine {
 
@@ -83,19 +84,53 @@ State keep_full_size(const State& state, int* dropped) {
   return out;
 }
 
+// A certified state to certify the next one against: its objects that are
+// still there at the same pose bit for bit, and their pairs, need no test.
+struct CertifiedBase {
+  const State* state = nullptr;   ///< null: certify everything
+  double distance_tolerance = 0;  ///< of its report: a larger one would refuse gaps it passed
+};
+
+// Per object of `state`: 1 unless `base` has the same candidate at the same pose, bit for bit.
+std::vector<char> changed_since(const State& state, const State& base) {
+  std::unordered_map<int, const ObjectState*> before;
+  for (const ObjectState& o : base.objects) before[o.candidate] = &o;
+  std::vector<char> changed(state.objects.size(), 1);
+  for (std::size_t j = 0; j < state.objects.size(); ++j) {
+    const ObjectState& o = state.objects[j];
+    const auto it = before.find(o.candidate);
+    if (it == before.end()) continue;
+    const auto& p = o.pose;
+    const auto& q = it->second->pose;
+    changed[j] = p.scale == q.scale && p.rotation == q.rotation && p.position == q.position ? 0 : 1;
+  }
+  return changed;
+}
+
 // The growth guard checks every step in the solver's own arithmetic; the
 // layout file uses R·v + (p − R·c0), which can differ in the last bit. Drop
 // whatever the exact certifier rejects, worst offender first, until it passes.
 // The certificate asks for the problem's clearance, so that the float files
-// written from the layout (STL, 3MF) certify too.
-State certify(const Problem& problem, State state, ValidationReport* report, int* dropped) {
+// written from the layout (STL, 3MF) certify too. With a base (a checkpoint,
+// itself certified), only the objects that changed since are tested against
+// everything (ValidateOptions::tested); *full tells whether every pair was.
+State certify(const Problem& problem, State state, ValidationReport* report, int* dropped, CertifiedBase base = {},
+              bool* full = nullptr) {
   *dropped = 0;
   for (;;) {
     ValidateOptions options;
     options.clearance = problem.clearance;
     options.wall_clearance = problem.wall_clearance;
     options.check_rotation = true;  // every stage keeps restricted rotations exact
+    if (base.state) options.tested = changed_since(state, *base.state);
+    const bool incremental = std::count(options.tested.begin(), options.tested.end(), 0) > 0;
+    if (!incremental) options.tested.clear();
     *report = validate_items(problem.container, validate_items_of(problem, state), options);
+    if (incremental && report->distance_tolerance > base.distance_tolerance) {
+      base = {};  // the base's gaps were passed at a smaller rounding bound: test them again
+      continue;
+    }
+    if (full) *full = !incremental;
     if (report->certified) return state;
     std::vector<int> blame(state.objects.size(), 0);
     for (const Violation& v : report->violations) {
@@ -220,19 +255,26 @@ void growth_stages(const Problem& problem, const Params& params, Observer& obser
 PackResult run_stages(const Problem& problem, const Params& params, Observer& observer) {
   PackResult result;
   // The last checkpoint: the full-size objects it was made of, and what
-  // certify() made of them.
+  // certify() made of them (certified against the checkpoint before it:
+  // checkpoint_full says whether every pair was tested).
   State checkpoint_input, checkpoint;
   ValidationReport checkpoint_report;
   int checkpoint_dropped = 0;
-  bool have_checkpoint = false;
-  auto make_checkpoint = [&](const State& state) {
+  bool have_checkpoint = false, checkpoint_full = false;
+  // only_if_more: the fill pipeline's settling moves objects without adding
+  // any; a checkpoint then would keep no more than the last one.
+  auto make_checkpoint = [&](const State& state, bool only_if_more) {
     if (!observer.wants_checkpoints()) return;
     int below = 0;
     State kept = keep_full_size(state, &below);
     if (kept.objects.empty() || (have_checkpoint && same_objects(kept, checkpoint_input))) return;
+    if (only_if_more && have_checkpoint && kept.objects.size() <= checkpoint.objects.size()) return;
     const double start = observer.seconds();
     checkpoint_input = kept;
-    checkpoint = certify(problem, std::move(kept), &checkpoint_report, &checkpoint_dropped);
+    const CertifiedBase base =
+        have_checkpoint ? CertifiedBase{&checkpoint, checkpoint_report.distance_tolerance} : CertifiedBase{};
+    State certified = certify(problem, std::move(kept), &checkpoint_report, &checkpoint_dropped, base, &checkpoint_full);
+    checkpoint = std::move(certified);
     have_checkpoint = true;
     ++result.checkpoints;
     result.checkpoint_seconds += observer.seconds() - start;
@@ -244,7 +286,7 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
   auto stage = [&](const char* name, auto&& run) {
     state = run_stage(problem, result.stages, name, state, observer, run);
     observer.on_message(describe(result.stages.back()));
-    make_checkpoint(state);
+    make_checkpoint(state, false);
   };
   result.pipeline = choose_pipeline(problem, params);
   observer.on_message(std::string("pipeline: ") + pipeline_name(result.pipeline.pipeline) + " (" +
@@ -253,8 +295,11 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
                       std::to_string(kFillPipelineSelection) + ")");
   if (result.pipeline.pipeline == Pipeline::kFill) {
     for (int c = 0; c < static_cast<int>(problem.candidates.size()); ++c) state.unplaced.push_back(c);
-    fill_pipeline(problem, params, observer, state,
-                  [&](const char* name, const std::function<State()>& run) { stage(name, run); });
+    fill_pipeline(problem, params, observer, state, [&](const char* name, const std::function<State()>& run) {
+      state = run_stage(problem, result.stages, name, state, observer, run);
+      observer.on_message(describe(result.stages.back()));
+      make_checkpoint(state, true);
+    });
   } else {
     state = run_stage(problem, result.stages, "initial placement", State{}, observer,
                       [&] { return initial_placement(problem, params, observer, &result.placement); });
@@ -270,7 +315,7 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
   // The finish is not interrupted: it is what makes the result certified.
   state = run_stage(problem, result.stages, "finish", state, observer, [&] {
     State kept = keep_full_size(state, &result.below_full_size);
-    if (have_checkpoint && same_objects(kept, checkpoint_input)) {
+    if (have_checkpoint && checkpoint_full && same_objects(kept, checkpoint_input)) {
       result.certificate = checkpoint_report;
       result.dropped_by_certificate = checkpoint_dropped;
       return checkpoint;

@@ -55,8 +55,11 @@ struct PackResult {
 /// At observer.should_stop() every stage returns at its next safe point and
 /// the finish certifies what there is. When observer.wants_checkpoints(),
 /// the full-size objects are certified after every stage that changed them
-/// and passed to observer.on_checkpoint (the finish reuses the last one when
-/// nothing changed since).
+/// (the fill pipeline: that raised their count above the last checkpoint's)
+/// and passed to observer.on_checkpoint. A checkpoint tests only the objects
+/// not in the last one at the same pose, against everything (the others'
+/// pairs were certified then); the finish certifies every pair, reusing the
+/// last checkpoint only when it did and nothing changed since.
 /// Work counted (Observer::add_work, for a reproducible budget): see
 /// engine/work_units.h. With params.threads > 0 every parallel loop of the
 /// run is bounded by a task arena of that many threads.

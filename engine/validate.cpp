@@ -313,7 +313,11 @@ ValidationReport run_validation(const Mesh& container, const std::vector<Validat
   // Gaps just above the clearance must be measured to be refused.
   const double margin = gaps.measured_up_to + gaps.tolerance;
 
-  const std::vector<std::pair<int, int>> candidates = close_pairs(placed, margin);
+  std::vector<std::pair<int, int>> candidates = close_pairs(placed, margin);
+  const bool incremental = options.tested.size() == static_cast<std::size_t>(n);
+  auto tested = [&](int i) { return !incremental || options.tested[i] != 0; };
+  if (incremental)
+    std::erase_if(candidates, [&](const std::pair<int, int>& ab) { return !tested(ab.first) && !tested(ab.second); });
   std::vector<PairResult> pairs(candidates.size());
   parallel_each(candidates.size(), [&](std::size_t k) {
     pairs[k].a = candidates[k].first;
@@ -321,7 +325,9 @@ ValidationReport run_validation(const Mesh& container, const std::vector<Validat
     test_pair(placed[pairs[k].a], placed[pairs[k].b], margin, pairs[k]);
   });
   std::vector<ContainerResult> walls(n);
-  parallel_each(n, [&](std::size_t i) { test_wall(placed[i], container_placed, container_query, margin, walls[i]); });
+  parallel_each(n, [&](std::size_t i) {
+    if (tested(static_cast<int>(i))) test_wall(placed[i], container_placed, container_query, margin, walls[i]);
+  });
   decide_with_queries(placed, container_placed, container_query, pairs, walls);
 
   collect_violations(pairs, walls, gaps, report.violations);

@@ -18,6 +18,13 @@ struct ValidateOptions {
   /// row and column (0, 0, 1); none: the identity; within 1e-9): kRotationMode.
   bool check_rotation = false;
   int threads = 0;         ///< every parallel loop (mesh checks while loading included) runs in a task arena of this many threads; 0 = all cores
+  /// Empty: every item is certified. Else one flag per item: only the pairs
+  /// with a flagged item and the flagged items' walls are tested, the rest
+  /// being certified already (an incremental checkpoint: pack's items that
+  /// did not move since the last certificate, at the same distance_tolerance
+  /// or less). Rotations are checked for every item; min_clearance is then
+  /// over the tested pairs and walls only.
+  std::vector<char> tested;
 };
 
 enum class ViolationKind {

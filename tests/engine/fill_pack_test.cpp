@@ -133,3 +133,52 @@ TEST_CASE("the fill pipeline stopped by a work limit returns what it placed, cer
   CHECK(result.state.objects.size() < 110);
   CHECK(result.state.objects.size() + result.state.unplaced.size() == 110);
 }
+
+namespace {
+
+// Keeps every checkpoint the driver hands over.
+class CheckpointRecorder : public Observer {
+ public:
+  bool wants_checkpoints() const override { return true; }
+  void on_checkpoint(const State& state) override { checkpoints.push_back(state); }
+  std::vector<State> checkpoints;
+};
+
+}  // namespace
+
+TEST_CASE("the fill pipeline checkpoints only more objects, each certified, and certifies the result in full",
+          "[fill_pack][checkpoint]") {
+  // More cubes than the box takes (61 % of its volume): the settling rounds run.
+  std::vector<ShapeInput> shapes;
+  shapes.push_back({"cube.off", geometry::make_cube(0.16), 150});
+  auto pr = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3::Constant(1.0)), std::move(shapes),
+                          test::box_scene_params());
+  REQUIRE(pr.ok());
+  const Problem& problem = *pr.value();
+  Params params = test::box_scene_params();
+  params.pipeline = 2;
+  params.threads = 2;
+  CheckpointRecorder observer;
+  observer.set_work_limit(40000);
+  const PackResult result = pack(problem, params, observer);
+  bool settled = false;
+  for (const StageRecord& s : result.stages) settled |= s.name.rfind("settling", 0) == 0;
+  CHECK(settled);
+  REQUIRE(observer.checkpoints.size() >= 2);
+  CHECK(result.checkpoints == static_cast<int>(observer.checkpoints.size()));
+  // A settling stage moves objects without adding any: no checkpoint for it.
+  for (std::size_t k = 1; k < observer.checkpoints.size(); ++k)
+    CHECK(observer.checkpoints[k].objects.size() > observer.checkpoints[k - 1].objects.size());
+  ValidateOptions options;
+  options.clearance = problem.clearance;
+  options.check_rotation = true;
+  // Each checkpoint was certified against the one before (only what changed
+  // tested); each passes the full check.
+  for (const State& c : observer.checkpoints)
+    CHECK(validate_items(problem.container, validate_items_of(problem, c), options).certified);
+  // The result's certificate is the full check (min clearance over every pair).
+  const ValidationReport full = validate_items(problem.container, validate_items_of(problem, result.state), options);
+  CHECK(full.certified);
+  CHECK(result.certificate.certified);
+  CHECK(result.certificate.min_clearance == full.min_clearance);
+}

@@ -397,3 +397,28 @@ TEST_CASE("validate_layout_file: --threads bounds the mesh checks while loading 
   }
   fs::remove_all(dir);
 }
+
+TEST_CASE("validate: an incremental check tests the flagged items' pairs and walls only", "[validate]") {
+  // Items 0 and 1 overlap; item 2 pokes through the wall; item 3 is clean, 2.5 from 1.
+  const Mesh container = geometry::make_box(Vec3(-5, -5, -5), Vec3(5, 5, 5));
+  const Mesh cube = geometry::make_cube(1.0);
+  const std::vector<ValidateItem> items = {item(cube, Vec3::Zero()), item(cube, Vec3(0.5, 0, 0)),
+                                           item(cube, Vec3(4.75, 0, 0)), item(cube, Vec3(-3, 0, 0))};
+  const ValidationReport all = validate_items(container, items, {});
+  CHECK(all.violations.size() == 2);
+
+  ValidateOptions options;
+  options.tested = {0, 0, 0, 1};  // only item 3 changed since a certificate: nothing it touches is wrong
+  const ValidationReport only_clean = validate_items(container, items, options);
+  CHECK(only_clean.certified);
+  options.tested = {0, 1, 0, 0};  // item 1 against everything: its pair with 0, not 2's wall
+  const ValidationReport one = validate_items(container, items, options);
+  REQUIRE(one.violations.size() == 1);
+  CHECK(has_violation(one, ViolationKind::kSurfaceIntersection, 0, 1));
+  options.tested = {0, 0, 1, 0};
+  const ValidationReport wall = validate_items(container, items, options);
+  REQUIRE(wall.violations.size() == 1);
+  CHECK(has_violation(wall, ViolationKind::kContainerCrossing, 2, -1));
+  options.tested = {1, 1, 1, 1};  // every item flagged: the full check
+  CHECK(validate_items(container, items, options).violations.size() == 2);
+}
