@@ -17,6 +17,12 @@ namespace {
 constexpr int kMaxFillRounds = 20;
 // Rounds in a row that add nothing before the pipeline stops.
 constexpr int kFruitlessRounds = 2;
+// The fill rounds' near pass tries a shape in a hole when the ball of its
+// volume is at most this times the hole's radius (fill's default 1.25). On
+// the large bench's layout after the held rounds (seed 1, 206 objects,
+// `ipack fill --move near`): 1.25 added 7 objects in 12 s, 2.0 22 in 31 s,
+// 3.0 32 in 59 s, 5.0 36 in 101 s, 10 34 in 88 s.
+constexpr double kNearSizeRatio = 3.0;
 
 double largest_radius(const Problem& problem) {
   double r = 0.0;
@@ -62,7 +68,8 @@ PipelineChoice choose_pipeline(const Problem& problem, const Params& params) {
   return choice;
 }
 
-State fill_round(const Problem& problem, const State& state, const Params& params, int round, Observer& observer) {
+State fill_round(const Problem& problem, const State& state, const Params& params, int round, Observer& observer,
+                 bool move_near) {
   std::vector<ObjectState> fixed;
   std::vector<geometry::RigidTransform> poses;
   double fixed_volume = 0.0;
@@ -75,6 +82,8 @@ State fill_round(const Problem& problem, const State& state, const Params& param
   FillLayoutParams fill;
   fill.settle = true;
   fill.seed = round_seed(params, round);
+  fill.move_near = move_near;
+  fill.near_size_ratio = kNearSizeRatio;
   const std::string name = round == 1 ? "fill" : "fill " + std::to_string(round);
   auto progress = [&](const FillProgress& p) {
     Progress pg =
@@ -118,7 +127,7 @@ State deposit_round(const Problem& problem, const State& state, const Params& pa
 void fill_pipeline(const Problem& problem, const Params& params, Observer& observer, State& state,
                    const StageRunner& stage) {
   stage("deposition", [&] { return deposit_round(problem, state, params, 1, observer); });
-  stage("fill", [&] { return fill_round(problem, state, params, 1, observer); });
+  stage("fill", [&] { return fill_round(problem, state, params, 1, observer, false); });
   int fruitless = 0;
   for (int round = 2; fruitless < kFruitlessRounds && !state.unplaced.empty() && !observer.should_stop() &&
                       (observer.has_budget() || round <= kMaxFillRounds);
@@ -127,8 +136,11 @@ void fill_pipeline(const Problem& problem, const Params& params, Observer& obser
     const std::string settling = "settling " + std::to_string(round);
     stage(settling.c_str(), [&] { return settle_round(problem, state, params, round, observer); });
     if (observer.should_stop()) break;
+    // The holes that took nothing held are offered again, the items around
+    // each moving to make room (near_insertion.h): on the large bench's
+    // layout where held rounds added 1-2 objects each, that added 32.
     const std::string filling = "fill " + std::to_string(round);
-    stage(filling.c_str(), [&] { return fill_round(problem, state, params, round, observer); });
+    stage(filling.c_str(), [&] { return fill_round(problem, state, params, round, observer, true); });
     fruitless = state.objects.size() > before ? 0 : fruitless + 1;
   }
 }

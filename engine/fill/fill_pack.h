@@ -8,7 +8,9 @@
 // at the lowest of a few landings (deposit.h); fill puts more into the
 // free-space field's holes, each newcomer settling (settle.h); then rounds
 // in which every object settles again, gathering free space at the top,
-// and fill takes the holes found there. Every object is at full size and
+// and fill takes the holes found there, then offers the holes that took
+// nothing again with the items around each shifting and turning rigidly to
+// make room (near_insertion.h). Every object is at full size and
 // free at every step, so every stage's state certifies, and a stop keeps
 // the most objects reached (the stages only add).
 
@@ -51,18 +53,23 @@ using StageRunner = std::function<void(const char* name, const std::function<Sta
 
 /// The fill pipeline on `state` (every candidate unplaced at the start):
 /// stage "deposition" into the empty container, "fill", then "settling N" and "fill N"
-/// rounds until two rounds in a row add nothing, the candidates run out or
-/// the observer says stop (without a time or work limit, at most
-/// kMaxFillRounds rounds). Each stage goes through `stage`.
+/// rounds (fill_round with move_near) until two rounds in a row add
+/// nothing, the candidates run out or the observer says stop (without a
+/// time or work limit, at most kMaxFillRounds rounds). Each stage goes
+/// through `stage`.
 void fill_pipeline(const Problem& problem, const Params& params, Observer& observer, State& state,
                    const StageRunner& stage);
 
 /// One fill stage: the unplaced candidates into the holes of `state` (its
 /// objects at full size, held still), each newcomer settling. Progress as
-/// stage `name`.
+/// stage "fill N" (round 1: "fill"). With `move_near` the holes that took
+/// nothing are then offered again, the items near each shifting and turning
+/// rigidly to make room (`ipack fill --move near`, shapes up to
+/// kNearSizeRatio times a hole's radius).
 /// @param state objects at scale 1, free of one another
-/// @return `state`'s objects unchanged, then the newcomers at scale 1
-State fill_round(const Problem& problem, const State& state, const Params& params, int round, Observer& observer);
+/// @return `state`'s objects (unchanged without move_near), then the newcomers at scale 1
+State fill_round(const Problem& problem, const State& state, const Params& params, int round, Observer& observer,
+                 bool move_near = false);
 
 /// One settling stage: every object falls and slides (-z), lowest first.
 /// @param state objects at scale 1, free of one another

@@ -3,6 +3,7 @@
 // the items next to the hole shift; the far items come back bit for bit.
 
 #include "engine/fill/fill_layout.h"
+#include "engine/fill/fill_pack.h"
 #include "engine/fill/placed_scene.h"
 #include "engine/object_geometry.h"
 #include "geometry/shapes.h"
@@ -129,6 +130,28 @@ TEST_CASE("fill --move near: a relaxation the exact test refuses relaxes again, 
   int dropped = -1;
   CHECK(certify_fill(*row.problem, result, row.poses, options, &dropped).certified);
   CHECK(dropped == 0);
+}
+
+TEST_CASE("the large pack's fill rounds move items near a hole: the sphere goes in only with move_near",
+          "[fill][near][fill_pack]") {
+  Row row;
+  State state;
+  state.objects = row.fixed;
+  state.unplaced = row.unplaced;
+  const Params params = test::box_scene_params();
+  Observer held_observer, near_observer;
+  const State held = fill_round(*row.problem, state, params, 2, held_observer, false);
+  CHECK(held.objects.size() == 4);
+  const State near = fill_round(*row.problem, state, params, 2, near_observer, true);
+  REQUIRE(near.objects.size() == 5);
+  CHECK(near.unplaced.empty());
+  for (const ObjectState& o : near.objects) CHECK(o.pose.scale == 1.0);
+  std::vector<ValidateItem> items;
+  for (const ObjectState& o : near.objects)
+    items.push_back({&row.problem->shapes[o.shape].mesh, o.pose.rigid(row.problem->shapes[o.shape].centroid), 0.0});
+  ValidateOptions options;
+  options.clearance = row.problem->clearance;
+  CHECK(validate_items(row.problem->container, items, options).certified);
 }
 
 TEST_CASE("placed scene: a moved item is found where it went, not where it was, and can be ignored", "[fill][near]") {
