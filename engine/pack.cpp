@@ -273,8 +273,7 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
     checkpoint_input = kept;
     const CertifiedBase base =
         have_checkpoint ? CertifiedBase{&checkpoint, checkpoint_report.distance_tolerance} : CertifiedBase{};
-    State certified = certify(problem, std::move(kept), &checkpoint_report, &checkpoint_dropped, base, &checkpoint_full);
-    checkpoint = std::move(certified);
+    checkpoint = certify(problem, std::move(kept), &checkpoint_report, &checkpoint_dropped, base, &checkpoint_full);
     have_checkpoint = true;
     ++result.checkpoints;
     result.checkpoint_seconds += observer.seconds() - start;
