@@ -293,9 +293,11 @@ TEST_CASE("params.threads bounds every parallel loop of pack", "[pack]") {
   const long long kWork = 300;
   if (std::thread::hardware_concurrency() > 1) {  // the control: without a bound, workers join in
     // On a loaded machine the workers may not wake within one short run:
-    // the control gets three runs (the bounded run below gets one).
+    // the control gets up to ten runs (the bounded run below gets one).
+    // Three were too few under `ctest -j2` once checkpoints certified only
+    // what changed (less parallel work per run; session 14).
     test::DefaultArenaWorkers workers;
-    for (int run = 0; run < 3 && workers.entries() == 0; ++run) {
+    for (int run = 0; run < 10 && workers.entries() == 0; ++run) {
       Observer observer;
       observer.set_work_limit(kWork);
       pack(*problem, params, observer);
