@@ -15,6 +15,23 @@ using geometry::Vec3;
 
 using test::cubes_in_unit_box;
 
+namespace {
+
+// The first `count` cells of the 2x2x2 lattice of cubes of side 0.46 in the unit box.
+State lattice_cubes(int count) {
+  State state;
+  for (int k = 0; k < count; ++k) {
+    ObjectState o;
+    o.candidate = k;
+    o.shape = 0;
+    o.pose.position = Vec3::Constant(0.25) + 0.5 * Vec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
+    state.objects.push_back(o);
+  }
+  return state;
+}
+
+}  // namespace
+
 TEST_CASE("insertion by relaxation: an eighth cube joins seven that leave too little room, certified", "[relax]") {
   // Cubes of side 0.46 in the unit box: the 2x2x2 lattice holds eight. Seven
   // sit on it but the one at (0, 1, 1) is pushed 0.07 into the empty corner
@@ -127,14 +144,7 @@ TEST_CASE("relaxation grids are built once for the turns of one problem and agai
 TEST_CASE("insertion by relaxation with kept grids inserts as with its own", "[relax]") {
   const auto problem = cubes_in_unit_box(0.46, 8);
   REQUIRE(problem);
-  State state;
-  for (int k = 0; k < 6; ++k) {
-    ObjectState o;
-    o.candidate = k;
-    o.shape = 0;
-    o.pose.position = Vec3::Constant(0.25) + 0.5 * Vec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
-    state.objects.push_back(o);
-  }
+  State state = lattice_cubes(6);
   state.unplaced = {6, 7};
   Params params;
   params.lod.edge_ratios = {};
@@ -158,14 +168,7 @@ TEST_CASE("an insertion attempt's detail names the newcomer's shape and the time
   auto problem = cubes_in_unit_box(0.46, 8);
   REQUIRE(problem);
   problem->shapes[0].source = "some/folder/cube.off";
-  State state;
-  for (int k = 0; k < 7; ++k) {
-    ObjectState o;
-    o.candidate = k;
-    o.shape = 0;
-    o.pose.position = Vec3::Constant(0.25) + 0.5 * Vec3(k & 1, (k >> 1) & 1, (k >> 2) & 1);
-    state.objects.push_back(o);
-  }
+  State state = lattice_cubes(7);
   state.unplaced = {7};
   Params params;
   params.lod.edge_ratios = {};
