@@ -134,17 +134,7 @@ TEST_CASE("the fill pipeline stopped by a work limit returns what it placed, cer
   CHECK(result.state.objects.size() + result.state.unplaced.size() == 110);
 }
 
-namespace {
-
-// Keeps every checkpoint the driver hands over.
-class CheckpointRecorder : public Observer {
- public:
-  bool wants_checkpoints() const override { return true; }
-  void on_checkpoint(const State& state) override { checkpoints.push_back(state); }
-  std::vector<State> checkpoints;
-};
-
-}  // namespace
+using test::CheckpointRecorder;
 
 TEST_CASE("the fill pipeline checkpoints only more objects, each certified, and certifies the result in full",
           "[fill_pack][checkpoint]") {

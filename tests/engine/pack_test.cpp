@@ -210,13 +210,7 @@ TEST_CASE("a run cancelled midway returns the objects at full size by then, cert
 
 namespace {
 
-// Keeps every checkpoint the driver hands over.
-class CheckpointRecorder : public Observer {
- public:
-  bool wants_checkpoints() const override { return true; }
-  void on_checkpoint(const State& state) override { checkpoints.push_back(state); }
-  std::vector<State> checkpoints;
-};
+using test::CheckpointRecorder;
 
 bool same_layout(const State& a, const State& b) {
   if (a.objects.size() != b.objects.size() || a.unplaced != b.unplaced) return false;

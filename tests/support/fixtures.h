@@ -2,6 +2,7 @@
 // Fixtures shared by the test binaries: scratch directories, runs of the built
 // ipack binary, and the unit cube several geometry tests start from.
 
+#include "engine/observer.h"
 #include "engine/params.h"
 #include "engine/problem.h"
 #include "engine/state.h"
@@ -19,6 +20,14 @@ namespace ipack::test {
 /// on destruction. The name carries the process id and a per-process counter,
 /// so that test cases run in parallel (one process each under ctest) or one
 /// after another in the same process never share a directory.
+// An observer that keeps every checkpoint the pack driver hands over.
+class CheckpointRecorder : public engine::Observer {
+ public:
+  bool wants_checkpoints() const override { return true; }
+  void on_checkpoint(const engine::State& state) override { checkpoints.push_back(state); }
+  std::vector<engine::State> checkpoints;
+};
+
 struct TempDir {
   /// @param tag readable part of the directory name (which test made it)
   explicit TempDir(const std::string& tag);
