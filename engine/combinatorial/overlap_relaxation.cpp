@@ -132,6 +132,10 @@ OverlapRelaxation::OverlapRelaxation(const Problem& problem, double voxels_per_r
         for (double x = box.lo.x() + 0.5 * step; x < box.hi.x(); x += step)
           if (grids_.back().value(Vec3(x, y, z), nullptr) < -0.5 * spacing) samples.emplace_back(x, y, z);
     for (Vec3& s : samples) s -= shape.centroid;
+    std::vector<SampleCluster> clusters;
+    cluster_samples(samples, 0, surface_counts_.back(), clusters);
+    cluster_samples(samples, surface_counts_.back(), samples.size(), clusters);
+    clusters_.push_back(std::move(clusters));
     samples_.push_back(std::move(samples));
   }
   // A box container (strip packing's) is measured exactly, without a grid:
@@ -169,6 +173,51 @@ double OverlapRelaxation::container_distance(const Vec3& p, Vec3* gradient) cons
     (*gradient)[axis] = above[axis] > below[axis] ? 1.0 : -1.0;
   }
   return out[axis];
+}
+
+void OverlapRelaxation::cluster_samples(std::vector<Vec3>& samples, std::size_t begin, std::size_t end,
+                                        std::vector<SampleCluster>& clusters) {
+  if (begin >= end) return;
+  Vec3 lo = samples[begin], hi = samples[begin];
+  for (std::size_t q = begin; q < end; ++q) lo = lo.cwiseMin(samples[q]), hi = hi.cwiseMax(samples[q]);
+  if (end - begin <= kClusterSize) {
+    SampleCluster c{0.5 * (lo + hi), 0.0, begin, end};
+    for (std::size_t q = begin; q < end; ++q) c.radius = std::max(c.radius, (samples[q] - c.centre).norm());
+    clusters.push_back(c);
+    return;
+  }
+  // Split at the median along the widest axis of the range's box.
+  int axis = 0;
+  (hi - lo).maxCoeff(&axis);
+  const std::size_t mid = begin + (end - begin) / 2;
+  const auto first = samples.begin() + static_cast<std::ptrdiff_t>(begin);
+  std::nth_element(first, samples.begin() + static_cast<std::ptrdiff_t>(mid),
+                   samples.begin() + static_cast<std::ptrdiff_t>(end),
+                   [axis](const Vec3& u, const Vec3& v) { return u[axis] < v[axis]; });
+  cluster_samples(samples, begin, mid, clusters);
+  cluster_samples(samples, mid, end, clusters);
+}
+
+bool OverlapRelaxation::cluster_reaches(const Body& b, const Vec3& centre, double spread, double m) const {
+  if (!cluster_screen_) return true;
+  const Vec3 r = centre - b.position;
+  const double reach = b.reach + m + spread;
+  if (r.squaredNorm() >= reach * reach) return false;
+  // The box around the cluster's ball in b's rest frame, where b's grid
+  // must read at least the margin for no sample to add a term.
+  const Vec3 rest = b.rotation.transpose() * r / b.scale + problem_.shapes[b.shape].centroid;
+  const Vec3 half = Vec3::Constant(spread / b.scale);
+  return b.scale * (bounds_[b.shape].lower(rest - half, rest + half) - kBoundSlack) < m;
+}
+
+bool OverlapRelaxation::cluster_reaches_wall(const Vec3& centre, double spread, double mw, double ceiling) const {
+  if (!cluster_screen_) return true;
+  if (centre.z() + spread + mw > ceiling) return true;
+  // The signed distance to a box is 1-Lipschitz: no sample is nearer the
+  // wall than the centre less the spread.
+  if (box_) return container_distance(centre, nullptr) + spread > -mw;
+  const Vec3 half = Vec3::Constant(spread);
+  return container_bounds_.upper(centre - half, centre + half) + kBoundSlack > -mw;
 }
 
 std::vector<OverlapRelaxation::Body> OverlapRelaxation::bodies_of(const State& state) const {
@@ -292,60 +341,72 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, const Scorin
     }
     const Mat3 ra = a.scale * a.rotation;
     const std::vector<Vec3>& samples = samples_[a.shape];
-    for (std::size_t q = 0; q < samples.size(); ++q) {
-      const bool surface = q < surface_counts_[a.shape];
+    std::vector<std::size_t> live;  // the open near pairs a cluster's ball may press into
+    for (const SampleCluster& c : clusters_[a.shape]) {
+      const bool surface = c.begin < surface_counts_[a.shape];
       if (surface && volume_only && surface_counts_[a.shape] < samples.size()) continue;
-      const double w = surface ? kSurfaceWeight : 1.0;
-      const Vec3 p = a.position + ra * samples[q];
-      Vec3 de = Vec3::Zero();  // dE/dp of this sample
-      if (wall) {
-        // A wall term: the sample is `room` from a boundary whose distance
-        // grows along -`outward` (the container's wall, the strip's ceiling).
-        auto wall_term = [&](double room, const Vec3& outward) {
-          if (room >= mw) return;
-          wall_heard = true;
-          const double short_by = mw - room;
-          const double ww = weights ? w * weights->wall[i] : w;
-          t.energy += ww * short_by * short_by;
-          t.wall_energy += w * short_by * short_by;
-          t.worst = std::max(t.worst, short_by);
-          de += 2.0 * ww * short_by * outward;
-        };
-        // Broad phase: a sample whose block of the container's grid lies
-        // deeper than the wall margin has no wall term (a box reads exactly).
-        if (box_ || container_bounds_.upper_at(p) + kBoundSlack > -mw) {
-          Vec3 g;
-          const double inside = -container_distance(p, &g);
-          wall_term(inside, g);
+      const Vec3 centre = a.position + ra * c.centre;
+      // Every sample of the cluster lies within `spread` of `centre` (with
+      // room for the rounding of the rotation and of the sums).
+      const double spread = a.scale * c.radius * (1.0 + 1e-9) + kBoundSlack;
+      const bool cluster_wall = wall && cluster_reaches_wall(centre, spread, mw, ceiling);
+      live.clear();
+      for (std::size_t k = 0; k < near.size(); ++k)
+        if (near_open[k] && cluster_reaches(bodies[near[k]], centre, spread, near_factor[k] * margin + item_gap_))
+          live.push_back(k);
+      if (!cluster_wall && live.empty()) continue;
+      for (std::size_t q = c.begin; q < c.end; ++q) {
+        const double w = surface ? kSurfaceWeight : 1.0;
+        const Vec3 p = a.position + ra * samples[q];
+        Vec3 de = Vec3::Zero();  // dE/dp of this sample
+        if (cluster_wall) {
+          // A wall term: the sample is `room` from a boundary whose distance
+          // grows along -`outward` (the container's wall, the strip's ceiling).
+          auto wall_term = [&](double room, const Vec3& outward) {
+            if (room >= mw) return;
+            wall_heard = true;
+            const double short_by = mw - room;
+            const double ww = weights ? w * weights->wall[i] : w;
+            t.energy += ww * short_by * short_by;
+            t.wall_energy += w * short_by * short_by;
+            t.worst = std::max(t.worst, short_by);
+            de += 2.0 * ww * short_by * outward;
+          };
+          // Broad phase: a sample whose block of the container's grid lies
+          // deeper than the wall margin has no wall term (a box reads exactly).
+          if (box_ || container_bounds_.upper_at(p) + kBoundSlack > -mw) {
+            Vec3 g;
+            const double inside = -container_distance(p, &g);
+            wall_term(inside, g);
+          }
+          wall_term(ceiling - p.z(), Vec3::UnitZ());
         }
-        wall_term(ceiling - p.z(), Vec3::UnitZ());
+        for (const std::size_t k : live) {
+          const Body& b = bodies[near[k]];
+          const double m = near_factor[k] * margin + item_gap_;
+          const Vec3 r = p - b.position;
+          if (r.squaredNorm() >= (b.reach + m) * (b.reach + m)) continue;
+          const Vec3 rest = b.rotation.transpose() * r / b.scale + problem_.shapes[b.shape].centroid;
+          // Broad phase: where b's grid reads at least the margin in the
+          // whole block around the sample, the lookup would add no term.
+          if (b.scale * (bounds_[b.shape].lower_at(rest) - kBoundSlack) >= m) continue;
+          Vec3 g;
+          const double d = b.scale * grids_[b.shape].value(rest, &g);
+          if (d >= m) continue;
+          const double short_by = m - d;
+          near_heard[k] = 1;
+          const double ww = weights ? w * weights->pair[static_cast<std::size_t>(i) * n + near[k]] : w;
+          t.energy += ww * short_by * short_by;
+          t.pushes[k].energy += w * short_by * short_by;
+          t.worst = std::max(t.worst, short_by);
+          const Vec3 dp = -2.0 * ww * short_by * (b.rotation * g);  // dE/dp through b's field
+          de += dp;
+          t.pushes[k].force -= dp;
+          t.pushes[k].torque -= r.cross(dp);
+        }
+        t.force += de;
+        t.torque += (p - a.position).cross(de);
       }
-      for (std::size_t k = 0; k < near.size(); ++k) {
-        if (!near_open[k]) continue;
-        const Body& b = bodies[near[k]];
-        const double m = near_factor[k] * margin + item_gap_;
-        const Vec3 r = p - b.position;
-        if (r.squaredNorm() >= (b.reach + m) * (b.reach + m)) continue;
-        const Vec3 rest = b.rotation.transpose() * r / b.scale + problem_.shapes[b.shape].centroid;
-        // Broad phase: where b's grid reads at least the margin in the
-        // whole block around the sample, the lookup would add no term.
-        if (b.scale * (bounds_[b.shape].lower_at(rest) - kBoundSlack) >= m) continue;
-        Vec3 g;
-        const double d = b.scale * grids_[b.shape].value(rest, &g);
-        if (d >= m) continue;
-        const double short_by = m - d;
-        near_heard[k] = 1;
-        const double ww = weights ? w * weights->pair[static_cast<std::size_t>(i) * n + near[k]] : w;
-        t.energy += ww * short_by * short_by;
-        t.pushes[k].energy += w * short_by * short_by;
-        t.worst = std::max(t.worst, short_by);
-        const Vec3 dp = -2.0 * ww * short_by * (b.rotation * g);  // dE/dp through b's field
-        de += dp;
-        t.pushes[k].force -= dp;
-        t.pushes[k].torque -= r.cross(dp);
-      }
-      t.force += de;
-      t.torque += (p - a.position).cross(de);
     }
     record();
   });

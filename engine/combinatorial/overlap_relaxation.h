@@ -101,6 +101,13 @@ class OverlapRelaxation {
 
   static constexpr double kNoCeiling = std::numeric_limits<double>::infinity();
 
+  /// The evaluation's broad phase by sample clusters (on by default): a
+  /// cluster of kClusterSize samples is tested against a neighbour's ball
+  /// and grid bounds before any of its samples. Off, every sample is tested
+  /// alone: the same energy and gradient bit for bit, only slower — the
+  /// reference the tests and bench measurements compare against.
+  void set_cluster_screen(bool on) { cluster_screen_ = on; }
+
   double margin() const { return margin_; }
   /// The spacing of shape `shape`'s distance grid (see the constructor).
   double grid_voxel(int shape) const { return grids_[shape].voxel_size(); }
@@ -156,6 +163,27 @@ class OverlapRelaxation {
   /// their indices in `state`.
   std::vector<Body> context_of(const State& state, const std::vector<char>& free, double slack,
                                std::vector<int>* index) const;
+  /// A spatial cluster of one shape's samples: samples_[shape][begin, end),
+  /// surface samples or interior points only, within `radius` of `centre`
+  /// (rest coordinates minus the centroid). The evaluation's broad phase
+  /// tests a cluster against a neighbour before any of its samples.
+  struct SampleCluster {
+    Vec3 centre = Vec3::Zero();
+    double radius = 0.0;
+    std::size_t begin = 0, end = 0;
+  };
+  static constexpr std::size_t kClusterSize = 16;
+  /// Reorders samples[begin, end) into clusters of at most kClusterSize
+  /// (median splits along the widest axis), appended to `clusters`.
+  static void cluster_samples(std::vector<Vec3>& samples, std::size_t begin, std::size_t end,
+                              std::vector<SampleCluster>& clusters);
+  /// Whether a sample within `spread` of `centre` (world) may come closer
+  /// than `m` to b's surface: its ball reaches b's, and b's grid reads less
+  /// than `m` somewhere in the box around it (GridBounds::lower).
+  bool cluster_reaches(const Body& b, const Vec3& centre, double spread, double m) const;
+  /// Whether a sample within `spread` of `centre` may come closer than
+  /// `mw` to the container's wall or to the plane z = ceiling.
+  bool cluster_reaches_wall(const Vec3& centre, double spread, double mw, double ceiling) const;
   /// Signed distance to the container's surface (negative inside) and its gradient (may be null).
   double container_distance(const Vec3& p, Vec3* gradient) const;
 
@@ -163,6 +191,7 @@ class OverlapRelaxation {
   std::vector<vdb::DistanceGrid> grids_;          ///< per shape, rest coordinates
   std::vector<GridBounds> bounds_;                ///< per shape, of grids_: the broad phase of a sample's pair terms
   std::vector<std::size_t> surface_counts_;       ///< per shape: how many of samples_ lie on the surface
+  std::vector<std::vector<SampleCluster>> clusters_;  ///< per shape: of samples_, the surface's first
   std::vector<std::vector<Vec3>> samples_;        ///< per shape: surface samples, then interior points; rest coordinates minus the centroid
   vdb::DistanceGrid container_grid_;             ///< exact to the largest radius inside, so a body's centre tells whether any sample can reach the wall
   GridBounds container_bounds_;                  ///< of container_grid_: the broad phase of a sample's wall term
@@ -173,6 +202,7 @@ class OverlapRelaxation {
   double item_gap_ = 0.0;
   double wall_gap_ = 0.0;
   bool ready_ = false;
+  bool cluster_screen_ = true;
 };
 
 }  // namespace ipack::engine

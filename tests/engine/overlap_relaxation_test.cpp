@@ -1,6 +1,8 @@
 #include "engine/combinatorial/overlap_relaxation.h"
 #include "engine/continuous/overlap_guard.h"
 #include "engine/object_geometry.h"
+#include "engine/rotation_mode.h"
+#include "geometry/random.h"
 #include "geometry/exact_intersect.h"
 #include "geometry/shapes.h"
 
@@ -237,4 +239,46 @@ TEST_CASE("relaxation reads again only the pairs of bodies that move: silent pai
   CHECK(r.evaluations > 10);
   // Measured: 54 pairs read in 14 evaluations of 16 pairs (224 without the skip).
   CHECK(r.pairs_read < r.evaluations * near_pairs / 2);
+}
+
+TEST_CASE("the broad phase by sample clusters changes no energy, gradient or relaxation (mixed shapes, a round container)",
+          "[relax]") {
+  // A torus, a rod and a cube, four of each, at random poses in a ball
+  // container (its wall read from a grid): many pairs overlap, deep and
+  // shallow, and some samples leave the wall's margin.
+  engine::Params params;
+  params.lod.edge_ratios = {};
+  auto built = build_problem("ball.off", geometry::make_sphere(1.0, 32, 16),
+                             {{"torus.off", geometry::make_torus(0.2, 0.07), 4},
+                              {"rod.off", geometry::make_cylinder(0.05, 0.6), 4},
+                              {"cube.off", geometry::make_cube(0.3), 4}},
+                             params);
+  REQUIRE(built.ok());
+  const Problem& problem = *built.value();
+  geometry::Rng rng(7);
+  State state;
+  for (int c = 0; c < 12; ++c) {
+    ObjectState o;
+    o.candidate = c;
+    o.shape = problem.candidates[c];
+    o.pose.position = Vec3(geometry::uniform(rng, -0.55, 0.55), geometry::uniform(rng, -0.55, 0.55),
+                           geometry::uniform(rng, -0.55, 0.55));
+    o.pose.rotation = random_turn(problem.shapes[o.shape].rotation, rng, M_PI);
+    state.objects.push_back(o);
+  }
+  OverlapRelaxation relaxation(problem, 24, 0.08, 0.01);
+  REQUIRE(relaxation.ready());
+  const double screened = relaxation.energy(state), under_ceiling = relaxation.energy(state, 0.3);
+  const RelaxationResult relaxed = relaxation.relax(state, std::vector<char>(12, 1), 60);
+  relaxation.set_cluster_screen(false);
+  REQUIRE(screened > 0.0);
+  CHECK(relaxation.energy(state) == screened);
+  CHECK(relaxation.energy(state, 0.3) == under_ceiling);
+  const RelaxationResult reference = relaxation.relax(state, std::vector<char>(12, 1), 60);
+  CHECK(relaxed.evaluations == reference.evaluations);
+  CHECK(relaxed.energy == reference.energy);
+  for (int j = 0; j < 12; ++j) {
+    CHECK(relaxed.state.objects[j].pose.position == reference.state.objects[j].pose.position);
+    CHECK(relaxed.state.objects[j].pose.rotation == reference.state.objects[j].pose.rotation);
+  }
 }
