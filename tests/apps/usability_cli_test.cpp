@@ -242,14 +242,20 @@ TEST_CASE("progress shows the time left, labels regrow rounds, counts out of the
 
 TEST_CASE("a long step still prints a line every two seconds", "[usability]") {
   const TempDir dir("heartbeat_cli");
-  // A 48,000-face ball takes seconds to check and simplify before any stage reports.
-  REQUIRE(run_ipack("shapes sphere --radius 0.2 --segments 220 --rings 110 --out " + dir.file("ball.off")).exit_code == 0);
+  // A 96,000-face ball takes seconds to check and simplify before any stage
+  // reports (48,000 faces took 1.8 s on a quiet machine: no heartbeat due).
+  REQUIRE(run_ipack("shapes sphere --radius 0.2 --segments 310 --rings 155 --out " + dir.file("ball.off")).exit_code == 0);
   const auto run = run_ipack("pack -c " + kScenes + "box.off --object " + dir.file("ball.off") +
                              " --iterations 1 --regrow-rounds 0 --relax-attempts 0 --fill-failures 0 -o " + dir.file("p"));
   INFO(run.output);
   REQUIRE(run.exit_code == 0);
-  CHECK(has(run.output, "loading meshes: still working"));
-  CHECK(longest_silence(line_clocks("\n" + run.output)) < 2.6);
+  const std::vector<double> clocks = line_clocks("\n" + run.output);
+  REQUIRE_FALSE(clocks.empty());
+  // The first line within the heartbeat's period, and while loading lasts
+  // beyond it, the heartbeat is that line.
+  CHECK(clocks.front() < 2.6);
+  if (clocks.front() > 2.0) CHECK(has(run.output, "loading meshes: still working"));
+  CHECK(longest_silence(clocks) < 2.6);
 }
 
 TEST_CASE("when the finish drops objects below full size, pack says why the coverage fell", "[usability]") {
