@@ -190,8 +190,8 @@ void OverlapRelaxation::cluster_samples(std::vector<Vec3>& samples, std::size_t 
   int axis = 0;
   (hi - lo).maxCoeff(&axis);
   const std::size_t mid = begin + (end - begin) / 2;
-  const auto first = samples.begin() + static_cast<std::ptrdiff_t>(begin);
-  std::nth_element(first, samples.begin() + static_cast<std::ptrdiff_t>(mid),
+  std::nth_element(samples.begin() + static_cast<std::ptrdiff_t>(begin),
+                   samples.begin() + static_cast<std::ptrdiff_t>(mid),
                    samples.begin() + static_cast<std::ptrdiff_t>(end),
                    [axis](const Vec3& u, const Vec3& v) { return u[axis] < v[axis]; });
   cluster_samples(samples, begin, mid, clusters);
@@ -342,6 +342,7 @@ double OverlapRelaxation::evaluate(const std::vector<Body>& bodies, const Scorin
     const Mat3 ra = a.scale * a.rotation;
     const std::vector<Vec3>& samples = samples_[a.shape];
     std::vector<std::size_t> live;  // the open near pairs a cluster's ball may press into
+    live.reserve(near.size());
     for (const SampleCluster& c : clusters_[a.shape]) {
       const bool surface = c.begin < surface_counts_[a.shape];
       if (surface && volume_only && surface_counts_[a.shape] < samples.size()) continue;
