@@ -145,6 +145,17 @@ if(IPACK_BUILD_TESTS)
             "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DLINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/consumer/run.cmake)
   set_tests_properties("install: a consumer project finds ipack, packs 10 cubes and certifies them"
     PROPERTIES LABELS install TIMEOUT 900)
+  # A failing test whose name has ": " past the console width must report
+  # and end (tests/catch_width/long_name_failure.cpp): at most 100 kB of
+  # output, exit code 1 (one test failed), within 60 s.
+  add_executable(ipack_catch_width_check tests/catch_width/long_name_failure.cpp)
+  target_link_libraries(ipack_catch_width_check PRIVATE ipack_test_support Catch2::Catch2)
+  add_test(NAME "support: a failing test with a colon past the console width reports and ends"
+    COMMAND bash -c "set -o pipefail; timeout 60 \"$0\" 2>&1 | head -c 100000 > \"$1\"; rc=$?; \
+grep -q 'test cases: 1 | 1 failed' \"$1\" && [ $rc -eq 1 ]"
+            $<TARGET_FILE:ipack_catch_width_check> ${CMAKE_CURRENT_BINARY_DIR}/catch_width_check.log)
+  set_tests_properties("support: a failing test with a colon past the console width reports and ends"
+    PROPERTIES LABELS support TIMEOUT 120)
   foreach(module geometry vdb engine apps view)
     file(GLOB_RECURSE tests CONFIGURE_DEPENDS tests/${module}/*_test.cpp)
     if(tests)

@@ -106,9 +106,13 @@ std::optional<State> relax_and_check(const Problem& problem, const State& before
   Progress pg = progress_of(problem, kept ? relaxed.state : before, "relaxation", 0.0, attempt, observer);
   char detail[480];
   const int moved = static_cast<int>(std::count(movable.begin(), movable.end(), 1));
-  char widening[64] = "";
-  if (rounds > 0)
-    std::snprintf(widening, sizeof widening, ", %d rounds widening %zu pairs", rounds, outcome.widened_pairs);
+  char widening[96] = "";
+  if (rounds > 0) {
+    std::string counts;  // pairs found crossing, per round: "13/4/2/2"
+    for (int c : outcome.crossing_per_round) counts += (counts.empty() ? "" : "/") + std::to_string(c);
+    std::snprintf(widening, sizeof widening, ", %d rounds widening %zu pairs (crossing %s)", rounds,
+                  outcome.widened_pairs, counts.c_str());
+  }
   std::snprintf(detail, sizeof detail,
                 "%s, %d objects moving, margin %.3g, start energy %.3g, after %d evaluations%s %.3g (deepest %.3g), "
                 "%.2f s (exact test %.2f s)%s",

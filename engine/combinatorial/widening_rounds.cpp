@@ -39,6 +39,7 @@ WideningOutcome relax_with_widening(const OverlapRelaxation& relaxation, const S
     out.evaluations += out.relaxed.evaluations;
     if (!out.relaxed.settled || observer.interrupted()) break;
     const ExactFindings found = exact(out.relaxed.state);
+    out.crossing_per_round.push_back(static_cast<int>(found.crossing.size()));
     out.kept = found.clear();
     if (out.kept || found.beyond_reach || out.rounds == kWidenRounds) break;
     widen(widened, found.crossing);

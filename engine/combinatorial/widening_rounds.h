@@ -37,6 +37,9 @@ struct WideningOutcome {
   int evaluations = 0;       ///< over every round
   int rounds = 0;            ///< widening rounds after the first relaxation
   std::size_t widened_pairs = 0;
+  /// Pairs the exact test found crossing, per settled relaxation it judged
+  /// (what `pack -v` shows of an attempt's rounds).
+  std::vector<int> crossing_per_round;
 };
 
 /// Relaxes `start` (objects with movable[j] != 0 moving, at `margin`, each

@@ -59,6 +59,9 @@ TEST_CASE("widening rounds: a pair the exact test refuses relaxes again, wider, 
   CHECK(out.rounds >= 1);
   CHECK(out.rounds <= 3);
   CHECK(tests == out.rounds + 1);
+  REQUIRE(out.crossing_per_round.size() == static_cast<std::size_t>(tests));
+  CHECK(out.crossing_per_round.front() == 1);
+  CHECK(out.crossing_per_round.back() == 0);
   CHECK(out.widened_pairs == 1);
   CHECK(out.evaluations >= out.relaxed.evaluations);
   CHECK(c.gap(out.relaxed.state) >= m);
@@ -75,6 +78,7 @@ TEST_CASE("widening rounds: at most three, then the attempt is refused", "[relax
   CHECK_FALSE(out.kept);
   CHECK(out.rounds == 3);
   CHECK(tests == 4);
+  CHECK(out.crossing_per_round == std::vector<int>{2, 2, 2, 2});
   CHECK(out.widened_pairs == 2);
 }
 
