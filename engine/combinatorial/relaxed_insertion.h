@@ -71,7 +71,7 @@ std::vector<char> objects_moved(const State& trial, const State& relaxed, int j)
 /// hold still (OverlapRelaxation, params.relax.max_evaluations evaluations,
 /// margin relaxation_margin); kept when it settles and the exact test
 /// (crossing_pairs) finds no crossing of the moved objects; pairs it finds
-/// crossing relax again asking a wider margin (up to 3 rounds). Stops after params.relax.attempts
+/// crossing relax again asking a wider margin (up to 6 rounds). Stops after params.relax.attempts
 /// failures in a row, when no candidate is left, at observer.should_stop(),
 /// or — with a time or work limit — once it has used params.relax.time_share
 /// of the budget left when the attempts began (Observer::share_of_rest).

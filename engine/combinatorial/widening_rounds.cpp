@@ -8,11 +8,14 @@ namespace {
 // Rounds and the factor by which each asks more (session 11, insertion by
 // relaxation): on the mixed torus (work 15,000, seed 1) 54 of 94 attempts
 // settled with a crossing, against 21 kept; with the rounds 29 kept, 23 of
-// them rescued. 6 rounds instead of 3 gained on the polyhedra (session 12,
-// before widened pairs settled in the plain margin: median 72 -> 76 of 80)
-// and a little on the mixed torus with it (28.35 -> 29.00 %), but cost
-// fig12 seed 1 65 % more work, not re-measured with the settle rule.
-constexpr int kWidenRounds = 3;
+// them rescued. 6 rounds instead of 3 gained on the polyhedra (session 12:
+// median 72 -> 76 of 80). Session 16, late in a mixed scene an attempt's
+// first exact test finds 7-27 pairs crossing (sharp parts crossing between
+// samples 10 margins apart) and three rounds left 1-3 of them: 15 of 53
+// attempts of a 300 s mixed box refused so. Six rounds, paired at a work
+// limit (seeds 1-3, --threads 1; torus 12,000, box 10,000): torus median
+// 28.02 -> 29.01 %, box 30.62 -> 31.27 % (BENCHMARKS.md "Session 16").
+constexpr int kWidenRounds = 6;
 constexpr double kWidenFactor = 2.5;
 
 // `widened` with every pair of `crossing` asking kWidenFactor times more.

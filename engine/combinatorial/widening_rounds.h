@@ -46,7 +46,7 @@ struct WideningOutcome {
 /// run up to `max_evaluations` evaluations, OverlapRelaxation::relax). When
 /// it settles and is not interrupted, `exact` judges the relaxed state; the
 /// pairs it finds crossing relax again from there, each asking 2.5 times its
-/// margin more (compounding per round), up to 3 rounds. Interrupted
+/// margin more (compounding per round), up to 6 rounds. Interrupted
 /// (observer.interrupted()) the exact test is skipped and nothing is kept.
 WideningOutcome relax_with_widening(const OverlapRelaxation& relaxation, const State& start,
                                     const std::vector<char>& movable, int max_evaluations, Observer& observer,

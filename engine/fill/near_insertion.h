@@ -6,7 +6,7 @@
 // items, everything else holding still, kept only when the exact test finds
 // the newcomer and every moved item free of all the others and inside the
 // container; pairs it finds crossing relax again asking a wider margin (up
-// to 3 rounds, engine/combinatorial/widening_rounds.h). Nothing leaves,
+// to 6 rounds, engine/combinatorial/widening_rounds.h). Nothing leaves,
 // nothing shrinks.
 
 #include "engine/combinatorial/hole_detection.h"  // Hole

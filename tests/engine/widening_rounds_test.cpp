@@ -57,7 +57,7 @@ TEST_CASE("widening rounds: a pair the exact test refuses relaxes again, wider, 
       });
   CHECK(out.kept);
   CHECK(out.rounds >= 1);
-  CHECK(out.rounds <= 3);
+  CHECK(out.rounds <= 6);
   CHECK(tests == out.rounds + 1);
   REQUIRE(out.crossing_per_round.size() == static_cast<std::size_t>(tests));
   CHECK(out.crossing_per_round.front() == 1);
@@ -67,18 +67,22 @@ TEST_CASE("widening rounds: a pair the exact test refuses relaxes again, wider, 
   CHECK(c.gap(out.relaxed.state) >= m);
 }
 
-TEST_CASE("widening rounds: at most three, then the attempt is refused", "[relax][widen]") {
+TEST_CASE("widening rounds: at most six, then the attempt is refused", "[relax][widen]") {
+  // A margin small enough that the pairs widened six times (×244) still
+  // fit in the box: the rounds end at their count, not at a relaxation
+  // that cannot settle.
   CloseCubes c;
+  const OverlapRelaxation tight(*c.problem, 24, 0.08, 0.0005);
   int tests = 0;
   const WideningOutcome out =
-      relax_with_widening(c.relaxation, c.state, {1, 1}, 2000, c.observer, 0.0, [&](const State&) {
+      relax_with_widening(tight, c.state, {1, 1}, 2000, c.observer, 0.0, [&](const State&) {
         ++tests;
         return ExactFindings{{{0, 1}, {1, -1}}};
       });
   CHECK_FALSE(out.kept);
-  CHECK(out.rounds == 3);
-  CHECK(tests == 4);
-  CHECK(out.crossing_per_round == std::vector<int>{2, 2, 2, 2});
+  CHECK(out.rounds == 6);
+  CHECK(tests == 7);
+  CHECK(out.crossing_per_round == std::vector<int>(7, 2));
   CHECK(out.widened_pairs == 2);
 }
 
