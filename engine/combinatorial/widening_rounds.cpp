@@ -11,8 +11,9 @@ namespace {
 // them rescued. 6 rounds instead of 3 gained on the polyhedra (session 12:
 // median 72 -> 76 of 80). Session 16, late in a mixed scene an attempt's
 // first exact test finds 7-27 pairs crossing (sharp parts crossing between
-// samples 10 margins apart) and three rounds left 1-3 of them: 15 of 53
-// attempts of a 300 s mixed box refused so. Six rounds, paired at a work
+// samples 10 margins apart) and three rounds left 1-3 of them (300 s,
+// seed 1: 5 of 52 box attempts, 6 of 55 torus ones refused so; with six
+// rounds none in six runs of 300 s). Six rounds, paired at a work
 // limit (seeds 1-3, --threads 1; torus 12,000, box 10,000): torus median
 // 28.02 -> 29.01 %, box 30.62 -> 31.27 % (BENCHMARKS.md "Session 16").
 constexpr int kWidenRounds = 6;
