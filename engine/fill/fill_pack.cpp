@@ -1,5 +1,6 @@
 #include "engine/fill/fill_pack.h"
 
+#include "engine/combinatorial/relaxed_insertion.h"
 #include "engine/continuous/initial_placement.h"
 #include "engine/fill/deposit.h"
 #include "engine/fill/fill_layout.h"
@@ -15,8 +16,14 @@ namespace {
 
 // Without a time or work limit the rounds stop after this many.
 constexpr int kMaxFillRounds = 20;
-// Rounds in a row that add nothing before the pipeline stops.
-constexpr int kFruitlessRounds = 2;
+// A settling and fill round that adds fewer objects than this ends the
+// rounds; insertion by relaxation (relaxed_insertion.h: the newcomer and its
+// 64 nearest objects move) takes the budget left. On the large bench (seed 2,
+// 900 s) the rounds from the sixth added 4, 3, 7, 3, 2, 3, 0, 0 objects in
+// 25-30 s each and the pipeline ended by itself at 432 s, 35.71 %;
+// relaxation after them added 42 objects in the 470 s left (19 in its first
+// 50 s), 40.04 %.
+constexpr int kFewObjectsPerRound = 5;
 // The fill rounds' near pass tries a shape in a hole when the ball of its
 // volume is at most this times the hole's radius (fill's default 1.25). On
 // the large bench's layout after the held rounds (seed 1, 206 objects,
@@ -128,8 +135,7 @@ void fill_pipeline(const Problem& problem, const Params& params, Observer& obser
                    const StageRunner& stage) {
   stage("deposition", [&] { return deposit_round(problem, state, params, 1, observer); });
   stage("fill", [&] { return fill_round(problem, state, params, 1, observer, false); });
-  int fruitless = 0;
-  for (int round = 2; fruitless < kFruitlessRounds && !state.unplaced.empty() && !observer.should_stop() &&
+  for (int round = 2; !state.unplaced.empty() && !observer.should_stop() &&
                       (observer.has_budget() || round <= kMaxFillRounds);
        ++round) {
     const std::size_t before = state.objects.size();
@@ -141,8 +147,12 @@ void fill_pipeline(const Problem& problem, const Params& params, Observer& obser
     // layout where held rounds added 1-2 objects each, that added 32.
     const std::string filling = "fill " + std::to_string(round);
     stage(filling.c_str(), [&] { return fill_round(problem, state, params, round, observer, true); });
-    fruitless = state.objects.size() > before ? 0 : fruitless + 1;
+    if (state.objects.size() < before + kFewObjectsPerRound) break;
   }
+  if (observer.should_stop() || state.unplaced.empty()) return;
+  Params rest = params;
+  rest.relax.time_share = 1.0;
+  stage("relaxation", [&] { return insert_by_relaxation(problem, state, rest, observer, nullptr); });
 }
 
 }  // namespace ipack::engine

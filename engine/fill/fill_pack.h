@@ -10,7 +10,8 @@
 // in which every object settles again, gathering free space at the top,
 // and fill takes the holes found there, then offers the holes that took
 // nothing again with the items around each shifting and turning rigidly to
-// make room (near_insertion.h). Every object is at full size and
+// make room (near_insertion.h); once a round adds few objects, insertion by
+// relaxation (relaxed_insertion.h) takes the budget left. Every object is at full size and
 // free at every step, so every stage's state certifies, and a stop keeps
 // the most objects reached (the stages only add).
 
