@@ -123,7 +123,8 @@ std::vector<ParamField> param_fields(engine::Params& p) {
       {"lod-beta", "beta of rho(k), in (0,1) (paper: 0.5)", &p.lod.beta, 0.01, 0.99},
       {"pipeline", "0: chosen from the scene (fill when growth's initial selection would exceed 100 objects; "
        "report.json 'pipeline'), 1: growth from small scales (the paper's), 2: fill from the empty container, "
-       "objects settling, then settling and fill rounds", &p.pipeline, 0, 2},
+       "objects settling, then settling and fill rounds while a round adds 5 or more, then insertion by "
+       "relaxation", &p.pipeline, 0, 2},
       {"solver-vertices", "an input mesh with more vertices is replaced in the solver's approximations by a "
        "decimated proxy of this many; the exact checks and the certificate use the original (0 = never)",
        &p.lod.max_solver_vertices, 0, 100000000},

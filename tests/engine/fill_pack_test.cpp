@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -171,4 +172,39 @@ TEST_CASE("the fill pipeline checkpoints only more objects, each certified, and 
   CHECK(full.certified);
   CHECK(result.certificate.certified);
   CHECK(result.certificate.min_clearance == full.min_clearance);
+}
+
+TEST_CASE("the fill pipeline hands the budget to insertion by relaxation once a round adds few objects",
+          "[fill_pack]") {
+  // 60 cubes of side 0.2 in the unit box (48 % of it; 64 fit in a lattice):
+  // the settling and fill rounds reach 54, their last adding 4, and
+  // relaxation, moving the newcomer's neighbours, puts in the other 6.
+  const auto problem = test::cubes_in_unit_box(0.2, 60);
+  REQUIRE(problem);
+  Params params = test::box_scene_params();
+  params.pipeline = 2;
+  params.threads = 1;
+  Observer observer;
+  observer.set_work_limit(40000);
+  const PackResult result = pack(*problem, params, observer);
+  std::string stages;  // for a failure's message
+  for (const StageRecord& s : result.stages)
+    stages += s.name + ": " + std::to_string(s.full_size_before) + " -> " + std::to_string(s.full_size_after) + "; ";
+  INFO(stages);
+  REQUIRE(result.stages.size() >= 3);
+  // The stages: ..., fill N, relaxation, finish (and checkpoints).
+  auto relaxation = std::find_if(result.stages.begin(), result.stages.end(),
+                                 [](const StageRecord& s) { return s.name == "relaxation"; });
+  REQUIRE(relaxation != result.stages.end());
+  REQUIRE(relaxation != result.stages.begin());
+  const StageRecord& last_fill = *(relaxation - 1);
+  CHECK(last_fill.name.rfind("fill", 0) == 0);
+  CHECK(last_fill.full_size_after - (relaxation - 2)->full_size_before < 5);
+  CHECK(relaxation->full_size_after > relaxation->full_size_before);
+  CHECK(result.certificate.certified);
+  CHECK(result.dropped_by_certificate == 0);
+  std::vector<test::ExactItem> items;
+  for (const ObjectState& o : result.state.objects)
+    items.push_back({&problem->shapes[o.shape].mesh, o.pose.rigid(problem->shapes[o.shape].centroid)});
+  CHECK(test::exact_check(problem->container, items).clean());
 }
