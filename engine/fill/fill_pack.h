@@ -54,10 +54,10 @@ using StageRunner = std::function<void(const char* name, const std::function<Sta
 
 /// The fill pipeline on `state` (every candidate unplaced at the start):
 /// stage "deposition" into the empty container, "fill", then "settling N" and "fill N"
-/// rounds (fill_round with move_near) until two rounds in a row add
-/// nothing, the candidates run out or the observer says stop (without a
-/// time or work limit, at most kMaxFillRounds rounds). Each stage goes
-/// through `stage`.
+/// rounds (fill_round with move_near) until a round adds fewer than 5
+/// objects, the candidates run out or the observer says stop (without a
+/// time or work limit, at most kMaxFillRounds rounds), then "relaxation"
+/// (insert_by_relaxation) with the budget left. Each stage goes through `stage`.
 void fill_pipeline(const Problem& problem, const Params& params, Observer& observer, State& state,
                    const StageRunner& stage);
 
