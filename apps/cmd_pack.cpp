@@ -250,7 +250,9 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
        {{"path", engine::pipeline_name(result.pipeline.pipeline)},
         {"chosen_by", result.pipeline.chosen_by_scene ? "scene" : "--pipeline"},
         {"growth_selection", result.pipeline.growth_selection},
-        {"fill_above", engine::kFillPipelineSelection}}},
+        {"fill_above", engine::kFillPipelineSelection},
+        {"least_solidity", result.pipeline.least_solidity},
+        {"fill_from_solidity", engine::kFillPipelineSolidity}}},
       {"cannot_fit", misfits_json(problem)},  // parts left out: no pose fits them at full size
       {"solver_proxies", solver_proxies_json(problem)},  // high-resolution shapes the solver approximates
       {"reachable_coverage", reachable_coverage(problem)},  // every candidate at full size

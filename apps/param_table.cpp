@@ -121,7 +121,8 @@ std::vector<ParamField> param_fields(engine::Params& p) {
        &p.wall_clearance, -1.0, kInfinity},
       {"lod-alpha", "alpha of the level-of-detail curve rho(k) (paper: 0.05)", &p.lod.alpha, 1e-4, 1.0},
       {"lod-beta", "beta of rho(k), in (0,1) (paper: 0.5)", &p.lod.beta, 0.01, 0.99},
-      {"pipeline", "0: chosen from the scene (fill when growth's initial selection would exceed 100 objects; "
+      {"pipeline", "0: chosen from the scene (fill when growth's initial selection would exceed 100 objects "
+       "or every shape is at least 0.55 solid, volume / convex hull volume, and no --initial-coverage is asked; "
        "report.json 'pipeline'), 1: growth from small scales (the paper's), 2: fill from the empty container, "
        "objects settling, then settling and fill rounds while a round adds 5 or more, then insertion by "
        "relaxation", &p.pipeline, 0, 2},

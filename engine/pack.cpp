@@ -292,7 +292,9 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
   observer.on_message(std::string("pipeline: ") + pipeline_name(result.pipeline.pipeline) + " (" +
                       (result.pipeline.chosen_by_scene ? "scene: " : "--pipeline; scene: ") +
                       std::to_string(result.pipeline.growth_selection) + " objects in growth's selection, fill above " +
-                      std::to_string(kFillPipelineSelection) + ")");
+                      std::to_string(kFillPipelineSelection) + "; least solidity " +
+                      std::to_string(result.pipeline.least_solidity).substr(0, 5) + ", fill from " +
+                      std::to_string(kFillPipelineSolidity).substr(0, 4) + ")");
   if (result.pipeline.pipeline == Pipeline::kFill) {
     for (int c = 0; c < static_cast<int>(problem.candidates.size()); ++c) state.unplaced.push_back(c);
     fill_pipeline(problem, params, observer, state, [&](const char* name, const std::function<State()>& run) {

@@ -66,12 +66,16 @@ PipelineChoice choose_pipeline(const Problem& problem, const Params& params) {
   PipelineChoice choice;
   geometry::Rng rng(params.seed);  // the draw initial_placement makes
   choice.growth_selection = static_cast<int>(select_for_growth(problem, params, rng, nullptr).size());
+  for (const Shape& shape : problem.shapes) choice.least_solidity = std::min(choice.least_solidity, solidity(shape));
   if (params.pipeline != 0) {
     choice.chosen_by_scene = false;
     choice.pipeline = params.pipeline == 2 ? Pipeline::kFill : Pipeline::kGrowth;
     return choice;
   }
-  choice.pipeline = choice.growth_selection > kFillPipelineSelection ? Pipeline::kFill : Pipeline::kGrowth;
+  // An asked --initial-coverage is the growth path's selection: it keeps growth for a solid scene.
+  const bool solid = choice.least_solidity >= kFillPipelineSolidity && !(params.placement.initial_coverage > 0.0);
+  const bool fill = choice.growth_selection > kFillPipelineSelection || solid;
+  choice.pipeline = fill ? Pipeline::kFill : Pipeline::kGrowth;
   return choice;
 }
 

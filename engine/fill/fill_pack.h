@@ -36,17 +36,25 @@ const char* pipeline_name(Pipeline pipeline);
 struct PipelineChoice {
   Pipeline pipeline = Pipeline::kGrowth;
   int growth_selection = 0;   ///< objects the growth path's initial selection takes (select_for_growth)
+  double least_solidity = 1.0;  ///< of the shapes with candidates (volume / convex hull volume)
   bool chosen_by_scene = true;  ///< false: Params::pipeline asked for it
 };
 
 /// Objects in the growth path's initial selection above which the scene
 /// rule picks fill (measured: BENCHMARKS.md "Session 11, large pack").
 inline constexpr int kFillPipelineSelection = 100;
+/// Scenes whose every shape is at least this solid take fill whatever their
+/// size (measured, BENCHMARKS.md "Session 17": fill then relaxation matched
+/// or beat growth on fig12, the demo, fig10a's bunnies (0.605) and the
+/// polyhedra, and lost about 2 points on the mixed scenes, whose shapes
+/// are 0.225-0.607 solid).
+inline constexpr double kFillPipelineSolidity = 0.55;
 
 /// Params::pipeline 1 or 2 asks for growth or fill; 0 (the default) picks
 /// fill when the growth path's initial selection (select_for_growth, with
-/// the seed's draw) would take more than kFillPipelineSelection objects,
-/// else growth.
+/// the seed's draw) would take more than kFillPipelineSelection objects or
+/// every shape is at least kFillPipelineSolidity solid (unless an initial
+/// coverage is asked: that is growth's selection), else growth.
 PipelineChoice choose_pipeline(const Problem& problem, const Params& params);
 
 /// Runs a stage and records it (pack.cpp's driver: timing, checkpoint).

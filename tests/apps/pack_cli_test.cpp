@@ -16,7 +16,7 @@ TEST_CASE("ipack pack writes a certified layout, meshes and a report", "[pack_cl
   TempDir dir("pack_cli");
   const std::string out = dir.file("out");
   const auto run = run_ipack("pack --container " + kScenes + "box.off --object " + kScenes +
-                             "cube.off:12 --iterations 2 --regrow-rounds 1 --quiet --seed 3 --out " + out);
+                             "cube.off:12 --pipeline 1 --iterations 2 --regrow-rounds 1 --quiet --seed 3 --out " + out);
   INFO(run.output);
   REQUIRE(run.exit_code == 0);
   for (const char* name : {"layout.json", "packed.ply", "packed.3mf", "report.json", "grown.ply"})
@@ -60,7 +60,7 @@ TEST_CASE("ipack pack's report.json carries the feasibility screen's counts of e
   REQUIRE(run_ipack("shapes box --size 0.6 0.6 0.6 --out " + big).exit_code == 0);
   const std::string out = dir.file("out");
   const auto run = run_ipack("pack --container " + kScenes + "box.off --object " + kScenes + "cube.off:60 --object " + big +
-                             ":2 --threads 1 --relax-attempts 0 --iterations 2 --work-limit 2000 --seed 1 --out " + out);
+                             ":2 --pipeline 1 --threads 1 --relax-attempts 0 --iterations 2 --work-limit 2000 --seed 1 --out " + out);
   INFO(run.output);
   REQUIRE(run.exit_code == 0);
   const auto report = nlohmann::json::parse(ipack::test::read_text(out + "/report.json"));

@@ -220,7 +220,7 @@ TEST_CASE("pack removes an earlier run's outputs from --out and leaves other fil
   TempDir dir("pack_stale");
   const std::string out = dir.file("out");
   const std::string first = "pack --container " + kScenes + "box.off --object " + kScenes +
-                            "cube.off:12 --iterations 2 --regrow-rounds 1 --quiet --seed 3 --out " + out;
+                            "cube.off:12 --pipeline 1 --iterations 2 --regrow-rounds 1 --quiet --seed 3 --out " + out;
   const auto run = run_ipack(first);
   INFO(run.output);
   REQUIRE(run.exit_code == 0);
@@ -236,7 +236,7 @@ TEST_CASE("pack removes an earlier run's outputs from --out and leaves other fil
   // The second run stops after one growth step: nothing at full size, so it
   // writes no packed.ply / packed.3mf of its own.
   const auto again = run_ipack("pack --container " + kScenes + "box.off --object " + kScenes +
-                               "cube.off:12 --work-limit 1 --quiet --seed 3 --out " + out);
+                               "cube.off:12 --pipeline 1 --work-limit 1 --quiet --seed 3 --out " + out);
   INFO(again.output);
   REQUIRE(again.exit_code == 0);
   CHECK(read_json(out + "/layout.json")["items"].empty());

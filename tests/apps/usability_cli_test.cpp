@@ -219,7 +219,7 @@ TEST_CASE("progress shows the time left, labels regrow rounds, counts out of the
   // limit is there for the clock's "s left" and far enough never to end a
   // stage (a limit of 6 s cut the run before its regrow rounds under load).
   const auto run = run_ipack("pack -c " + kScenes + "box.off --object " + dir.file("c3.off") +
-                             ":18 --initial-coverage 0.45 --iterations 1 --final-iterations 2 --time-limit 600 -o " +
+                             ":18 --pipeline 1 --initial-coverage 0.45 --iterations 1 --final-iterations 2 --time-limit 600 -o " +
                              dir.file("p"));
   INFO(run.output);
   REQUIRE(run.exit_code == 0);
@@ -263,7 +263,7 @@ TEST_CASE("when the finish drops objects below full size, pack says why the cove
   REQUIRE(run_ipack("shapes cube --size 0.3 --out " + dir.file("c3.off")).exit_code == 0);
   // No stage after growth: the stalled cubes stay below full size until the finish drops them.
   const auto run = run_ipack("pack -c " + kScenes + "box.off --object " + dir.file("c3.off") +
-                             ":16 --initial-coverage 0.45 --iterations 1 --final-iterations 2 --regrow-rounds 0 "
+                             ":16 --pipeline 1 --initial-coverage 0.45 --iterations 1 --final-iterations 2 --regrow-rounds 0 "
                              "--replace-trials 0 --relax-attempts 0 --fill-failures 0 -o " + dir.file("p"));
   INFO(run.output);
   REQUIRE(run.exit_code == 0);

@@ -44,10 +44,21 @@ TEST_CASE("the scene rule packs a large scene by fill and a small one by growth"
   CHECK(big.pipeline == Pipeline::kFill);
   CHECK(big.chosen_by_scene);
 
+  // Few objects: fill when every shape is solid (ellipsoids, 1.0), growth
+  // when one is not (a thin torus keeps less than half its convex hull).
   const auto small = small_objects(20, 0);
   const PipelineChoice few = choose_pipeline(*small, params);
   CHECK(few.growth_selection == 20);
-  CHECK(few.pipeline == Pipeline::kGrowth);
+  CHECK(few.least_solidity > kFillPipelineSolidity);
+  CHECK(few.pipeline == Pipeline::kFill);
+  std::vector<ShapeInput> tori;
+  tori.push_back({"torus.off", geometry::make_torus(0.1, 0.02, 24, 12), 20});
+  auto torus_problem = build_problem("box.off", geometry::make_box(Vec3::Zero(), Vec3::Constant(1.0)),
+                                     std::move(tori), test::box_scene_params());
+  REQUIRE(torus_problem.ok());
+  const PipelineChoice hollow = choose_pipeline(*torus_problem.value(), params);
+  CHECK(hollow.least_solidity < kFillPipelineSolidity);
+  CHECK(hollow.pipeline == Pipeline::kGrowth);
 
   params.pipeline = 1;  // --pipeline 1 asks for growth whatever the scene
   const PipelineChoice asked = choose_pipeline(*large, params);

@@ -39,6 +39,7 @@ Params fast_params() {
   params.growth.iterations_per_barrier = 2;
   params.fill.max_rounds = 1;  // one hole-filling round keeps the suite fast
   params.seed = 5;
+  params.pipeline = 1;  // these tests are of the growth path (the scene rule would fill solid scenes)
   return params;
 }
 
