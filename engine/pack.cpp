@@ -158,6 +158,16 @@ std::vector<ValidateItem> validate_items_of(const Problem& problem, const State&
 
 namespace {
 
+// The progress line that says which pipeline runs and why.
+std::string pipeline_message(const PipelineChoice& choice) {
+  char line[256];
+  std::snprintf(line, sizeof line,
+                "pipeline: %s (%s%d objects in growth's selection, fill above %d; least solidity %.3f, fill from %.2f)",
+                pipeline_name(choice.pipeline), choice.chosen_by_scene ? "scene: " : "--pipeline; scene: ",
+                choice.growth_selection, kFillPipelineSelection, choice.least_solidity, kFillPipelineSolidity);
+  return line;
+}
+
 // "hole filling", "hole filling 2", ...
 std::string turn_name(const char* stage, int turn) {
   return turn == 1 ? stage : std::string(stage) + " " + std::to_string(turn);
@@ -289,12 +299,7 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
     make_checkpoint(state, false);
   };
   result.pipeline = choose_pipeline(problem, params);
-  observer.on_message(std::string("pipeline: ") + pipeline_name(result.pipeline.pipeline) + " (" +
-                      (result.pipeline.chosen_by_scene ? "scene: " : "--pipeline; scene: ") +
-                      std::to_string(result.pipeline.growth_selection) + " objects in growth's selection, fill above " +
-                      std::to_string(kFillPipelineSelection) + "; least solidity " +
-                      std::to_string(result.pipeline.least_solidity).substr(0, 5) + ", fill from " +
-                      std::to_string(kFillPipelineSolidity).substr(0, 4) + ")");
+  observer.on_message(pipeline_message(result.pipeline));
   if (result.pipeline.pipeline == Pipeline::kFill) {
     for (int c = 0; c < static_cast<int>(problem.candidates.size()); ++c) state.unplaced.push_back(c);
     fill_pipeline(problem, params, observer, state, [&](const char* name, const std::function<State()>& run) {
