@@ -5,7 +5,8 @@
 # them (400 objects of average volume). Default flags except --seed, --time-limit, --threads.
 #   bench/large_bench.sh [IPACK_OR_BUILD_DIR]      (default build/bin/ipack)
 # Environment: TIME_LIMIT (default 900), THREADS (default 2), SEED (default 1), COUNT (default 100),
-# WORK_LIMIT (optional --work-limit), OUT (default out/bench/large), MESHES (default below).
+# WORK_LIMIT (optional --work-limit), OUT (default out/bench/large), MESHES (default below),
+# EXTRA_ARGS (further `ipack pack` flags: a finding about the defaults, not a result).
 # Prints: the command, certified coverage and counts, peak RSS (report.json), the stages and
 # full-size count / grown coverage over time (from the -v progress lines), and the pipeline
 # the scene chose (report.json "pipeline").
@@ -27,6 +28,8 @@ rm -rf "$out/result"
 cmd=("$ipack" pack "$out/scene/mixed_box.json" --seed "${SEED:-1}" --time-limit "${TIME_LIMIT:-900}"
      --threads "${THREADS:-2}" --out "$out/result" -v)
 [ -n "${WORK_LIMIT:-}" ] && cmd+=(--work-limit "$WORK_LIMIT")
+read -r -a extra <<< "${EXTRA_ARGS:-}"
+cmd+=("${extra[@]}")
 printf '%q ' "${cmd[@]}" > "$out/command.txt"
 echo "large_bench: ${cmd[*]}" >&2
 rc=0

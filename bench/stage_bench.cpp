@@ -8,12 +8,14 @@
 // candidate unplaced, then times, one line each ("key value" pairs):
 //   growth:      one growth iteration of every object (objects at scale 0.8)
 //   local:       one growth step of the one object nearest the centre (active set)
-//   relaxation:  one insertion by relaxation into the empty cell (one attempt)
+//   relaxation:  one insertion by relaxation into the empty cell (one attempt; its
+//                grids built before the timing), and the hole search it starts with alone
 //   fill:        one hole-filling round (params.fill.max_rounds = 1)
 //   fill-alone:  the same round without the compaction steps before it
 // Each step starts from the same grid state; times are wall seconds on the
 // threads TBB is given (--threads, default 1).
 
+#include "engine/combinatorial/hole_detection.h"
 #include "engine/combinatorial/hole_filling.h"
 #include "engine/combinatorial/relaxed_insertion.h"
 #include "engine/continuous/growth.h"
@@ -156,10 +158,17 @@ int main(int argc, char** argv) {
     Params p = params;
     p.relax.attempts = 1;
     Observer observer;
+    // The relaxation's grids (one per shape, built once per run) outside the timing.
+    RelaxationGrids grids;
+    grids.get(problem, p, observer);
+    const double h0 = now(), hc0 = cpu();
+    const std::vector<Hole> holes = find_holes(problem, grid, p.fill.probes, seed, 0.0, 6);
+    const double holes_cpu = cpu() - hc0, holes_seconds = now() - h0;
     const double t0 = now(), c0 = cpu();
-    const State out = insert_by_relaxation(problem, grid, p, observer);
-    std::printf("relaxation n %d cpu %.4f seconds %.4f inserted %d moved %d\n", n, cpu() - c0, now() - t0,
-                static_cast<int>(out.objects.size()) - static_cast<int>(grid.objects.size()), moved(grid, out));
+    const State out = insert_by_relaxation(problem, grid, p, observer, &grids);
+    std::printf("relaxation n %d cpu %.4f seconds %.4f inserted %d moved %d hole_search_cpu %.4f seconds %.4f largest %.4g\n",
+                n, cpu() - c0, now() - t0, static_cast<int>(out.objects.size()) - static_cast<int>(grid.objects.size()),
+                moved(grid, out), holes_cpu, holes_seconds, holes.empty() ? 0.0 : holes.front().radius);
   }
   if (only.empty() || only == "fill") {
     Params p = params;

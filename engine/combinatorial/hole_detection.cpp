@@ -1,5 +1,7 @@
 #include "engine/combinatorial/hole_detection.h"
 
+#include "engine/combinatorial/ball_grid.h"
+
 #include "engine/continuous/initial_placement.h"
 #include "engine/object_geometry.h"
 #include "geometry/random.h"
@@ -59,6 +61,7 @@ struct ExactFreeSpace::Impl {
   const Problem& problem;
   std::vector<ObjectState> objects;
   std::vector<geometry::Box3> ball;
+  BallGrid near;  // over the balls: a probe visits its neighbourhood, not every object
 
   const geometry::MeshQuery& rest_query(int j) const { return problem.shapes[objects[j].shape].rest_surface->query; }
   // Lower bound of the signed distance from x to object j's surface (0: too close to tell).
@@ -70,10 +73,17 @@ struct ExactFreeSpace::Impl {
 };
 
 ExactFreeSpace::ExactFreeSpace(const Problem& problem, const State& state)
-    : impl_(std::make_unique<Impl>(Impl{problem, state.objects, {}})) {
+    : impl_(std::make_unique<Impl>(Impl{problem, state.objects, {}, BallGrid({}, {})})) {
   const int n = static_cast<int>(state.objects.size());
   impl_->ball.resize(n);
-  for (int j = 0; j < n; ++j) impl_->ball[j] = ball_box(problem, state.objects[j]);
+  std::vector<Vec3> centres(n);
+  std::vector<double> half_widths(n);
+  for (int j = 0; j < n; ++j) {
+    impl_->ball[j] = ball_box(problem, state.objects[j]);
+    centres[j] = impl_->ball[j].center();
+    half_widths[j] = 0.5 * impl_->ball[j].size().maxCoeff();
+  }
+  impl_->near = BallGrid(centres, half_widths);
 }
 
 ExactFreeSpace::~ExactFreeSpace() = default;
@@ -82,17 +92,25 @@ double ExactFreeSpace::radius(const Vec3& x, bool check_container) const {
   Impl& m = *impl_;
   if (check_container && m.problem.container_query->side(x) != geometry::Side::kInside) return 0.0;
   double r = m.problem.container_query->distance(x);
-  for (int j = 0; j < static_cast<int>(m.objects.size()) && r > 0.0; ++j) {
-    if (m.ball[j].distance(x) >= r) continue;  // farther than the nearest surface so far
-    const double b = m.bound(j, x);
-    if (b < 0.0) return 0.0;  // inside an object for sure (its distance is at most b)
-    if (b >= r) continue;     // its surface is at least b away
-    // In the rest frame: the side of the mapped point, the distance times the scale.
-    const geometry::MeshQuery& q = m.rest_query(j);
-    const Vec3 y = rest_point(m.problem, m.objects[j], x);
-    if (q.side(y) != geometry::Side::kOutside) return 0.0;  // inside an object
-    r = std::min(r, m.objects[j].pose.scale * q.distance(y));
-  }
+  // The least distance over the objects does not depend on the order they
+  // are met in; nearest first, it shrinks soonest and culls the most.
+  m.near.visit_near(
+      x,
+      [&](int j) {
+        if (r <= 0.0 || m.ball[j].distance(x) >= r) return;  // farther than the nearest surface so far
+        const double b = m.bound(j, x);
+        if (b < 0.0) {  // inside an object for sure (its distance is at most b)
+          r = 0.0;
+          return;
+        }
+        if (b >= r) return;  // its surface is at least b away
+        // In the rest frame: the side of the mapped point, the distance times the scale.
+        const geometry::MeshQuery& q = m.rest_query(j);
+        const Vec3 y = rest_point(m.problem, m.objects[j], x);
+        if (q.side(y) != geometry::Side::kOutside) r = 0.0;  // inside an object
+        else r = std::min(r, m.objects[j].pose.scale * q.distance(y));
+      },
+      [&] { return r; });
   return r;
 }
 
