@@ -54,6 +54,10 @@ for step, name in steps:
         for part in ("samples", "tets", "cat", "nlp", "guard"):
             vals = [cell(step, n, part) for n in counts]
             print(f"| &nbsp; {part} | " + " | ".join(f"{v:.3f}" if v is not None else "-" for v in vals) + " | |")
+    if step == "relaxation" and cell(step, counts[0], "hole_search_cpu") is not None:
+        vals = [cell(step, n, "hole_search_cpu") for n in counts]
+        print(f"| &nbsp; its hole search alone | " + " | ".join(f"{v:.3f} s" for v in vals) +
+              " | " + " / ".join(f"{v / vals[0]:.1f}" for v in vals[1:]) + " |")
     if step in ("relaxation", "fill", "fill-alone"):
         moved = [rows[step][n].get("moved", "-") for n in counts]
         ins = [rows[step][n].get("inserted", "-") for n in counts]
