@@ -16,7 +16,8 @@ elapsed() { awk -v s="$1" -v e="$(now)" 'BEGIN { printf "%.3f", e - s }'; }
 
 # Median of the numbers on stdin, one per line (non-numbers ignored).
 median() {
-  grep -E '^-?[0-9.eE+-]+$' | sort -g |
+  # No number at all (grep exits 1) is a median of nan, not a failed pipeline under pipefail.
+  { grep -E '^-?[0-9.eE+-]+$' || true; } | sort -g |
     awk '{a[NR]=$1} END { if (NR == 0) print "nan"; else print (NR % 2) ? a[(NR+1)/2] : (a[NR/2] + a[NR/2+1]) / 2 }'
 }
 

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 
 namespace ipack::engine {
 
@@ -39,6 +40,16 @@ constexpr double kSurfaceWeight = 1.0 / (2.0 * kInteriorSpacing * kInteriorSpaci
 constexpr double kSettledShare = 0.75;
 // Rounds of raised weights on the pairs that still overlap.
 constexpr int kGuidedRounds = 4;
+// The guided rounds stop when one leaves a deep overlap as it was: the
+// plain energy above kStalledShare of the round before's, the deepest
+// sample past kStalledDepth margins. Such a jam does not come apart under
+// more weight: in traces of the mixed scenes (session 18, 300 s, seeds 2)
+// 16 attempts ended 3.5-15 margins deep with the energy unchanged over
+// every round after the first, two of them spending 45 and 55 s on 1,500
+// evaluations; no attempt that settled was deeper than 1.5 margins after
+// its first round (BENCHMARKS.md "Session 18, relaxation attempts that jam").
+constexpr double kStalledShare = 0.9;
+constexpr double kStalledDepth = 2.0;
 // The broad phase skips a lookup only when its bound clears the margin by
 // this much (length, rest coordinates): a trilinear value may round a few
 // ulps below the least of its grid points.
@@ -604,6 +615,8 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
   // proportion to their share of the overlap, so that the minimum found
   // moves off them.
   Penalties weights;
+  bool jammed = false;
+  double last_energy = std::numeric_limits<double>::infinity();
   for (int round = 0; round <= kGuidedRounds && run.evaluations < max_evaluations &&
                       !(observer && observer->should_stop());
        ++round) {
@@ -614,7 +627,13 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
     Scoring plain = run.scoring;
     plain.weights = nullptr;
     plain.silent = nullptr;
-    if (evaluate(run.bodies, plain, nullptr, nullptr, &deepest, &overlap) <= 0.0 || deepest <= settled) break;
+    const double energy = evaluate(run.bodies, plain, nullptr, nullptr, &deepest, &overlap);
+    if (energy <= 0.0 || deepest <= settled) break;
+    if (energy > kStalledShare * last_energy && deepest > kStalledDepth * run.scoring.margin) {
+      jammed = true;
+      break;
+    }
+    last_energy = energy;
     const double worst = std::max(*std::max_element(overlap.pair.begin(), overlap.pair.end()),
                                   *std::max_element(overlap.wall.begin(), overlap.wall.end()));
     if (weights.pair.empty()) {
@@ -633,6 +652,7 @@ RelaxationResult OverlapRelaxation::relax(const State& state, const std::vector<
   plain.silent = nullptr;
   result.energy = evaluate(run.bodies, plain, nullptr, nullptr, &result.deepest, nullptr);
   result.settled = result.deepest <= run.settled;
+  result.jammed = jammed && !result.settled;
   result.evaluations = run.evaluations;
   result.pairs_read = pairs_read + silent.opened;
   for (int b : run.moving) {

@@ -38,6 +38,9 @@ struct RelaxationResult {
   double energy = 0.0;  ///< Σ weight · shortfall² at the end (0: every sample keeps the margin)
   double deepest = 0.0; ///< the largest shortfall of one sample, length units, widened terms' included (0 when energy is 0)
   bool settled = false; ///< no sample deeper than 3/4 of the margin into another surface's margin
+  /// Not settled, and stopped before its budget: a guided round left a
+  /// deep overlap (past two margins) with its energy as it was.
+  bool jammed = false;
   int evaluations = 0;
   /// Directed pairs (one body's samples in another's field) read by the
   /// minimizations' evaluations, summed: a pair found silent whose bodies

@@ -104,7 +104,7 @@ std::optional<State> relax_and_check(const Problem& problem, const State& before
   const bool kept = outcome.kept;
   const int evaluations = outcome.evaluations, rounds = outcome.rounds;
   Progress pg = progress_of(problem, kept ? relaxed.state : before, "relaxation", 0.0, attempt, observer);
-  char detail[480];
+  char detail[560];
   const int moved = static_cast<int>(std::count(movable.begin(), movable.end(), 1));
   char widening[96] = "";
   if (rounds > 0) {
@@ -118,7 +118,10 @@ std::optional<State> relax_and_check(const Problem& problem, const State& before
                 "%.2f s (exact test %.2f s)%s",
                 what.c_str(), moved, margin, start_energy, evaluations, widening, relaxed.energy, relaxed.deepest,
                 seconds, exact_seconds,
-                kept ? ": kept" : relaxed.settled ? ": but objects cross exactly" : ": overlap left");
+                kept                ? ": kept"
+                : relaxed.settled ? ": but objects cross exactly"
+                : relaxed.jammed  ? ": overlap left, jammed (a guided round moved it no further)"
+                                  : ": overlap left");
   pg.detail = detail;
   observer.on_progress(pg);
   if (!kept) return std::nullopt;

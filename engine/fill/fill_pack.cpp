@@ -153,10 +153,29 @@ void fill_pipeline(const Problem& problem, const Params& params, Observer& obser
     stage(filling.c_str(), [&] { return fill_round(problem, state, params, round, observer, true); });
     if (state.objects.size() < before + kFewObjectsPerRound) break;
   }
-  if (observer.should_stop() || state.unplaced.empty()) return;
+  // Insertion by relaxation takes the budget left, in turns: when a turn
+  // ends (its attempts failing params.relax.attempts times in a row) having
+  // added objects, a settling round packs the layout down and another turn
+  // starts there; the first turn that adds nothing ends the pipeline (so it
+  // ends by itself without a limit too).
   Params rest = params;
   rest.relax.time_share = 1.0;
-  stage("relaxation", [&] { return insert_by_relaxation(problem, state, rest, observer, nullptr); });
+  RelaxationGrids grids;  // built once for every turn
+  relaxation_turns(
+      state, observer, stage, [&] { return insert_by_relaxation(problem, state, rest, observer, &grids); },
+      [&](int turn) { return settle_round(problem, state, params, kMaxFillRounds + turn, observer); });
+}
+
+void relaxation_turns(const State& state, const Observer& observer, const StageRunner& stage,
+                      const std::function<State()>& relax, const std::function<State(int turn)>& settle) {
+  for (int turn = 1; !observer.should_stop() && !state.unplaced.empty(); ++turn) {
+    const std::size_t before = state.objects.size();
+    const std::string relaxation = turn == 1 ? "relaxation" : "relaxation " + std::to_string(turn);
+    stage(relaxation.c_str(), relax);
+    if (state.objects.size() == before || observer.should_stop() || state.unplaced.empty()) break;
+    const std::string settling = "settling after " + relaxation;
+    stage(settling.c_str(), [&] { return settle(turn); });
+  }
 }
 
 }  // namespace ipack::engine

@@ -11,7 +11,8 @@
 // and fill takes the holes found there, then offers the holes that took
 // nothing again with the items around each shifting and turning rigidly to
 // make room (near_insertion.h); once a round adds few objects, insertion by
-// relaxation (relaxed_insertion.h) takes the budget left. Every object is at full size and
+// relaxation (relaxed_insertion.h) takes the budget left, in turns with a
+// settling round between them while they add objects. Every object is at full size and
 // free at every step, so every stage's state certifies, and a stop keeps
 // the most objects reached (the stages only add).
 
@@ -65,9 +66,19 @@ using StageRunner = std::function<void(const char* name, const std::function<Sta
 /// rounds (fill_round with move_near) until a round adds fewer than 5
 /// objects, the candidates run out or the observer says stop (without a
 /// time or work limit, at most kMaxFillRounds rounds), then "relaxation"
-/// (insert_by_relaxation) with the budget left. Each stage goes through `stage`.
+/// (insert_by_relaxation) with the budget left; while a relaxation turn adds
+/// objects and candidates are left, "settling after relaxation[ N]" and
+/// "relaxation N+1" follow. Each stage goes through `stage`.
 void fill_pipeline(const Problem& problem, const Params& params, Observer& observer, State& state,
                    const StageRunner& stage);
+
+/// The fill pipeline's end: stage "relaxation" runs `relax`; while a turn
+/// adds objects (`state`, which `stage` updates, holds more than before it),
+/// candidates are left and the observer does not say stop, stage "settling
+/// after relaxation[ N]" runs settle(N) and stage "relaxation N+1" `relax`
+/// again. Ends by itself: every turn but the last adds an object.
+void relaxation_turns(const State& state, const Observer& observer, const StageRunner& stage,
+                      const std::function<State()>& relax, const std::function<State(int turn)>& settle);
 
 /// One fill stage: the unplaced candidates into the holes of `state` (its
 /// objects at full size, held still), each newcomer settling. Progress as

@@ -219,3 +219,48 @@ TEST_CASE("the fill pipeline hands the budget to insertion by relaxation once a 
     items.push_back({&problem->shapes[o.shape].mesh, o.pose.rigid(problem->shapes[o.shape].centroid)});
   CHECK(test::exact_check(problem->container, items).clean());
 }
+
+TEST_CASE("the fill pipeline's relaxation goes on in turns after a settling round while turns add objects",
+          "[fill_pack]") {
+  // Turns that add 3, 1, then nothing: the stages run relaxation, a settling
+  // round, relaxation 2, a settling round, relaxation 3, and end there.
+  State state;
+  state.unplaced = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
+  std::vector<std::string> names;
+  const StageRunner stage = [&](const char* name, const std::function<State()>& run) {
+    names.push_back(name);
+    state = run();
+  };
+  const std::vector<int> adds = {3, 1, 0, 5};
+  int turns = 0;
+  auto relax = [&] {
+    State next = state;
+    for (int k = 0; k < adds[turns] && !next.unplaced.empty(); ++k) {
+      next.objects.push_back({next.unplaced.front(), 0, {}});
+      next.unplaced.erase(next.unplaced.begin());
+    }
+    ++turns;
+    return next;
+  };
+  std::vector<int> settled;
+  auto settle = [&](int turn) {
+    settled.push_back(turn);
+    return state;
+  };
+  const Observer observer;
+  relaxation_turns(state, observer, stage, relax, settle);
+  CHECK(names == std::vector<std::string>{"relaxation", "settling after relaxation", "relaxation 2",
+                                          "settling after relaxation 2", "relaxation 3"});
+  CHECK(settled == std::vector<int>{1, 2});
+  CHECK(state.objects.size() == 4);
+
+  SECTION("no turn after the candidates run out") {
+    state = State{};
+    state.unplaced = {0, 1};
+    names.clear();
+    turns = 0;
+    relaxation_turns(state, observer, stage, relax, settle);
+    CHECK(names == std::vector<std::string>{"relaxation"});
+    CHECK(state.unplaced.empty());
+  }
+}

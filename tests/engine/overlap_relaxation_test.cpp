@@ -47,6 +47,7 @@ TEST_CASE("relaxation separates two overlapping cubes inside the box", "[relax]"
   REQUIRE(relaxation.energy(state) > 0.0);
   const RelaxationResult r = relaxation.relax(state, {1, 1}, 2000);
   CHECK(r.settled);
+  CHECK(!r.jammed);
   CHECK(r.deepest <= 0.5 * relaxation.margin());
   CHECK(conflicting_objects(*problem, r.state, {1, 1}).empty());
   CHECK(objects_disjoint(placed_object(*problem, r.state.objects[0]), placed_object(*problem, r.state.objects[1])));
@@ -70,7 +71,7 @@ TEST_CASE("relaxation moves only the movable objects and pushes into the wall no
   CHECK(conflicting_objects(*problem, r.state, {0, 1}).empty());
 }
 
-TEST_CASE("relaxation cannot separate cubes that do not fit: energy stays", "[relax]") {
+TEST_CASE("relaxation cannot separate cubes that do not fit: energy stays, and it stops as jammed", "[relax]") {
   // Two cubes of side 0.6 never fit side by side in the unit box, at any turn.
   const auto problem = cubes_in_unit_box(0.6, 2);
   REQUIRE(problem);
@@ -83,6 +84,9 @@ TEST_CASE("relaxation cannot separate cubes that do not fit: energy stays", "[re
   CHECK(r.energy > 0.0);
   CHECK(r.energy < before);
   CHECK(r.deepest > relaxation.margin());
+  // It stops once a guided round leaves the jam as it was, before its budget.
+  CHECK(r.jammed);
+  CHECK(r.evaluations < 1000);
 }
 
 TEST_CASE("relaxation under a ceiling moves a cube below it (strip packing's lowered top)", "[relax]") {
