@@ -109,7 +109,10 @@ std::optional<State> relax_and_check(const Problem& problem, const State& before
   char widening[96] = "";
   if (rounds > 0) {
     std::string counts;  // pairs found crossing, per round: "13/4/2/2"
-    for (int c : outcome.crossing_per_round) counts += (counts.empty() ? "" : "/") + std::to_string(c);
+    for (int c : outcome.crossing_per_round) {
+      if (!counts.empty()) counts += '/';
+      counts += std::to_string(c);
+    }
     std::snprintf(widening, sizeof widening, ", %d rounds widening %zu pairs (crossing %s)", rounds,
                   outcome.widened_pairs, counts.c_str());
   }
