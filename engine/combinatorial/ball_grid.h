@@ -16,6 +16,7 @@ namespace ipack::engine {
 
 class BallGrid {
  public:
+  BallGrid() = default;  ///< no balls: visit_near visits nothing
   /// @param centres the balls' centres
   /// @param radii   their radii (same count)
   BallGrid(const std::vector<geometry::Vec3>& centres, const std::vector<double>& radii);

@@ -73,7 +73,7 @@ struct ExactFreeSpace::Impl {
 };
 
 ExactFreeSpace::ExactFreeSpace(const Problem& problem, const State& state)
-    : impl_(std::make_unique<Impl>(Impl{problem, state.objects, {}, BallGrid({}, {})})) {
+    : impl_(std::make_unique<Impl>(Impl{problem, state.objects, {}, {}})) {
   const int n = static_cast<int>(state.objects.size());
   impl_->ball.resize(n);
   std::vector<Vec3> centres(n);

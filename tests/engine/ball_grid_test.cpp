@@ -64,7 +64,7 @@ TEST_CASE("ball grid: a reach that shrinks during the visits stops the rings ear
 }
 
 TEST_CASE("ball grid: no balls, nothing visited", "[holes]") {
-  const BallGrid grid({}, {});
+  const BallGrid grid;
   int visits = 0;
   grid.visit_near(Vec3::Zero(), [&](int) { ++visits; }, [] { return 1e9; });
   CHECK(visits == 0);
