@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
-# Cost of one stage step against the object count (issue 12 §3): for each N, N copies of
-# MESH at full size on a jittered grid in a box with the centre cell empty (built without
-# the solver, bench/stage_bench.cpp), then one growth iteration of every object, one local
-# growth step (one object active), one insertion by relaxation and one hole-filling round.
+# Cost of one stage step against the object count (issue 12 §3): for each N, copies of
+# MESH at full size on a jittered k × k × k grid in a box, k the smallest with k³ ≥ N + 1,
+# every cell filled but the centre one (k³ − 1 objects: the same free share at every size;
+# built without the solver, bench/stage_bench.cpp), then one growth iteration of every
+# object, one local growth step (one object active), one insertion by relaxation (the
+# median of REPEAT runs) and one hole-filling round.
 #   bench/scaling_bench.sh [BUILD_DIR] [N ...]      (default build, N = 100 300 1000)
 # Environment: MESH (default data/cgal/bunny00.off of the main checkout, else data/scenes/sphere.off),
-# THREADS (default 1), ONLY (growth|local|relaxation|fill|fill-alone: one step only), OUT (default out/bench/scaling).
+# THREADS (default 1), ONLY (growth|local|relaxation|fill|fill-alone: one step only), OUT (default out/bench/scaling),
+# REPEAT (default 9: insertions by relaxation timed per N, seeds 1..REPEAT; the median is printed).
 # Prints a markdown table: CPU seconds per step (wall time on a shared machine measures the neighbours) and the ratio to the first N.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -23,7 +26,7 @@ only=()
 [ -n "${ONLY:-}" ] && only=(--only "$ONLY")
 for n in "${counts[@]}"; do
   echo "scaling_bench: N=$n" >&2
-  /usr/bin/time -f '%M' -o "$out/rss_$n.txt" "$bench" "$mesh" "$n" --threads "${THREADS:-1}" "${only[@]}" > "$out/n$n.txt"
+  /usr/bin/time -f '%M' -o "$out/rss_$n.txt" "$bench" "$mesh" "$n" --threads "${THREADS:-1}" --repeat "${REPEAT:-9}" "${only[@]}" > "$out/n$n.txt"
 done
 echo "$(git -C "$root" rev-parse --short HEAD), $(date -u '+%Y-%m-%d %H:%M UTC'), mesh $mesh, threads ${THREADS:-1}"
 echo
@@ -42,7 +45,9 @@ def cell(step, n, key="cpu"):
 steps = [("growth", "growth iteration, all objects"), ("local", "local growth step (1 active)"),
          ("relaxation", "insertion by relaxation (1 attempt)"), ("fill", "hole-filling round"),
          ("fill-alone", "hole-filling round without its compaction")]
-print("| step | " + " | ".join(f"N = {n}" for n in counts) + " | ratio " + "/".join(counts[1:] + [""]).rstrip("/") + " vs " + counts[0] + " |")
+# The objects laid out (k³ − 1 for the smallest k³ ≥ N + 1), as the bench printed them.
+actual = {n: next((kv for kv in (rows[s].get(n) for s in rows) if kv and "n" in kv), {}).get("n", n) for n in counts}
+print("| step | " + " | ".join(f"N = {n} ({actual[n]} laid out)" for n in counts) + " | ratio " + "/".join(counts[1:] + [""]).rstrip("/") + " vs " + counts[0] + " |")
 print("|---|" + "---|" * (len(counts) + 1))
 for step, name in steps:
     if step not in rows: continue

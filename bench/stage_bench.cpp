@@ -1,10 +1,12 @@
 // Cost of one stage step against the object count (bench/scaling_bench.sh).
 //
-//   ipack_stage_bench MESH N [--seed S]
+//   ipack_stage_bench MESH N [--seed S] [--threads T] [--only STEP] [--repeat R]
 //
-// Lays out N copies of MESH at full size on a jittered cubic grid in a box
-// (cells 1.25 bounding diameters wide, random turns: intersection-free by
-// construction, without the solver), leaves the centre cell empty and one
+// Lays out copies of MESH at full size on a jittered cubic grid of k³ cells
+// in a box (k the smallest with k³ ≥ N + 1; cells 1.25 bounding diameters
+// wide, random turns: intersection-free by construction, without the
+// solver), every cell filled but the centre one — k³ − 1 objects, printed
+// as n, so that every size has the same free share and one hole — and one
 // candidate unplaced, then times, one line each ("key value" pairs):
 //   growth:      one growth iteration of every object (objects at scale 0.8)
 //   local:       one growth step of the one object nearest the centre (active set)
@@ -13,7 +15,10 @@
 //   fill:        one hole-filling round (params.fill.max_rounds = 1)
 //   fill-alone:  the same round without the compaction steps before it
 // Each step starts from the same grid state; times are wall seconds on the
-// threads TBB is given (--threads, default 1).
+// threads TBB is given (--threads, default 1). The relaxation step runs R
+// times (--repeat, default 1; seeds S, S+1, ...) and prints the median of
+// each time: one insertion costs 30-70 ms, where a single run measures the
+// machine's noise and the first call's cold caches as much as the step.
 
 #include "engine/combinatorial/hole_detection.h"
 #include "engine/combinatorial/hole_filling.h"
@@ -28,12 +33,14 @@
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <vector>
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -62,23 +69,30 @@ int moved(const State& a, const State& b) {
   return m;
 }
 
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v.empty() ? 0.0 : v[v.size() / 2];
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: ipack_stage_bench MESH N [--seed S] [--threads T] [--only growth|local|relaxation|fill|fill-alone]\n");
+    std::fprintf(stderr, "usage: ipack_stage_bench MESH N [--seed S] [--threads T] [--only growth|local|relaxation|fill|fill-alone] [--repeat R]\n");
     return 2;
   }
   const std::string mesh_path = argv[1];
-  const int n = std::atoi(argv[2]);
+  int n = std::atoi(argv[2]);
   std::uint64_t seed = 1;
   int threads = 1;
   std::string only;
+  int repeat = 1;
   for (int a = 3; a + 1 < argc; a += 2) {
     const std::string flag = argv[a];
     if (flag == "--seed") seed = std::strtoull(argv[a + 1], nullptr, 10);
     else if (flag == "--threads") threads = std::atoi(argv[a + 1]);
     else if (flag == "--only") only = argv[a + 1];
+    else if (flag == "--repeat") repeat = std::max(1, std::atoi(argv[a + 1]));
   }
   tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
   auto mesh = geometry::read_mesh(mesh_path);
@@ -86,9 +100,10 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "%s\n", mesh.error().message.c_str());
     return 2;
   }
-  // Grid side: the smallest k with k³ ≥ N + 1 (one cell stays empty).
+  // Grid side: the smallest k with k³ ≥ N + 1; every cell but the centre is filled.
   int k = 1;
   while (k * k * k < n + 1) ++k;
+  n = k * k * k - 1;
   Params params;
   params.threads = threads;
   params.seed = seed;
@@ -161,14 +176,38 @@ int main(int argc, char** argv) {
     // The relaxation's grids (one per shape, built once per run) outside the timing.
     RelaxationGrids grids;
     grids.get(problem, p, observer);
-    const double h0 = now(), hc0 = cpu();
-    const std::vector<Hole> holes = find_holes(problem, grid, p.fill.probes, seed, 0.0, 6);
-    const double holes_cpu = cpu() - hc0, holes_seconds = now() - h0;
-    const double t0 = now(), c0 = cpu();
-    const State out = insert_by_relaxation(problem, grid, p, observer, &grids);
-    std::printf("relaxation n %d cpu %.4f seconds %.4f inserted %d moved %d hole_search_cpu %.4f seconds %.4f largest %.4g\n",
-                n, cpu() - c0, now() - t0, static_cast<int>(out.objects.size()) - static_cast<int>(grid.objects.size()),
-                moved(grid, out), holes_cpu, holes_seconds, holes.empty() ? 0.0 : holes.front().radius);
+    std::vector<double> holes_cpu, holes_seconds, insert_cpu, insert_seconds;
+    std::vector<Hole> holes;
+    State out;
+    for (int r = 0; r < repeat; ++r) {
+      const double h0 = now(), hc0 = cpu();
+      holes = find_holes(problem, grid, p.fill.probes, seed + r, 0.0, 6);
+      holes_cpu.push_back(cpu() - hc0), holes_seconds.push_back(now() - h0);
+      p.seed = seed + r;
+      const double t0 = now(), c0 = cpu();
+      out = insert_by_relaxation(problem, grid, p, observer, &grids);
+      insert_cpu.push_back(cpu() - c0), insert_seconds.push_back(now() - t0);
+    }
+    // The hole search's exact distance at probes away from the walls (the
+    // cells not touching the box): a probe near a wall has its radius
+    // bounded by the wall from the start and visits fewer objects, and the
+    // share of such cells falls from 78 % at k = 5 to 25 % at k = 22.
+    const ExactFreeSpace exact(problem, grid);
+    const double inner_lo = cell, inner_hi = (k - 1) * cell;
+    constexpr int kInnerProbes = 20000;
+    geometry::Rng probe_rng(seed + 7);
+    std::vector<Vec3> inner;
+    for (int i = 0; i < kInnerProbes; ++i)
+      inner.push_back(Vec3(geometry::uniform(probe_rng, inner_lo, inner_hi), geometry::uniform(probe_rng, inner_lo, inner_hi),
+                           geometry::uniform(probe_rng, inner_lo, inner_hi)));
+    const double pc0 = cpu();
+    double sink = 0.0;
+    for (const Vec3& x : inner) sink += exact.radius(x, false);
+    const double inner_probe_us = 1e6 * (cpu() - pc0) / kInnerProbes;
+    std::printf("relaxation n %d cpu %.4f seconds %.4f inserted %d moved %d hole_search_cpu %.4f seconds %.4f largest %.4g repeat %d inner_probe_us %.3f inner_free %.4g\n",
+                n, median(insert_cpu), median(insert_seconds),
+                static_cast<int>(out.objects.size()) - static_cast<int>(grid.objects.size()), moved(grid, out),
+                median(holes_cpu), median(holes_seconds), holes.empty() ? 0.0 : holes.front().radius, repeat, inner_probe_us, sink / kInnerProbes);
   }
   if (only.empty() || only == "fill") {
     Params p = params;

@@ -231,35 +231,54 @@ bool OverlapRelaxation::cluster_reaches_wall(const Vec3& centre, double spread, 
   return container_bounds_.upper(centre - half, centre + half) + kBoundSlack > -mw;
 }
 
+OverlapRelaxation::Body OverlapRelaxation::body_of(const ObjectState& o) const {
+  return {o.shape, o.pose.scale, o.pose.rotation, o.pose.position, o.pose.scale * problem_.shapes[o.shape].radius};
+}
+
 std::vector<OverlapRelaxation::Body> OverlapRelaxation::bodies_of(const State& state) const {
-  std::vector<Body> bodies(state.objects.size());
-  for (std::size_t j = 0; j < bodies.size(); ++j) {
-    const ObjectState& o = state.objects[j];
-    bodies[j] = {o.shape, o.pose.scale, o.pose.rotation, o.pose.position, o.pose.scale * problem_.shapes[o.shape].radius};
-  }
+  std::vector<Body> bodies;
+  bodies.reserve(state.objects.size());
+  for (const ObjectState& o : state.objects) bodies.push_back(body_of(o));
   return bodies;
 }
 
 std::vector<OverlapRelaxation::Body> OverlapRelaxation::context_of(const State& state, const std::vector<char>& free,
                                                                    double slack, std::vector<int>* index) const {
-  const std::vector<Body> all = bodies_of(state);
-  const int n = static_cast<int>(all.size());
+  const int n = static_cast<int>(state.objects.size());
+  auto reach_of = [&](int j) {
+    const ObjectState& o = state.objects[j];
+    return o.pose.scale * problem_.shapes[o.shape].radius;
+  };
   std::vector<int> movers;
   for (int j = 0; j < n; ++j)
     if (j < static_cast<int>(free.size()) && free[j]) movers.push_back(j);
   const double m = margin_ + item_gap_;
+  // One box around every mover's reach grown by the farthest any object can
+  // reach: an object whose centre lies outside it is near no mover. Most of
+  // a large scene is culled by it, so the cost per object is one box test
+  // (the relaxation runs once per insertion, energy_of once per start turn).
+  double widest = 0.0;
+  for (int j = 0; j < n; ++j) widest = std::max(widest, reach_of(j));
+  geometry::Box3 near_movers;
+  for (int j : movers) {
+    const Vec3 grow = Vec3::Constant(reach_of(j) + widest + m + slack);
+    near_movers.extend(state.objects[j].pose.position - grow);
+    near_movers.extend(state.objects[j].pose.position + grow);
+  }
   std::vector<Body> out;
   index->clear();
   for (int j = 0; j < n; ++j) {
     const bool moves = j < static_cast<int>(free.size()) && free[j];
+    const Vec3& at = state.objects[j].pose.position;
+    if (!moves && near_movers.distance(at) > 0.0) continue;
     bool near = moves;
     for (std::size_t k = 0; k < movers.size() && !near; ++k) {
-      const Body& b = all[movers[k]];
-      const double reach = all[j].reach + b.reach + m + slack;
-      near = (all[j].position - b.position).squaredNorm() < reach * reach;
+      const ObjectState& b = state.objects[movers[k]];
+      const double reach = reach_of(j) + reach_of(movers[k]) + m + slack;
+      near = (at - b.pose.position).squaredNorm() < reach * reach;
     }
     if (!near) continue;
-    out.push_back(all[j]);
+    out.push_back(body_of(state.objects[j]));
     out.back().held = !moves;
     index->push_back(j);
   }

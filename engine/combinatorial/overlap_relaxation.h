@@ -154,6 +154,7 @@ class OverlapRelaxation {
   /// held bodies are left out.
   double evaluate(const std::vector<Body>& bodies, const Scoring& scoring, std::vector<Vec3>* force,
                   std::vector<Vec3>* torque, double* deepest, Penalties* overlap) const;
+  Body body_of(const ObjectState& o) const;
   std::vector<Body> bodies_of(const State& state) const;
   /// The margin factors of `widened` (object indices) for the context
   /// bodies `index` (body -> object of a state of `objects` objects); empty
