@@ -63,6 +63,10 @@ for step, name in steps:
         vals = [cell(step, n, "hole_search_cpu") for n in counts]
         print(f"| &nbsp; its hole search alone | " + " | ".join(f"{v:.3f} s" for v in vals) +
               " | " + " / ".join(f"{v / vals[0]:.1f}" for v in vals[1:]) + " |")
+    if step == "relaxation" and cell(step, counts[0], "inner_probe_us") is not None:
+        vals = [cell(step, n, "inner_probe_us") for n in counts]
+        print(f"| &nbsp; one exact free-space distance away from the walls | " + " | ".join(f"{v:.1f} µs" for v in vals) +
+              " | " + " / ".join(f"{v / vals[0]:.1f}" for v in vals[1:]) + " |")
     if step in ("relaxation", "fill", "fill-alone"):
         moved = [rows[step][n].get("moved", "-") for n in counts]
         ins = [rows[step][n].get("inserted", "-") for n in counts]
