@@ -74,6 +74,26 @@ double median(std::vector<double> v) {
   return v.empty() ? 0.0 : v[v.size() / 2];
 }
 
+// CPU microseconds of one exact free-space distance (the hole search's
+// probe) at random points of the cube [lo, hi]³: the cells not touching the
+// box, where a probe's radius is not bounded by the wall from the start (the
+// share of such cells grows from 22 % at k = 5 to 75 % at k = 22). `mean`
+// gets the mean radius found.
+double inner_probe_microseconds(const Problem& problem, const State& state, double lo, double hi, std::uint64_t seed,
+                                double* mean) {
+  constexpr int kProbes = 20000;
+  const ExactFreeSpace exact(problem, state);
+  geometry::Rng rng(seed + 7);
+  std::vector<Vec3> probes;
+  for (int i = 0; i < kProbes; ++i)
+    probes.emplace_back(geometry::uniform(rng, lo, hi), geometry::uniform(rng, lo, hi), geometry::uniform(rng, lo, hi));
+  const double c0 = cpu();
+  double sum = 0.0;
+  for (const Vec3& x : probes) sum += exact.radius(x, false);
+  *mean = sum / kProbes;
+  return 1e6 * (cpu() - c0) / kProbes;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -188,26 +208,12 @@ int main(int argc, char** argv) {
       out = insert_by_relaxation(problem, grid, p, observer, &grids);
       insert_cpu.push_back(cpu() - c0), insert_seconds.push_back(now() - t0);
     }
-    // The hole search's exact distance at probes away from the walls (the
-    // cells not touching the box): a probe near a wall has its radius
-    // bounded by the wall from the start and visits fewer objects, and the
-    // share of such cells falls from 78 % at k = 5 to 25 % at k = 22.
-    const ExactFreeSpace exact(problem, grid);
-    const double inner_lo = cell, inner_hi = (k - 1) * cell;
-    constexpr int kInnerProbes = 20000;
-    geometry::Rng probe_rng(seed + 7);
-    std::vector<Vec3> inner;
-    for (int i = 0; i < kInnerProbes; ++i)
-      inner.push_back(Vec3(geometry::uniform(probe_rng, inner_lo, inner_hi), geometry::uniform(probe_rng, inner_lo, inner_hi),
-                           geometry::uniform(probe_rng, inner_lo, inner_hi)));
-    const double pc0 = cpu();
-    double sink = 0.0;
-    for (const Vec3& x : inner) sink += exact.radius(x, false);
-    const double inner_probe_us = 1e6 * (cpu() - pc0) / kInnerProbes;
+    double inner_free = 0.0;
+    const double inner_probe_us = inner_probe_microseconds(problem, grid, cell, (k - 1) * cell, seed, &inner_free);
     std::printf("relaxation n %d cpu %.4f seconds %.4f inserted %d moved %d hole_search_cpu %.4f seconds %.4f largest %.4g repeat %d inner_probe_us %.3f inner_free %.4g\n",
                 n, median(insert_cpu), median(insert_seconds),
                 static_cast<int>(out.objects.size()) - static_cast<int>(grid.objects.size()), moved(grid, out),
-                median(holes_cpu), median(holes_seconds), holes.empty() ? 0.0 : holes.front().radius, repeat, inner_probe_us, sink / kInnerProbes);
+                median(holes_cpu), median(holes_seconds), holes.empty() ? 0.0 : holes.front().radius, repeat, inner_probe_us, inner_free);
   }
   if (only.empty() || only == "fill") {
     Params p = params;
