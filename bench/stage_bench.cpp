@@ -1,6 +1,6 @@
 // Cost of one stage step against the object count (bench/scaling_bench.sh).
 //
-//   ipack_stage_bench MESH N [--seed S] [--threads T] [--only STEP] [--repeat R]
+//   ipack_stage_bench MESH N [--seed S] [--threads T] [--only STEP] [--repeat R] [--pool auto|always]
 //
 // Lays out copies of MESH at full size on a jittered cubic grid of k³ cells
 // in a box (k the smallest with k³ ≥ N + 1; cells 1.25 bounding diameters
@@ -11,7 +11,10 @@
 //   growth:      one growth iteration of every object (objects at scale 0.8)
 //   local:       one growth step of the one object nearest the centre (active set)
 //   relaxation:  one insertion by relaxation into the empty cell (one attempt; its
-//                grids built before the timing), and the hole search it starts with alone
+//                grids built before the timing), and the hole search it starts with alone;
+//                past 125 objects (at every size with --pool always) the search reads a
+//                HolePool built before the timing, and the insertion's time includes the
+//                pool's update after it
 //   fill:        one hole-filling round (params.fill.max_rounds = 1)
 //   fill-alone:  the same round without the compaction steps before it
 // Each step starts from the same grid state; times are wall seconds on the
@@ -22,6 +25,7 @@
 
 #include "engine/combinatorial/hole_detection.h"
 #include "engine/combinatorial/hole_filling.h"
+#include "engine/combinatorial/hole_pool.h"
 #include "engine/combinatorial/relaxed_insertion.h"
 #include "engine/continuous/growth.h"
 #include "engine/object_geometry.h"
@@ -98,7 +102,7 @@ double inner_probe_microseconds(const Problem& problem, const State& state, doub
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: ipack_stage_bench MESH N [--seed S] [--threads T] [--only growth|local|relaxation|fill|fill-alone] [--repeat R]\n");
+    std::fprintf(stderr, "usage: ipack_stage_bench MESH N [--seed S] [--threads T] [--only growth|local|relaxation|fill|fill-alone] [--repeat R] [--pool auto|always]\n");
     return 2;
   }
   const std::string mesh_path = argv[1];
@@ -107,12 +111,14 @@ int main(int argc, char** argv) {
   int threads = 1;
   std::string only;
   int repeat = 1;
+  bool pool_always = false;  // --pool always: the hole pool at every size (like for like)
   for (int a = 3; a + 1 < argc; a += 2) {
     const std::string flag = argv[a];
     if (flag == "--seed") seed = std::strtoull(argv[a + 1], nullptr, 10);
     else if (flag == "--threads") threads = std::atoi(argv[a + 1]);
     else if (flag == "--only") only = argv[a + 1];
     else if (flag == "--repeat") repeat = std::max(1, std::atoi(argv[a + 1]));
+    else if (flag == "--pool") pool_always = std::string(argv[a + 1]) == "always";
   }
   tbb::global_control control(tbb::global_control::max_allowed_parallelism, threads);
   auto mesh = geometry::read_mesh(mesh_path);
@@ -196,24 +202,39 @@ int main(int argc, char** argv) {
     // The relaxation's grids (one per shape, built once per run) outside the timing.
     RelaxationGrids grids;
     grids.get(problem, p, observer);
-    std::vector<double> holes_cpu, holes_seconds, insert_cpu, insert_seconds;
+    std::vector<double> holes_cpu, holes_seconds, insert_cpu, insert_seconds, measured;
     std::vector<Hole> holes;
     State out;
+    // Scenes that need more probes than p.fill.probes search a pool kept in
+    // step (hole_pool.h), built once per insertion turn: built here outside
+    // the timing, and each insertion timed with the pool's update to the
+    // state it leaves (what the next search pays), then put back.
+    std::unique_ptr<HolePool> pool;
+    double pool_seconds = 0.0;
+    if (pool_always || wants_hole_pool(grid.objects.size(), p.fill.probes)) {
+      const double b0 = now();
+      pool = std::make_unique<HolePool>(problem, kProbesPerObject * static_cast<int>(grid.objects.size()), seed);
+      pool->sync(grid);
+      pool_seconds = now() - b0;
+    }
     for (int r = 0; r < repeat; ++r) {
       const double h0 = now(), hc0 = cpu();
-      holes = find_holes(problem, grid, p.fill.probes, seed + r, 0.0, 6);
+      holes = pool ? pool->holes(0.0, 6) : find_holes(problem, grid, p.fill.probes, seed + r, 0.0, 6);
       holes_cpu.push_back(cpu() - hc0), holes_seconds.push_back(now() - h0);
       p.seed = seed + r;
       const double t0 = now(), c0 = cpu();
-      out = insert_by_relaxation(problem, grid, p, observer, &grids);
+      out = insert_by_relaxation(problem, grid, p, observer, &grids, pool.get());
+      if (pool) pool->sync(out);
       insert_cpu.push_back(cpu() - c0), insert_seconds.push_back(now() - t0);
+      if (pool) measured.push_back(static_cast<double>(pool->last_measured())), pool->sync(grid);
     }
     double inner_free = 0.0;
     const double inner_probe_us = inner_probe_microseconds(problem, grid, cell, (k - 1) * cell, seed, &inner_free);
-    std::printf("relaxation n %d cpu %.4f seconds %.4f inserted %d moved %d hole_search_cpu %.4f seconds %.4f largest %.4g repeat %d inner_probe_us %.3f inner_free %.4g\n",
+    std::printf("relaxation n %d cpu %.4f seconds %.4f inserted %d moved %d hole_search_cpu %.4f seconds %.4f largest %.4g repeat %d inner_probe_us %.3f inner_free %.4g pool_probes %zu pool_build_seconds %.3f pool_measured %.0f\n",
                 n, median(insert_cpu), median(insert_seconds),
                 static_cast<int>(out.objects.size()) - static_cast<int>(grid.objects.size()), moved(grid, out),
-                median(holes_cpu), median(holes_seconds), holes.empty() ? 0.0 : holes.front().radius, repeat, inner_probe_us, inner_free);
+                median(holes_cpu), median(holes_seconds), holes.empty() ? 0.0 : holes.front().radius, repeat, inner_probe_us, inner_free,
+                pool ? pool->probes().size() : std::size_t{0}, pool_seconds, measured.empty() ? 0.0 : median(measured));
   }
   if (only.empty() || only == "fill") {
     Params p = params;

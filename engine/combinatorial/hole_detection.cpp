@@ -30,8 +30,8 @@ constexpr int kDelaunayExtraCandidates = 500;
 // Pattern search of a field maximum: iterations at most.
 constexpr int kClimbSteps = 40;
 
-// The balls largest first, kept when at least min_radius, not centred in an
-// excluded ball and not crossing a larger kept one.
+}  // namespace
+
 std::vector<Hole> keep_apart(std::vector<Hole> balls, double min_radius, int max_count, const std::vector<Hole>& exclude) {
   std::stable_sort(balls.begin(), balls.end(), [](const Hole& a, const Hole& b) { return a.radius > b.radius; });
   std::vector<Hole> holes;
@@ -47,8 +47,6 @@ std::vector<Hole> keep_apart(std::vector<Hole> balls, double min_radius, int max
   }
   return holes;
 }
-
-}  // namespace
 
 // Exact queries go to each shape's rest surface (Shape::rest_surface, built
 // once), the point mapped into the object's rest frame, instead of a tree of

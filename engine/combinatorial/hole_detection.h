@@ -25,6 +25,7 @@ namespace ipack::engine {
 struct Hole {
   Vec3 centre = Vec3::Zero();
   double radius = 0.0;  ///< 0: none found
+  bool operator==(const Hole&) const = default;
 };
 
 /// Params::fill.hole_detector values.
@@ -66,6 +67,11 @@ Hole largest_hole(const Problem& problem, const State& state, int probe_count, s
 /// bigger medial spheres") and none centred in an `exclude` ball.
 std::vector<Hole> find_holes(const Problem& problem, const State& state, int probe_count, std::uint64_t seed,
                              double min_radius, int max_count, const std::vector<Hole>& exclude = {});
+
+/// The balls largest first (stable: ties keep their order), kept when at
+/// least min_radius, not centred in an `exclude` ball and not crossing a
+/// larger kept one; at most max_count. Every detector's last step.
+std::vector<Hole> keep_apart(std::vector<Hole> balls, double min_radius, int max_count, const std::vector<Hole>& exclude);
 
 /// The free-space field of a problem's container, its instances kept in step
 /// with the states it is given (only the objects that moved, came or left are

@@ -1,6 +1,7 @@
 #include "engine/combinatorial/relaxed_insertion.h"
 
 #include "engine/combinatorial/hole_filling.h"
+#include "engine/combinatorial/hole_pool.h"
 #include "engine/combinatorial/overlap_relaxation.h"
 #include "engine/combinatorial/shape_choice.h"
 #include "engine/combinatorial/widening_rounds.h"
@@ -292,7 +293,7 @@ const OverlapRelaxation* RelaxationGrids::get(const Problem& problem, const Para
 }
 
 State insert_by_relaxation(const Problem& problem, const State& state, const Params& params, Observer& observer,
-                           RelaxationGrids* grids) {
+                           RelaxationGrids* grids, HolePool* pool) {
   const bool stalled = std::any_of(state.objects.begin(), state.objects.end(),
                                    [](const ObjectState& o) { return o.pose.scale < 1.0; });
   if (params.relax.attempts <= 0 || observer.should_stop() || (!stalled && state.unplaced.empty())) return state;
@@ -306,6 +307,7 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
   geometry::Rng rng(params.seed ^ 0x2545f4914f6cdd1dull);
   std::vector<Hole> holes;
   bool holes_stale = true;
+  std::unique_ptr<HolePool> own_pool;  // when the scene needs more probes than params.fill.probes
   int failures = 0, inserted = 0;
   // The shape of each attempt: the most volume expected from what its
   // recent attempts gained (shape_choice.h).
@@ -323,7 +325,17 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
          !observer.exhausted(budget)) {
     if (holes_stale) {
       observer.add_work(kWorkPerGrowthStep);
-      holes = find_holes(problem, cur, params.fill.probes, params.seed + 104729ull * (attempt + 1ull), 0.0, kHoles);
+      if (!pool && wants_hole_pool(cur.objects.size(), params.fill.probes)) {
+        own_pool = std::make_unique<HolePool>(problem, kProbesPerObject * static_cast<int>(cur.objects.size()),
+                                              params.seed + 104729ull * (attempt + 1ull));
+        pool = own_pool.get();
+      }
+      if (pool) {
+        pool->sync(cur);
+        holes = pool->holes(0.0, kHoles);
+      } else {
+        holes = find_holes(problem, cur, params.fill.probes, params.seed + 104729ull * (attempt + 1ull), 0.0, kHoles);
+      }
       holes_stale = false;
       for (std::vector<int>& f : failed_in) f.clear();
     }

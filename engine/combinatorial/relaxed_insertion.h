@@ -14,6 +14,7 @@
 
 namespace ipack::engine {
 
+class HolePool;
 class OverlapRelaxation;
 
 /// The overlap relaxation's grids kept from one insertion turn to the next
@@ -62,7 +63,9 @@ std::vector<char> objects_moved(const State& trial, const State& relaxed, int j)
 /// else the object leaves the container (its candidate becomes unplaced).
 /// Then attempts of: an unplaced candidate at full size at the centre of
 /// one of the largest holes (find_holes, engine/combinatorial/
-/// hole_detection.h) it has not failed in since they were found, at the
+/// hole_detection.h; on scenes that need more than params.fill.probes
+/// probes, kProbesPerObject per object, a HolePool of that many kept in
+/// step, hole_pool.h) it has not failed in since they were found, at the
 /// least overlapping hole and turn of params.relax.turns random turns spread
 /// over those holes; its shape the one with the most volume an attempt is
 /// expected to place from the shapes' recent attempts (ShapeChoice,
@@ -80,7 +83,9 @@ std::vector<char> objects_moved(const State& trial, const State& relaxed, int j)
 /// @param state an intersection-free state
 /// @return an intersection-free state of full-size objects only: those of `state` (moved), the restored and the kept newcomers
 /// @param grids optional: the relaxation's grids kept between calls (built here when null)
+/// @param pool  optional: the hole pool to search, whatever the scene's size, synced to each
+///              state searched (the scaling bench times insertions with one kept between them)
 State insert_by_relaxation(const Problem& problem, const State& state, const Params& params, Observer& observer,
-                           RelaxationGrids* grids = nullptr);
+                           RelaxationGrids* grids = nullptr, HolePool* pool = nullptr);
 
 }  // namespace ipack::engine

@@ -3,6 +3,7 @@
 // are not even placed — and the relaxation's margin follows the free space.
 
 #include "engine/combinatorial/hole_filling.h"
+#include "engine/combinatorial/hole_pool.h"
 #include "engine/combinatorial/overlap_relaxation.h"
 #include "engine/combinatorial/relaxed_insertion.h"
 #include "engine/continuous/growth.h"
@@ -164,4 +165,47 @@ TEST_CASE("locality: holes found with the level-set screen are empty balls", "[l
       CHECK(q.side(h.centre) == geometry::Side::kOutside);
       CHECK(q.distance(h.centre) >= h.radius * (1.0 - 1e-12));
     }
+}
+
+TEST_CASE("locality: a hole pool kept in step measures again only what the change reaches, exactly",
+          "[locality]") {
+  Row row = cube_row(12);
+  const Problem& problem = *row.problem;
+  HolePool pool(problem, 3000, 5);
+  pool.sync(row.state);
+  CHECK(pool.last_measured() == pool.probes().size());
+  CHECK(pool.holes(0.0, 6) == keep_apart(pool.probes(), 0.0, 6, {}));
+  pool.sync(row.state);  // nothing changed
+  CHECK(pool.last_measured() == 0);
+
+  // One cube moves a little, one leaves, one comes at the free end.
+  State changed = row.state;
+  changed.objects[3].pose.position.y() += 0.1;
+  changed.objects.erase(changed.objects.begin() + 7);
+  ObjectState newcomer = row.state.objects.back();
+  newcomer.candidate = 12;
+  newcomer.pose.position.x() = 12.5;
+  changed.objects.push_back(newcomer);
+  changed.unplaced = {7};
+  pool.sync(changed);
+  // Their neighbourhoods only: three cells of the thirteen and the probes whose balls reach them.
+  CHECK(pool.last_measured() > 0);
+  CHECK(pool.last_measured() < pool.probes().size() / 2);
+  // Every probe as a fresh measure of the changed state gives it, bit for bit.
+  const ExactFreeSpace exact(problem, changed);
+  int differ = 0;
+  for (const Hole& probe : pool.probes()) differ += probe.radius != exact.radius(probe.centre, false);
+  CHECK(differ == 0);
+  // The search reads the top of the pool as find_holes' choice over all of it would.
+  CHECK(pool.holes(0.0, 6) == keep_apart(pool.probes(), 0.0, 6, {}));
+  CHECK(pool.holes(0.05, 40) == keep_apart(pool.probes(), 0.05, 40, {}));
+  const std::vector<Hole> exclude = {pool.holes(0.0, 1).front()};
+  CHECK(pool.holes(0.0, 6, exclude) == keep_apart(pool.probes(), 0.0, 6, exclude));
+}
+
+TEST_CASE("locality: the hole pool takes over where a scene needs more probes than the search draws",
+          "[locality]") {
+  CHECK_FALSE(wants_hole_pool(125, 4000));
+  CHECK(wants_hole_pool(126, 4000));
+  CHECK(kProbesPerObject * 125 == 4000);
 }
