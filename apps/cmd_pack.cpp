@@ -210,6 +210,10 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
                       {"full_size", {s.full_size_before, s.full_size_after}},
                       {"full_size_coverage", {s.full_size_coverage_before, s.full_size_coverage_after}},
                       {"coverage", {s.coverage_before, s.coverage_after}}});
+  nlohmann::json runs = nlohmann::json::array();  // the first run, then the restarts (--restarts)
+  for (const engine::RunRecord& r : result.runs)
+    runs.push_back({{"seed", r.seed}, {"placed", r.placed}, {"coverage", r.coverage}, {"seconds", r.seconds},
+                    {"kept", r.kept}});
   return {
       {"format", "ipack.report/1"},
       {"certified", result.certificate.certified},
@@ -264,6 +268,7 @@ nlohmann::json make_report(const engine::Problem& problem, const engine::PackRes
         {"trials_saved", result.screen.trials_saved},
         {"trials_made", result.screen.trials_made}}},
       {"stages", stages},
+      {"runs", runs},
       {"params", params_json},
   };
 }

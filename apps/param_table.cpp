@@ -126,6 +126,10 @@ std::vector<ParamField> param_fields(engine::Params& p) {
        "report.json 'pipeline'), 1: growth from small scales (the paper's), 2: fill from the empty container, "
        "objects settling, then settling and fill rounds while a round adds 5 or more, then insertion by "
        "relaxation", &p.pipeline, 0, 2},
+      {"restarts", "with --time-limit or --work-limit: when the stages end by themselves with candidates left "
+       "out and the budget left holds another run as long as the last, run them again from the empty container "
+       "with another seed, at most this many times, and keep the best certified result (report.json 'runs'; "
+       "0: never)", &p.restarts, 0, 1000000},
       {"solver-vertices", "an input mesh with more vertices is replaced in the solver's approximations by a "
        "decimated proxy of this many; the exact checks and the certificate use the original (0 = never)",
        &p.lod.max_solver_vertices, 0, 100000000},

@@ -263,7 +263,9 @@ void growth_stages(const Problem& problem, const Params& params, Observer& obser
   insertion_turns(problem, params, observer, state, stage, screen);
 }
 
-PackResult run_stages(const Problem& problem, const Params& params, Observer& observer) {
+// `floor`: the full-size coverage of a better result already in hand (a
+// restart's): checkpoints at or below it are not handed on.
+PackResult run_stages(const Problem& problem, const Params& params, Observer& observer, double floor) {
   PackResult result;
   // The last checkpoint: the full-size objects it was made of, and what
   // certify() made of them (certified against the checkpoint before it:
@@ -280,6 +282,7 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
     State kept = keep_full_size(state, &below);
     if (kept.objects.empty() || (have_checkpoint && same_objects(kept, checkpoint_input))) return;
     if (only_if_more && have_checkpoint && kept.objects.size() <= checkpoint.objects.size()) return;
+    if (full_size_coverage(problem, kept) <= floor) return;
     const double start = observer.seconds();
     checkpoint_input = kept;
     const CertifiedBase base =
@@ -336,12 +339,72 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
   return result;
 }
 
+// Restarts (issue 11 §1, the budget goes where it gains): the stages can end
+// by themselves long before a time or work limit — fig15's 16 L-pieces at
+// 18 s of 600, fig14's at 3 s of 300 — when no stage finds a move that
+// gains. Run again from the empty container with another seed, a run can
+// end elsewhere; the best certified result is kept. A restart starts only
+// when the budget left holds a run as long as the last one.
+std::uint64_t restart_seed(std::uint64_t seed, int restart) {
+  return seed ^ (0xd1b54a32d192ed03ull * static_cast<std::uint64_t>(restart));
+}
+
+bool restart_fits(const Observer& observer, double seconds, long long work) {
+  if (!observer.has_budget() || observer.should_stop()) return false;
+  if (observer.has_time_limit() && observer.time_limit() - observer.seconds() < seconds) return false;
+  if (observer.has_work_limit() && observer.work_limit() - observer.work() < work) return false;
+  return true;
+}
+
+PackResult run_with_restarts(const Problem& problem, const Params& params, Observer& observer) {
+  double started = observer.seconds();
+  long long work_before = observer.work();
+  PackResult best = run_stages(problem, params, observer, -1.0);
+  best.runs.push_back({params.seed, static_cast<int>(best.state.objects.size()),
+                       full_size_coverage(problem, best.state), observer.seconds() - started, true});
+  for (int restart = 1; restart <= params.restarts && !best.state.unplaced.empty(); ++restart) {
+    const RunRecord& last = best.runs.back();
+    if (!restart_fits(observer, last.seconds, observer.work() - work_before)) break;
+    Params again = params;
+    again.seed = restart_seed(params.seed, restart);
+    const double floor = full_size_coverage(problem, best.state);
+    observer.on_message("restart " + std::to_string(restart) + " (seed " + std::to_string(again.seed) +
+                        "): the stages ended with " + std::to_string(best.state.unplaced.size()) +
+                        " candidates left out and the budget left holds another run");
+    started = observer.seconds();
+    work_before = observer.work();
+    PackResult next = run_stages(problem, again, observer, floor);
+    const double coverage = full_size_coverage(problem, next.state);
+    const bool better = coverage > floor && next.certificate.certified;
+    RunRecord record{again.seed, static_cast<int>(next.state.objects.size()), coverage, observer.seconds() - started,
+                     better};
+    observer.on_message("restart " + std::to_string(restart) + ": " + std::to_string(record.placed) + " placed" +
+                        (better ? ", better: kept" : ", not better"));
+    // What every run handed on stays counted whichever is kept.
+    std::vector<RunRecord> runs = std::move(best.runs);
+    const int checkpoints = best.checkpoints + next.checkpoints;
+    const double checkpoint_seconds = best.checkpoint_seconds + next.checkpoint_seconds;
+    if (better) {
+      for (RunRecord& r : runs) r.kept = false;
+      best = std::move(next);
+    }
+    runs.push_back(record);
+    best.runs = std::move(runs);
+    best.checkpoints = checkpoints;
+    best.checkpoint_seconds = checkpoint_seconds;
+  }
+  best.stop_reason = observer.stop_reason();
+  best.stopped_early = best.stop_reason != StopReason::kNone;
+  best.work = observer.work();
+  return best;
+}
+
 }  // namespace
 
 PackResult pack(const Problem& problem, const Params& params, Observer& observer) {
-  if (params.threads <= 0) return run_stages(problem, params, observer);
+  if (params.threads <= 0) return run_with_restarts(problem, params, observer);
   tbb::task_arena arena(params.threads);
-  return arena.execute([&] { return run_stages(problem, params, observer); });
+  return arena.execute([&] { return run_with_restarts(problem, params, observer); });
 }
 
 }  // namespace ipack::engine

@@ -28,6 +28,15 @@ struct StageRecord {
   double coverage_before = 0.0, coverage_after = 0.0;
 };
 
+/// One run of the stages (the first, or a restart: Params::restarts).
+struct RunRecord {
+  std::uint64_t seed = 0;
+  int placed = 0;                ///< objects in its certified result
+  double coverage = 0.0;         ///< full-size coverage of that result
+  double seconds = 0.0;
+  bool kept = false;             ///< its result is the one returned
+};
+
 struct PackResult {
   State state;                      ///< certified: full-size objects only, the rest unplaced
   State grown;                      ///< every selected object at the scale growth reached (diagnostics)
@@ -39,10 +48,11 @@ struct PackResult {
   int dropped_by_certificate = 0;   ///< objects dropped because the exact check rejected them
   bool stopped_early = false;       ///< a limit or a cancel ended the stages (stop_reason says which)
   StopReason stop_reason = StopReason::kNone;  ///< observer.stop_reason() when the stages ended
-  int checkpoints = 0;              ///< certified states handed to observer.on_checkpoint
+  int checkpoints = 0;              ///< certified states handed to observer.on_checkpoint (every run's)
   double checkpoint_seconds = 0.0;  ///< time spent certifying them (also a "checkpoints" entry of stages)
   long long work = 0;               ///< observer.work() when the stages ended
   ScreenCounts screen;              ///< hole filling's feasibility screen, summed over its stages
+  std::vector<RunRecord> runs;      ///< every run of the stages, the first one first (restarts)
 };
 
 /// Runs: 1 initial placement (§4.1), 2 continuous growth (§4.2), 2b regrow
@@ -60,6 +70,12 @@ struct PackResult {
 /// not in the last one at the same pose, against everything (the others'
 /// pairs were certified then); the finish certifies every pair, reusing the
 /// last checkpoint only when it did and nothing changed since.
+/// With a budget (time or work limit), when the stages end by themselves
+/// with candidates left out and the budget left holds another run as long as
+/// the last, they run again from the start with another seed (at most
+/// params.restarts times); the result with the most full-size volume is
+/// returned (PackResult::runs lists them all), and a restart's checkpoints
+/// are handed on only when they beat it.
 /// Work counted (Observer::add_work, for a reproducible budget): see
 /// engine/work_units.h. With params.threads > 0 every parallel loop of the
 /// run is bounded by a task arena of that many threads.

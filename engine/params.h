@@ -117,6 +117,11 @@ struct Params {
   /// Which pipeline pack() runs (engine/fill/fill_pack.h): 0 chosen from
   /// the scene, 1 growth from small scales (the paper's), 2 fill and settling.
   int pipeline = 0;
+  /// With a time or work limit, when the stages end by themselves with
+  /// candidates left out and the budget left holds another run as long as
+  /// the last, they run again from the start with another seed, at most this
+  /// many times; the best certified result is kept (engine/pack.cpp).
+  int restarts = 100;
   std::uint64_t seed = 1;  ///< every random choice derives from it
   int threads = 0;         ///< pack() and grow_step() run their parallel loops in a task arena of this many threads (0 = TBB's default: all cores, or what a tbb::global_control allows)
 };

@@ -24,6 +24,10 @@ namespace {
 // Holes taken in turn by successive attempts until one succeeds (then the
 // holes are searched again).
 constexpr int kHoles = 6;
+// Holes read from the hole pool: its holes come back unchanged where an
+// insertion did not reach, with the shapes that failed in them, so more are
+// read for an attempt to find kHoles it has not failed in.
+constexpr int kPoolHoles = 2 * kHoles;
 // An attempt moves the object it changes and the kMovers objects nearest
 // to it (by the gap between their balls); the rest hold still, so that an
 // attempt costs what its neighbourhood costs (issue 12 §3). A count, not a
@@ -314,9 +318,13 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
   std::vector<double> volumes;
   for (const Shape& s : problem.shapes) volumes.push_back(s.volume);
   ShapeChoice choice(std::move(volumes));
-  // The holes each shape failed in since the holes were last found: the
-  // next attempt of that shape takes the best of the others.
-  std::vector<std::vector<int>> failed_in(problem.shapes.size());
+  // The holes each shape failed in: the next attempt of that shape takes
+  // the best of the others. A new search keeps the failures in holes it
+  // finds again unchanged (the same centre and radius: only the hole pool
+  // finds them so, where the insertion did not reach) — on the large bench
+  // an unchanged hole was tried again and again by the shape that had
+  // jammed in it — and forgets the rest.
+  std::vector<std::vector<Hole>> failed_in(problem.shapes.size());
   // With a time or work limit, hole filling gets a share of what is left:
   // on dense scenes (fig12's cubes) its growth-based rounds place what
   // relaxation cannot.
@@ -332,12 +340,13 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
       }
       if (pool) {
         pool->sync(cur);
-        holes = pool->holes(0.0, kHoles);
+        holes = pool->holes(0.0, kPoolHoles);
       } else {
         holes = find_holes(problem, cur, params.fill.probes, params.seed + 104729ull * (attempt + 1ull), 0.0, kHoles);
       }
       holes_stale = false;
-      for (std::vector<int>& f : failed_in) f.clear();
+      for (std::vector<Hole>& f : failed_in)
+        std::erase_if(f, [&](const Hole& h) { return std::find(holes.begin(), holes.end(), h) == holes.end(); });
     }
     if (holes.empty()) {
       observer.on_message("relaxation: no empty space found");
@@ -345,11 +354,12 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
     }
     const std::vector<int> shapes = unplaced_shapes(problem, cur);
     const int shape = choice.choose(shapes);
-    std::vector<int>& failed = failed_in[shape];
+    std::vector<Hole>& failed = failed_in[shape];
     if (failed.size() >= holes.size()) failed.clear();  // every hole tried: offer them all again
     std::vector<int> offered;
     for (int h = 0; h < static_cast<int>(holes.size()); ++h)
-      if (std::find(failed.begin(), failed.end(), h) == failed.end()) offered.push_back(h);
+      if (static_cast<int>(offered.size()) < kHoles && std::find(failed.begin(), failed.end(), holes[h]) == failed.end())
+        offered.push_back(h);
     const NewcomerStart start = with_newcomer(problem, cur, shape, holes, offered, relaxation, params, rng, observer);
     char what[160];
     std::snprintf(what, sizeof what, "newcomer %s in a hole of radius %.4g", shape_label(problem, shape).c_str(),
@@ -364,7 +374,7 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
       failures = 0;
       holes_stale = true;
     } else {
-      failed.push_back(start.hole);
+      failed.push_back(holes[start.hole]);
       ++failures;
     }
   }

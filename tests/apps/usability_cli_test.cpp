@@ -217,9 +217,10 @@ TEST_CASE("progress shows the time left, labels regrow rounds, counts out of the
   // 16 cubes of 0.3 at 43 % stall in one growth iteration per barrier: regrow rounds follow.
   // The run ends on its own (18 of 18 in 4 s on an idle machine); the time
   // limit is there for the clock's "s left" and far enough never to end a
-  // stage (a limit of 6 s cut the run before its regrow rounds under load).
+  // stage (a limit of 6 s cut the run before its regrow rounds under load);
+  // no restarts, which would take the time the run leaves if a cube stayed out.
   const auto run = run_ipack("pack -c " + kScenes + "box.off --object " + dir.file("c3.off") +
-                             ":18 --pipeline 1 --initial-coverage 0.45 --iterations 1 --final-iterations 2 --time-limit 600 -o " +
+                             ":18 --pipeline 1 --initial-coverage 0.45 --iterations 1 --final-iterations 2 --time-limit 600 --restarts 0 -o " +
                              dir.file("p"));
   INFO(run.output);
   REQUIRE(run.exit_code == 0);

@@ -331,3 +331,43 @@ TEST_CASE("a shape above the solver's vertex cap is solved on a proxy and certif
   INFO(lines(exact.defects));
   CHECK(exact.defects.empty());
 }
+
+TEST_CASE("restarts: a run that ends with budget left runs again and returns the best certified run", "[pack]") {
+  // 12 cubes of side 0.4 in the unit box, where 8 fit: every run ends with
+  // candidates left out (two relaxation failures end it, to keep this fast).
+  Params params = fast_params();
+  params.relax.attempts = 2;
+  auto problem = test::cubes_in_unit_box(0.4, 12);
+  REQUIRE(problem);
+  Observer unlimited;  // no budget: nothing to restart into
+  const PackResult first = pack(*problem, params, unlimited);
+  REQUIRE(first.runs.size() == 1);
+  CHECK(first.runs[0].kept);
+  REQUIRE(!first.state.unplaced.empty());  // candidates left out: a restart may place more
+
+  Observer observer;
+  observer.set_work_limit(4 * first.work);
+  const PackResult result = pack(*problem, params, observer);
+  REQUIRE(result.runs.size() >= 2);
+  CHECK(result.runs[0].seed == params.seed);
+  CHECK(result.runs[1].seed != params.seed);
+  double best = 0.0;
+  int kept = 0;
+  for (const RunRecord& r : result.runs) best = std::max(best, r.coverage), kept += r.kept;
+  CHECK(kept == 1);
+  const auto winner = std::find_if(result.runs.begin(), result.runs.end(), [](const RunRecord& r) { return r.kept; });
+  CHECK(winner->coverage == best);
+  CHECK(full_size_coverage(*problem, result.state) == best);
+  CHECK(static_cast<int>(result.state.objects.size()) == winner->placed);
+  CHECK(result.certificate.certified);
+  CHECK(validate_items(problem->container, validate_items_of(*problem, result.state), {}).certified);
+
+  Params never = params;
+  never.restarts = 0;
+  Observer same_budget;
+  same_budget.set_work_limit(4 * first.work);
+  const PackResult alone = pack(*problem, never, same_budget);
+  REQUIRE(alone.runs.size() == 1);
+  CHECK(alone.runs[0].coverage == result.runs[0].coverage);  // the first run is the same run
+  CHECK(alone.runs[0].coverage <= best);
+}
