@@ -393,6 +393,12 @@ PackResult run_with_restarts(const Problem& problem, const Params& params, Obser
     best.checkpoints = checkpoints;
     best.checkpoint_seconds = checkpoint_seconds;
   }
+  if (best.runs.size() > 1) {
+    const auto kept = std::find_if(best.runs.begin(), best.runs.end(), [](const RunRecord& r) { return r.kept; });
+    observer.on_message("restarts: the best of " + std::to_string(best.runs.size()) + " runs is run " +
+                        std::to_string(kept - best.runs.begin() + 1) + " (seed " + std::to_string(kept->seed) + "), " +
+                        std::to_string(kept->placed) + " placed");
+  }
   best.stop_reason = observer.stop_reason();
   best.stopped_early = best.stop_reason != StopReason::kNone;
   best.work = observer.work();
