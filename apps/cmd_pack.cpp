@@ -544,8 +544,8 @@ int run_pack(int argc, char** argv) {
       "A second signal exits at once with the same code; the layout.json on disk is then the last\n"
       "certified checkpoint (possibly none yet) and the other outputs may be missing.\n\n"
       "Repeatable runs: the same inputs, options, --seed and --threads give the same layout bit for bit\n"
-      "(with the same library versions), but only without --time-limit: a time limit ends stages by\n"
-      "the clock. --work-limit is the reproducible budget.\n\n"
+      "(with the same library versions), but only without --time-limit: a time limit ends stages and\n"
+      "decides the restarts (--restarts) by the clock. --work-limit is the reproducible budget.\n\n"
       "Strip packing (--minimize-height --footprint W D, no --container): every object at full size in\n"
       "the footprint [0, W] x [0, D] on the floor z = 0, as low as possible. The objects start on\n"
       "shelves; then a ceiling is lowered over the best layout (5 % of its height, halved when it fails)\n"
@@ -607,7 +607,8 @@ int run_pack(int argc, char** argv) {
                  "orientation), none not at all");
   app.add_option("--out,-o", out_dir, "output directory (created)")->required();
   app.add_option("--seed", params.seed,
-                 "random seed; same seed and thread count give the same layout (unless --time-limit ends a stage)")
+                 "random seed; same seed and thread count give the same layout (unless --time-limit ends a stage or "
+                 "decides the restarts)")
       ->capture_default_str()
       ->check(unsigned_64());
   app.add_option("--time-limit", time_limit,

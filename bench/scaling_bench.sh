@@ -9,7 +9,7 @@
 # Environment: MESH (default data/cgal/bunny00.off of the main checkout, else data/scenes/sphere.off),
 # THREADS (default 1), ONLY (growth|local|relaxation|fill|fill-alone: one step only), OUT (default out/bench/scaling),
 # REPEAT (default 9: insertions by relaxation timed per N, seeds 1..REPEAT; the median is printed),
-# POOL (auto: the hole pool where the pipeline takes it, past 125 objects; always: at every size).
+# POOL (auto: the hole pool where the pipeline takes it, past 1,000 objects; always: at every size).
 # Prints a markdown table: CPU seconds per step (wall time on a shared machine measures the neighbours) and the ratio to the first N.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)

@@ -12,7 +12,7 @@
 //   local:       one growth step of the one object nearest the centre (active set)
 //   relaxation:  one insertion by relaxation into the empty cell (one attempt; its
 //                grids built before the timing), and the hole search it starts with alone;
-//                past 125 objects (at every size with --pool always) the search reads a
+//                past 1,000 objects (at every size with --pool always) the search reads a
 //                HolePool built before the timing, and the insertion's time includes the
 //                pool's update after it
 //   fill:        one hole-filling round (params.fill.max_rounds = 1)

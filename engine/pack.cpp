@@ -263,9 +263,9 @@ void growth_stages(const Problem& problem, const Params& params, Observer& obser
   insertion_turns(problem, params, observer, state, stage, screen);
 }
 
-// `floor`: the full-size coverage of a better result already in hand (a
-// restart's): checkpoints at or below it are not handed on.
-PackResult run_stages(const Problem& problem, const Params& params, Observer& observer, double floor) {
+// `best_coverage`: the full-size coverage of the best result already in hand
+// (a restart's): checkpoints at or below it are not handed on.
+PackResult run_stages(const Problem& problem, const Params& params, Observer& observer, double best_coverage) {
   PackResult result;
   // The last checkpoint: the full-size objects it was made of, and what
   // certify() made of them (certified against the checkpoint before it:
@@ -282,15 +282,17 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
     State kept = keep_full_size(state, &below);
     if (kept.objects.empty() || (have_checkpoint && same_objects(kept, checkpoint_input))) return;
     if (only_if_more && have_checkpoint && kept.objects.size() <= checkpoint.objects.size()) return;
-    if (full_size_coverage(problem, kept) <= floor) return;
+    if (full_size_coverage(problem, kept) <= best_coverage) return;
     const double start = observer.seconds();
     checkpoint_input = kept;
     const CertifiedBase base =
         have_checkpoint ? CertifiedBase{&checkpoint, checkpoint_report.distance_tolerance} : CertifiedBase{};
     checkpoint = certify(problem, std::move(kept), &checkpoint_report, &checkpoint_dropped, base, &checkpoint_full);
     have_checkpoint = true;
-    ++result.checkpoints;
     result.checkpoint_seconds += observer.seconds() - start;
+    // The certificate may have dropped objects: then it may not beat the best either.
+    if (full_size_coverage(problem, checkpoint) <= best_coverage) return;
+    ++result.checkpoints;
     observer.on_checkpoint(checkpoint);
   };
 
@@ -356,42 +358,50 @@ bool restart_fits(const Observer& observer, double seconds, long long work) {
   return true;
 }
 
+// Folds a restart's result into the best so far: `next` replaces it when
+// `record.kept`; the runs and the checkpoints handed on stay counted.
+void merge_run(PackResult& best, PackResult&& next, const RunRecord& record) {
+  std::vector<RunRecord> runs = std::move(best.runs);
+  const int checkpoints = best.checkpoints + next.checkpoints;
+  const double checkpoint_seconds = best.checkpoint_seconds + next.checkpoint_seconds;
+  if (record.kept) {
+    for (RunRecord& r : runs) r.kept = false;
+    best = std::move(next);
+  }
+  runs.push_back(record);
+  best.runs = std::move(runs);
+  best.checkpoints = checkpoints;
+  best.checkpoint_seconds = checkpoint_seconds;
+}
+
 PackResult run_with_restarts(const Problem& problem, const Params& params, Observer& observer) {
   double started = observer.seconds();
   long long work_before = observer.work();
   PackResult best = run_stages(problem, params, observer, -1.0);
   best.runs.push_back({params.seed, static_cast<int>(best.state.objects.size()),
                        full_size_coverage(problem, best.state), observer.seconds() - started, true});
+  // When the last run's stages ended (PackResult::stop_reason, ::work).
+  StopReason stop_reason = best.stop_reason;
+  long long work = best.work;
   for (int restart = 1; restart <= params.restarts && !best.state.unplaced.empty(); ++restart) {
-    const RunRecord& last = best.runs.back();
-    if (!restart_fits(observer, last.seconds, observer.work() - work_before)) break;
+    if (!restart_fits(observer, best.runs.back().seconds, observer.work() - work_before)) break;
     Params again = params;
     again.seed = restart_seed(params.seed, restart);
-    const double floor = full_size_coverage(problem, best.state);
+    const double best_coverage = full_size_coverage(problem, best.state);
     observer.on_message("restart " + std::to_string(restart) + " (seed " + std::to_string(again.seed) +
                         "): the stages ended with " + std::to_string(best.state.unplaced.size()) +
                         " candidates left out and the budget left holds another run");
     started = observer.seconds();
     work_before = observer.work();
-    PackResult next = run_stages(problem, again, observer, floor);
+    PackResult next = run_stages(problem, again, observer, best_coverage);
+    stop_reason = next.stop_reason;
+    work = next.work;
     const double coverage = full_size_coverage(problem, next.state);
-    const bool better = coverage > floor && next.certificate.certified;
-    RunRecord record{again.seed, static_cast<int>(next.state.objects.size()), coverage, observer.seconds() - started,
-                     better};
+    const RunRecord record{again.seed, static_cast<int>(next.state.objects.size()), coverage,
+                           observer.seconds() - started, coverage > best_coverage};
     observer.on_message("restart " + std::to_string(restart) + ": " + std::to_string(record.placed) + " placed" +
-                        (better ? ", better: kept" : ", not better"));
-    // What every run handed on stays counted whichever is kept.
-    std::vector<RunRecord> runs = std::move(best.runs);
-    const int checkpoints = best.checkpoints + next.checkpoints;
-    const double checkpoint_seconds = best.checkpoint_seconds + next.checkpoint_seconds;
-    if (better) {
-      for (RunRecord& r : runs) r.kept = false;
-      best = std::move(next);
-    }
-    runs.push_back(record);
-    best.runs = std::move(runs);
-    best.checkpoints = checkpoints;
-    best.checkpoint_seconds = checkpoint_seconds;
+                        (record.kept ? ", better: kept" : ", not better"));
+    merge_run(best, std::move(next), record);
   }
   if (best.runs.size() > 1) {
     const auto kept = std::find_if(best.runs.begin(), best.runs.end(), [](const RunRecord& r) { return r.kept; });
@@ -399,9 +409,9 @@ PackResult run_with_restarts(const Problem& problem, const Params& params, Obser
                         std::to_string(kept - best.runs.begin() + 1) + " (seed " + std::to_string(kept->seed) + "), " +
                         std::to_string(kept->placed) + " placed");
   }
-  best.stop_reason = observer.stop_reason();
-  best.stopped_early = best.stop_reason != StopReason::kNone;
-  best.work = observer.work();
+  best.stop_reason = stop_reason;
+  best.stopped_early = stop_reason != StopReason::kNone;
+  best.work = work;
   return best;
 }
 

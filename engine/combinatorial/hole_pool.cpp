@@ -23,7 +23,7 @@ bool same_pose(const geometry::ScaledPose& a, const geometry::ScaledPose& b) {
 }  // namespace
 
 bool wants_hole_pool(std::size_t objects, int probes) {
-  return static_cast<double>(kProbesPerObject) * static_cast<double>(objects) > static_cast<double>(probes);
+  return static_cast<double>(kFreshProbesPerObject) * static_cast<double>(objects) > static_cast<double>(probes);
 }
 
 HolePool::HolePool(const Problem& problem, int count, std::uint64_t seed) : problem_(problem) {

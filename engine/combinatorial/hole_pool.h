@@ -27,9 +27,15 @@ namespace ipack::engine {
 /// 4,000, are 32 per object at 125 objects).
 inline constexpr int kProbesPerObject = 32;
 
-/// True when a scene of `objects` placed objects needs more probes than
-/// params.fill.probes' `probes`: the pool's regime (below it a fresh search
-/// of `probes` points costs no more than keeping a pool).
+/// A fresh search's probes per object below which the pool takes over: 4,000
+/// probes are 4 per object at 1,000 objects, 0.4 at 10,000. On the large
+/// bench (250–320 objects, 12–16 fresh probes per object) the pool placed no
+/// more (313 and 305 objects against 313 and 316 on seeds 1–2; BENCHMARKS.md
+/// "Session 20"), so scenes of that size keep the fresh search.
+inline constexpr int kFreshProbesPerObject = 4;
+
+/// True when a fresh search of params.fill.probes' `probes` points would
+/// give fewer than kFreshProbesPerObject per placed object: the pool's regime.
 bool wants_hole_pool(std::size_t objects, int probes);
 
 class HolePool {

@@ -219,6 +219,28 @@ NewcomerStart with_newcomer(const Problem& problem, const State& state, int shap
   return start;
 }
 
+// The holes an attempt is offered: from the hole pool when the scene needs
+// more probes than params.fill.probes (built at the first search, kept for
+// the turn with the probe count of that moment, or the caller's `pool`),
+// else a fresh search. Work: one growth step per params.fill.probes probes
+// measured (a fresh search's charge), at least one.
+std::vector<Hole> search_holes(const Problem& problem, const State& state, const Params& params, int attempt,
+                               HolePool*& pool, std::unique_ptr<HolePool>& own_pool, Observer& observer) {
+  const std::uint64_t seed = params.seed + 104729ull * (attempt + 1ull);
+  if (!pool && wants_hole_pool(state.objects.size(), params.fill.probes)) {
+    own_pool = std::make_unique<HolePool>(problem, kProbesPerObject * static_cast<int>(state.objects.size()), seed);
+    pool = own_pool.get();
+  }
+  if (!pool) {
+    observer.add_work(kWorkPerGrowthStep);
+    return find_holes(problem, state, params.fill.probes, seed, 0.0, kHoles);
+  }
+  pool->sync(state);
+  const long long searches = static_cast<long long>(pool->last_measured()) / std::max(1, params.fill.probes);
+  observer.add_work(kWorkPerGrowthStep * std::max(1LL, searches));
+  return pool->holes(0.0, kPoolHoles);
+}
+
 }  // namespace
 
 std::vector<char> objects_moved(const State& trial, const State& relaxed, int j) {
@@ -332,21 +354,13 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
   while (!cur.unplaced.empty() && failures < params.relax.attempts && !observer.should_stop() &&
          !observer.exhausted(budget)) {
     if (holes_stale) {
-      observer.add_work(kWorkPerGrowthStep);
-      if (!pool && wants_hole_pool(cur.objects.size(), params.fill.probes)) {
-        own_pool = std::make_unique<HolePool>(problem, kProbesPerObject * static_cast<int>(cur.objects.size()),
-                                              params.seed + 104729ull * (attempt + 1ull));
-        pool = own_pool.get();
-      }
-      if (pool) {
-        pool->sync(cur);
-        holes = pool->holes(0.0, kPoolHoles);
-      } else {
-        holes = find_holes(problem, cur, params.fill.probes, params.seed + 104729ull * (attempt + 1ull), 0.0, kHoles);
-      }
+      holes = search_holes(problem, cur, params, attempt, pool, own_pool, observer);
       holes_stale = false;
-      for (std::vector<Hole>& f : failed_in)
-        std::erase_if(f, [&](const Hole& h) { return std::find(holes.begin(), holes.end(), h) == holes.end(); });
+      // A fresh search never finds a hole again unchanged: its failures go.
+      for (std::vector<Hole>& f : failed_in) {
+        if (!pool) f.clear();
+        else std::erase_if(f, [&](const Hole& h) { return std::find(holes.begin(), holes.end(), h) == holes.end(); });
+      }
     }
     if (holes.empty()) {
       observer.on_message("relaxation: no empty space found");
@@ -361,6 +375,10 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
       if (static_cast<int>(offered.size()) < kHoles && std::find(failed.begin(), failed.end(), holes[h]) == failed.end())
         offered.push_back(h);
     const NewcomerStart start = with_newcomer(problem, cur, shape, holes, offered, relaxation, params, rng, observer);
+    if (start.hole < 0) {  // no turn gave a finite energy: nothing to relax
+      ++failures;
+      continue;
+    }
     char what[160];
     std::snprintf(what, sizeof what, "newcomer %s in a hole of radius %.4g", shape_label(problem, shape).c_str(),
                   holes[start.hole].radius);

@@ -65,7 +65,9 @@ std::vector<char> objects_moved(const State& trial, const State& relaxed, int j)
 /// one of the largest holes (find_holes, engine/combinatorial/
 /// hole_detection.h; on scenes that need more than params.fill.probes
 /// probes, kProbesPerObject per object, a HolePool of that many kept in
-/// step, hole_pool.h) it has not failed in since they were found, at the
+/// step for the call, its count fixed at the first search, hole_pool.h) it
+/// has not failed in since they were found (with the pool: or in the same
+/// hole found again unchanged), at the
 /// least overlapping hole and turn of params.relax.turns random turns spread
 /// over those holes; its shape the one with the most volume an attempt is
 /// expected to place from the shapes' recent attempts (ShapeChoice,

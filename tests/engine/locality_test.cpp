@@ -196,8 +196,13 @@ TEST_CASE("locality: a hole pool kept in step measures again only what the chang
   int differ = 0;
   for (const Hole& probe : pool.probes()) differ += probe.radius != exact.radius(probe.centre, false);
   CHECK(differ == 0);
-  // The search reads the top of the pool as find_holes' choice over all of it would.
-  CHECK(pool.holes(0.0, 6) == keep_apart(pool.probes(), 0.0, 6, {}));
+  // The search reads the top of the pool as find_holes' choice over all of it
+  // would, also when the first prefix it reads is too short (many balls ask
+  // for more than 64 probes each: most cross a larger one).
+  for (int count : {1, 6, 20, 40, 60, 400}) {
+    INFO(count);
+    CHECK(pool.holes(0.0, count) == keep_apart(pool.probes(), 0.0, count, {}));
+  }
   CHECK(pool.holes(0.05, 40) == keep_apart(pool.probes(), 0.05, 40, {}));
   const std::vector<Hole> exclude = {pool.holes(0.0, 1).front()};
   CHECK(pool.holes(0.0, 6, exclude) == keep_apart(pool.probes(), 0.0, 6, exclude));
@@ -205,7 +210,6 @@ TEST_CASE("locality: a hole pool kept in step measures again only what the chang
 
 TEST_CASE("locality: the hole pool takes over where a scene needs more probes than the search draws",
           "[locality]") {
-  CHECK_FALSE(wants_hole_pool(125, 4000));
-  CHECK(wants_hole_pool(126, 4000));
-  CHECK(kProbesPerObject * 125 == 4000);
+  CHECK_FALSE(wants_hole_pool(1000, 4000));
+  CHECK(wants_hole_pool(1001, 4000));
 }
