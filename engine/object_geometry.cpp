@@ -28,6 +28,10 @@ geometry::Box3 ball_box(const Problem& problem, const ObjectState& object) {
   return box;
 }
 
+bool same_pose(const geometry::ScaledPose& a, const geometry::ScaledPose& b) {
+  return a.scale == b.scale && a.rotation == b.rotation && a.position == b.position;
+}
+
 Vec3 rest_point(const Problem& problem, const ObjectState& object, const Vec3& world) {
   return problem.shapes[object.shape].centroid +
          object.pose.rotation.transpose() * (world - object.pose.position) / object.pose.scale;

@@ -23,6 +23,11 @@ geometry::PlacedMesh placed_object_rigid(const Problem& problem, const ObjectSta
 /// no mesh transform, for broad phases that must not grow with the scene.
 geometry::Box3 ball_box(const Problem& problem, const ObjectState& object);
 
+/// The same pose bit for bit (scale, rotation, position): what incremental
+/// structures (the guard's checks, the free-space field, the hole pool)
+/// test to know an object did not move.
+bool same_pose(const geometry::ScaledPose& a, const geometry::ScaledPose& b);
+
 /// A world point back in the object's rest frame (its mesh's coordinates):
 /// c0 + Rᵀ·(x − p)/s, the inverse of x = p + s·R·(v − c0).
 Vec3 rest_point(const Problem& problem, const ObjectState& object, const Vec3& world);

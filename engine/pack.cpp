@@ -100,9 +100,7 @@ std::vector<char> changed_since(const State& state, const State& base) {
     const ObjectState& o = state.objects[j];
     const auto it = before.find(o.candidate);
     if (it == before.end()) continue;
-    const auto& p = o.pose;
-    const auto& q = it->second->pose;
-    changed[j] = p.scale == q.scale && p.rotation == q.rotation && p.position == q.position ? 0 : 1;
+    changed[j] = same_pose(o.pose, it->second->pose) ? 0 : 1;
   }
   return changed;
 }

@@ -160,9 +160,6 @@ int FreeSpaceTracker::field_shape(int shape) const { return impl_->shape_id.at(s
 
 const vdb::FreeSpaceField& FreeSpaceTracker::sync(const State& state) {
   Impl& m = *impl_;
-  auto same = [](const geometry::ScaledPose& a, const geometry::ScaledPose& b) {
-    return a.scale == b.scale && a.position == b.position && a.rotation == b.rotation;
-  };
   for (auto& [candidate, entry] : m.by_candidate) entry.seen = false;
   std::vector<const ObjectState*> arrivals;
   for (const ObjectState& o : state.objects) {
@@ -172,7 +169,7 @@ const vdb::FreeSpaceField& FreeSpaceTracker::sync(const State& state) {
       continue;
     }
     it->second.seen = true;
-    if (same(it->second.pose, o.pose)) continue;
+    if (same_pose(it->second.pose, o.pose)) continue;
     m.field->move(it->second.instance, o.pose, m.problem.shapes[o.shape].centroid);
     it->second.pose = o.pose;
   }

@@ -16,10 +16,6 @@ namespace {
 // when too few come through, four times as many are read.
 constexpr std::size_t kCandidatesPerHole = 64;
 
-bool same_pose(const geometry::ScaledPose& a, const geometry::ScaledPose& b) {
-  return a.scale == b.scale && a.position == b.position && a.rotation == b.rotation;
-}
-
 }  // namespace
 
 bool wants_hole_pool(std::size_t objects, int probes) {

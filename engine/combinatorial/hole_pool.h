@@ -1,5 +1,5 @@
 #pragma once
-// The hole search of insertion by relaxation on large scenes (issue 12 §3):
+// The hole search of insertion by relaxation on very large scenes (issue 12 §3):
 // a fixed pool of interior probes, each with its exact free radius, kept in
 // step with the state so that after an insertion only the probes the moved
 // objects can reach are measured again.

@@ -219,9 +219,10 @@ NewcomerStart with_newcomer(const Problem& problem, const State& state, int shap
   return start;
 }
 
-// The holes an attempt is offered: from the hole pool when the scene needs
-// more probes than params.fill.probes (built at the first search, kept for
-// the turn with the probe count of that moment, or the caller's `pool`),
+// The holes an attempt is offered: from the hole pool when a fresh search
+// would thin below kFreshProbesPerObject per object (wants_hole_pool; built
+// at the first such search, kept for the call with the probe count of that
+// moment, or the caller's `pool`),
 // else a fresh search. Work: one growth step per params.fill.probes probes
 // measured (a fresh search's charge), at least one.
 std::vector<Hole> search_holes(const Problem& problem, const State& state, const Params& params, int attempt,
@@ -333,7 +334,7 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
   geometry::Rng rng(params.seed ^ 0x2545f4914f6cdd1dull);
   std::vector<Hole> holes;
   bool holes_stale = true;
-  std::unique_ptr<HolePool> own_pool;  // when the scene needs more probes than params.fill.probes
+  std::unique_ptr<HolePool> own_pool;  // when wants_hole_pool (search_holes)
   int failures = 0, inserted = 0;
   // The shape of each attempt: the most volume expected from what its
   // recent attempts gained (shape_choice.h).

@@ -63,9 +63,10 @@ std::vector<char> objects_moved(const State& trial, const State& relaxed, int j)
 /// else the object leaves the container (its candidate becomes unplaced).
 /// Then attempts of: an unplaced candidate at full size at the centre of
 /// one of the largest holes (find_holes, engine/combinatorial/
-/// hole_detection.h; on scenes that need more than params.fill.probes
-/// probes, kProbesPerObject per object, a HolePool of that many kept in
-/// step for the call, its count fixed at the first search, hole_pool.h) it
+/// hole_detection.h; where params.fill.probes fresh probes would be fewer
+/// than kFreshProbesPerObject per object, a HolePool of kProbesPerObject
+/// per object kept in step for the call, its count fixed at its first
+/// search, hole_pool.h) it
 /// has not failed in since they were found (with the pool: or in the same
 /// hole found again unchanged), at the
 /// least overlapping hole and turn of params.relax.turns random turns spread

@@ -87,10 +87,6 @@ void add_contact(std::vector<Contact>& contacts, const Contact& c, double min_di
   if (int(contacts.size()) < kMaxContacts) contacts.push_back(c);
 }
 
-bool same_pose(const geometry::ScaledPose& a, const geometry::ScaledPose& b) {
-  return a.scale == b.scale && a.rotation == b.rotation && a.position == b.position;
-}
-
 }  // namespace
 
 geometry::ScaledPose interpolate_pose(const geometry::ScaledPose& from, const geometry::ScaledPose& to, double lambda) {
