@@ -67,9 +67,9 @@ std::string ProgressPrinter::clock() const {
   return text;
 }
 
-void ProgressPrinter::print_line(const std::string& line) {
+void ProgressPrinter::print_line(const std::string& line, bool clocked) {
   std::fprintf(stderr, "%s\n", line.c_str());
-  last_line_ = seconds();
+  if (clocked) last_clock_line_ = seconds();
 }
 
 void ProgressPrinter::on_progress(const engine::Progress& p) {
@@ -79,15 +79,15 @@ void ProgressPrinter::on_progress(const engine::Progress& p) {
   char counts[160];
   std::snprintf(counts, sizeof counts, "  full size %4d/%-4d (%d in play)  coverage %6.2f %%", p.full_size, p.requested,
                 p.objects, 100.0 * p.coverage);
-  print_line(clock() + " " + label + std::string(label.size() < 44 ? 44 - label.size() : 0, ' ') + counts);
-  if (verbose_ && !p.detail.empty()) print_line("           " + p.detail);
+  print_line(clock() + " " + label + std::string(label.size() < 44 ? 44 - label.size() : 0, ' ') + counts, true);
+  if (verbose_ && !p.detail.empty()) print_line("           " + p.detail, false);
   last_label_ = label;
 }
 
 void ProgressPrinter::on_message(const std::string& m) {
   if (quiet_) return;
   const std::lock_guard<std::mutex> lock(mutex_);
-  print_line(m);
+  print_line(m, false);
 }
 
 void ProgressPrinter::on_stage(const std::string& name) {
@@ -102,11 +102,11 @@ void ProgressPrinter::heartbeat() {
   while (!done_) {
     wake_.wait_for(lock, std::chrono::milliseconds(200));
     if (done_ || stage_name_.empty()) continue;
-    const double silent = seconds() - last_line_;
+    const double silent = seconds() - last_clock_line_;
     if (silent < kHeartbeatSeconds) continue;
-    std::string line = clock() + " " + stage_name_ + ": still working, " + format("%.0f", silent) + " s since the last line";
+    std::string line = clock() + " " + stage_name_ + ": still working, " + format("%.0f", silent) + " s since the last clocked line";
     if (!last_label_.empty()) line += " (" + last_label_ + ")";
-    print_line(line);
+    print_line(line, true);
   }
 }
 

@@ -37,7 +37,10 @@ class ProgressPrinter : public engine::Observer {
  private:
   // "[  12.3 s, 107.7 s left]": the clock, and what is left of a time or work limit.
   std::string clock() const;
-  void print_line(const std::string& line);  // holds mutex_
+  // Holds mutex_. Only clocked lines restart the heartbeat's silence: a log
+  // reader needs a clock at least every kHeartbeatSeconds, and a warning or
+  // message in between carries none.
+  void print_line(const std::string& line, bool clocked);
   void heartbeat();
 
   bool quiet_;
@@ -45,7 +48,7 @@ class ProgressPrinter : public engine::Observer {
   std::mutex mutex_;
   std::condition_variable wake_;
   bool done_ = false;
-  double last_line_ = 0.0;   // observer clock of the last line printed
+  double last_clock_line_ = 0.0;  // observer clock of the last clocked line printed
   std::string stage_name_;   // the driver's stage under way (on_stage), for the heartbeat
   std::string last_label_;   // the last progress line's label in that stage
   std::thread heartbeat_;
