@@ -6,6 +6,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 namespace ipack::engine {
@@ -15,6 +16,8 @@ namespace {
 // the largest hole cross it and are passed over, so more are read than kept;
 // when too few come through, four times as many are read.
 constexpr std::size_t kCandidatesPerHole = 64;
+// A sync asks whether it is interrupted once per this many probes.
+constexpr int kProbesPerCheck = 256;
 
 }  // namespace
 
@@ -58,7 +61,7 @@ std::vector<int> HolePool::probes_within_reach(const std::vector<geometry::Box3>
   return out;
 }
 
-void HolePool::sync(const State& state) {
+bool HolePool::sync(const State& state, const std::function<bool()>& interrupted) {
   std::vector<Placed> now(problem_.candidates.size());
   for (const ObjectState& o : state.objects) now.at(o.candidate) = {true, o.pose, ball_box(problem_, o)};
   std::vector<int> measure;
@@ -75,15 +78,30 @@ void HolePool::sync(const State& state) {
     }
     if (!changed.empty()) measure = probes_within_reach(changed);
   }
-  placed_ = std::move(now);
-  measured_ = true;
   last_measured_ = measure.size();
-  if (measure.empty()) return;
+  if (measure.empty()) {
+    placed_ = std::move(now);
+    measured_ = true;
+    return true;
+  }
   const ExactFreeSpace exact(problem_, state);
   std::vector<double> radius(measure.size());
-  tbb::parallel_for(0, static_cast<int>(measure.size()),
-                    [&](int n) { radius[n] = exact.radius(probes_[measure[n]].centre, false); });
+  std::atomic<bool> stopped{false};
+  tbb::parallel_for(0, static_cast<int>(measure.size()), [&](int n) {
+    // Asked every kProbesPerCheck probes: a probe costs microseconds, the clock more than that.
+    if (interrupted && n % kProbesPerCheck == 0 && interrupted()) stopped = true;
+    if (!stopped) radius[n] = exact.radius(probes_[measure[n]].centre, false);
+  });
+  if (stopped) {
+    for (std::size_t i = 0; i < probes_.size(); ++i) set_radius(static_cast<int>(i), 0.0);
+    placed_.assign(problem_.candidates.size(), Placed{});
+    measured_ = false;
+    return false;
+  }
   for (std::size_t n = 0; n < measure.size(); ++n) set_radius(measure[n], radius[n]);
+  placed_ = std::move(now);
+  measured_ = true;
+  return true;
 }
 
 std::vector<Hole> HolePool::holes(double min_radius, int max_count, const std::vector<Hole>& exclude) const {

@@ -49,7 +49,11 @@ class HolePool {
   /// changed ones, and a probe is measured again only when one of them, at
   /// its old or its new pose, comes within the probe's radius of it (a ball
   /// farther away neither was nor becomes its nearest surface).
-  void sync(const State& state);
+  /// `interrupted` (when given) is asked while probes are measured: once it
+  /// says true the sync stops, the pool forgets every radius (the next sync
+  /// measures them all: the first one is 5–7 s at 10,647 objects) and
+  /// returns false.
+  bool sync(const State& state, const std::function<bool()>& interrupted = {});
 
   /// Up to `max_count` balls of the probes, largest first, as find_holes
   /// chooses them (keep_apart: ≥ min_radius, none crossing a larger one, none

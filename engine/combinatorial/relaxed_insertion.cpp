@@ -236,7 +236,7 @@ std::vector<Hole> search_holes(const Problem& problem, const State& state, const
     observer.add_work(kWorkPerGrowthStep);
     return find_holes(problem, state, params.fill.probes, seed, 0.0, kHoles);
   }
-  pool->sync(state);
+  if (!pool->sync(state, [&] { return observer.interrupted(); })) return {};  // the caller sees the interruption
   const long long searches = static_cast<long long>(pool->last_measured()) / std::max(1, params.fill.probes);
   observer.add_work(kWorkPerGrowthStep * std::max(1LL, searches));
   return pool->holes(0.0, kPoolHoles);
@@ -356,6 +356,7 @@ State insert_by_relaxation(const Problem& problem, const State& state, const Par
          !observer.exhausted(budget)) {
     if (holes_stale) {
       holes = search_holes(problem, cur, params, attempt, pool, own_pool, observer);
+      if (observer.interrupted()) break;
       holes_stale = false;
       // A fresh search never finds a hole again unchanged: its failures go.
       for (std::vector<Hole>& f : failed_in) {

@@ -387,6 +387,17 @@ FillLayoutResult fill_layout(const Problem& problem, const std::vector<ObjectSta
   return result;
 }
 
+std::string fill_summary(const FillLayoutResult& result) {
+  int grown = 0, near = 0;
+  for (const InsertionRecord& r : result.insertions) grown += r.grown, near += r.near;
+  const int inserted = static_cast<int>(result.insertions.size());
+  std::string out = std::to_string(inserted) + " inserted (" + std::to_string(inserted - grown - near) + " at once, " +
+                    std::to_string(grown) + " grown in " + std::to_string(result.growth_attempts) + " growth attempts";
+  if (result.near_attempts > 0)
+    out += ", " + std::to_string(near) + " by moving items in " + std::to_string(result.near_attempts) + " tries";
+  return out + "), " + std::to_string(result.holes_tried) + " holes tried";
+}
+
 geometry::RigidTransform item_pose(const Problem& problem, const FillLayoutResult& result,
                                    const std::vector<geometry::RigidTransform>& fixed_poses, std::size_t j) {
   if (j < fixed_poses.size() && !(j < result.moved.size() && result.moved[j])) return fixed_poses[j];

@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <string>
 #include <vector>
 
 namespace ipack::engine {
@@ -123,6 +124,11 @@ FillLayoutResult fill_layout(const Problem& problem, const std::vector<ObjectSta
                              const std::vector<geometry::RigidTransform>& fixed_poses, const std::vector<int>& unplaced,
                              const FillLayoutParams& fill, const Params& params, Observer& observer,
                              const std::function<void(const FillProgress&)>& progress);
+
+/// "48 inserted (30 at once, 10 grown in 25 growth attempts, 8 by moving
+/// items in 40 tries), 120 holes tried": how the holes went, for a stage's
+/// progress message.
+std::string fill_summary(const FillLayoutResult& result);
 
 /// Item j's pose as the layout will define it: fixed_poses[j] for a fixed
 /// item that did not move, else state.objects[j].pose.rigid(centroid).

@@ -103,6 +103,7 @@ State fill_round(const Problem& problem, const State& state, const Params& param
     observer.on_progress(pg);
   };
   FillLayoutResult result = fill_layout(problem, fixed, poses, state.unplaced, fill, params, observer, progress);
+  observer.on_message(name + ": " + fill_summary(result));
   return std::move(result.state);
 }
 

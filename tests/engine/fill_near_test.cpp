@@ -139,11 +139,20 @@ TEST_CASE("the large pack's fill rounds move items near a hole: the sphere goes 
   state.objects = row.fixed;
   state.unplaced = row.unplaced;
   const Params params = test::box_scene_params();
-  Observer held_observer, near_observer;
+  struct Messages : Observer {
+    std::vector<std::string> lines;
+    void on_message(const std::string& m) override { lines.push_back(m); }
+  } held_observer, near_observer;
   const State held = fill_round(*row.problem, state, params, 2, held_observer, false);
   CHECK(held.objects.size() == 4);
   const State near = fill_round(*row.problem, state, params, 2, near_observer, true);
   REQUIRE(near.objects.size() == 5);
+  // The round says how its holes went: the one insertion, by moving items.
+  const std::string said = "fill 2: 1 inserted (0 at once, 0 grown in 0 growth attempts, 1 by moving items in 1 tries), ";
+  REQUIRE_FALSE(near_observer.lines.empty());
+  INFO(near_observer.lines.back());
+  CHECK(near_observer.lines.back().rfind(said, 0) == 0);
+  CHECK(near_observer.lines.back().find(" holes tried") != std::string::npos);
   CHECK(near.unplaced.empty());
   for (const ObjectState& o : near.objects) CHECK(o.pose.scale == 1.0);
   std::vector<ValidateItem> items;

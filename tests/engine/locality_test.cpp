@@ -208,6 +208,23 @@ TEST_CASE("locality: a hole pool kept in step measures again only what the chang
   CHECK(pool.holes(0.0, 6, exclude) == keep_apart(pool.probes(), 0.0, 6, exclude));
 }
 
+TEST_CASE("locality: an interrupted hole pool sync forgets its radii and the next one measures them all",
+          "[locality]") {
+  Row row = cube_row(12);
+  const Problem& problem = *row.problem;
+  HolePool pool(problem, 3000, 5);
+  int asked = 0;
+  CHECK_FALSE(pool.sync(row.state, [&] { return ++asked > 2; }));
+  CHECK(asked > 2);
+  CHECK(pool.holes(0.0, 6).empty());  // no radius kept from a part-measured sync
+  CHECK(pool.sync(row.state, [] { return false; }));
+  CHECK(pool.last_measured() == pool.probes().size());
+  const ExactFreeSpace exact(problem, row.state);
+  int differ = 0;
+  for (const Hole& probe : pool.probes()) differ += probe.radius != exact.radius(probe.centre, false);
+  CHECK(differ == 0);
+}
+
 TEST_CASE("locality: the hole pool takes over where a scene needs more probes than the search draws",
           "[locality]") {
   CHECK_FALSE(wants_hole_pool(1000, 4000));
