@@ -209,6 +209,7 @@ void insertion_turns(const Problem& problem, const Params& params, Observer& obs
                      ScreenCounts& screen) {
   bool relax_gains = true, fill_gains = true;
   RelaxationGrids grids;  // built at the first relaxation turn, kept for the others
+  HoleFinder finder(problem, params);  // its field built at the first hole-filling turn, kept in step after
   const double infinity = std::numeric_limits<double>::infinity();
   double seconds_per_object = infinity, work_per_object = infinity;  // relaxation's last turn
   for (int turn = 1; (relax_gains || fill_gains) && !observer.should_stop() && (turn == 1 || !state.unplaced.empty());
@@ -232,12 +233,13 @@ void insertion_turns(const Problem& problem, const Params& params, Observer& obs
       // split each remainder as they did the whole budget before the turns.
       const double share =
           fill_turn_share(observer, 1.0 - params.relax.time_share, seconds_per_object, work_per_object);
-      stage(name.c_str(), [&] { return fill_holes(problem, state, params, observer, share, &screen); });
+      stage(name.c_str(), [&] { return fill_holes(problem, state, params, observer, share, &screen, &finder); });
       fill_gains = full_size_coverage(problem, state) > before;
     }
   }
   if (!observer.has_budget() || observer.should_stop() || state.unplaced.empty()) return;
-  stage("hole filling (rest)", [&] { return fill_holes(problem, state, params, observer, std::nullopt, &screen); });
+  stage("hole filling (rest)",
+        [&] { return fill_holes(problem, state, params, observer, std::nullopt, &screen, &finder); });
   if (observer.should_stop()) return;
   Params rest = params;
   rest.relax.time_share = 1.0;

@@ -205,12 +205,13 @@ State grow_with_neighbours(const Problem& problem, const State& cur, const Inser
 }  // namespace
 
 State fill_holes(const Problem& problem, const State& state, const Params& params, Observer& observer,
-                 std::optional<double> turn_share, ScreenCounts* screen_counts) {
+                 std::optional<double> turn_share, ScreenCounts* screen_counts, HoleFinder* shared_finder) {
   State cur = state;
   if (params.fill.max_failures <= 0) return cur;
   geometry::Rng rng(params.seed ^ 0x5bd1e995ull);
   std::vector<Hole> failed;  // holes whose insertions failed: probes in them are skipped
-  HoleFinder finder(problem, params);
+  std::optional<HoleFinder> own_finder;
+  HoleFinder& finder = shared_finder ? *shared_finder : own_finder.emplace(problem, params);
   std::unique_ptr<FeasibilityScreen> screen;
   Screening screening;
   screening.rng.seed(params.seed ^ 0x2545f4914f6cdd1dull);  // its own: the screen must not change the other draws

@@ -57,8 +57,14 @@ struct ScreenCounts {
 ///        checked before each compaction step and each probe (not only between rounds)
 /// @param state an intersection-free state
 /// @param screen optional: the call's feasibility screen counts are added to it
+/// @param finder optional: the hole finder (and its free-space field) kept
+///        from an earlier call, built with the same problem and params; the
+///        field follows the state incrementally, so the driver's turns build
+///        it once (its values are mins of the same terms: the result is the
+///        same as with a finder of its own)
 /// @return an intersection-free state with at least the full-size objects of `state`
 State fill_holes(const Problem& problem, const State& state, const Params& params, Observer& observer,
-                 std::optional<double> turn_share = std::nullopt, ScreenCounts* screen = nullptr);
+                 std::optional<double> turn_share = std::nullopt, ScreenCounts* screen = nullptr,
+                 HoleFinder* finder = nullptr);
 
 }  // namespace ipack::engine

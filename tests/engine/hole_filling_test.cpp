@@ -157,3 +157,30 @@ TEST_CASE("hole filling: a newcomer that cannot come near full size alone is not
   REQUIRE_FALSE(observer.seen.empty());
   for (const std::string& d : observer.seen) CHECK_THAT(d, Catch::Contains("none inserted"));
 }
+
+TEST_CASE("hole filling with a finder kept from an earlier call places what it would with its own", "[fill]") {
+  // The driver's turns share one finder: its field follows the state the
+  // earlier call left (objects moved by compaction, newcomers added).
+  auto problem = test::box_with_cubes(0.5, 0.2, 6);
+  REQUIRE(problem);
+  State state;
+  state.objects.push_back({0, 0, {1.0, geometry::Mat3::Identity(), Vec3::Constant(0.251)}});
+  state.unplaced = {1, 2, 3, 4, 5, 6};
+  Params params;
+  params.lod.edge_ratios = {};
+  params.fill.hole_detector = kHoleField;  // the field finds the holes, not only screens them
+  params.fill.max_rounds = 1;
+  Observer observer;
+  HoleFinder shared(*problem, params);
+  const State first = fill_holes(*problem, state, params, observer, std::nullopt, nullptr, &shared);
+  REQUIRE(first.objects.size() > 1);
+  REQUIRE_FALSE(first.unplaced.empty());
+  const State kept = fill_holes(*problem, first, params, observer, std::nullopt, nullptr, &shared);
+  const State own = fill_holes(*problem, first, params, observer);
+  REQUIRE(kept.objects.size() == own.objects.size());
+  CHECK(kept.objects.size() > first.objects.size());
+  for (std::size_t i = 0; i < own.objects.size(); ++i) {
+    CHECK(kept.objects[i].candidate == own.objects[i].candidate);
+    CHECK(same_pose(kept.objects[i].pose, own.objects[i].pose));
+  }
+}
