@@ -13,9 +13,10 @@
 
 #include "support/fixtures.h"
 
+#include <Eigen/Geometry>
 #include <catch2/catch.hpp>
 
-#include <Eigen/Geometry>
+#include <atomic>
 
 using namespace ipack;
 using namespace ipack::engine;
@@ -213,7 +214,7 @@ TEST_CASE("locality: an interrupted hole pool sync forgets its radii and the nex
   Row row = cube_row(12);
   const Problem& problem = *row.problem;
   HolePool pool(problem, 3000, 5);
-  int asked = 0;
+  std::atomic<int> asked{0};  // asked from the sync's threads
   CHECK_FALSE(pool.sync(row.state, [&] { return ++asked > 2; }));
   CHECK(asked > 2);
   CHECK(pool.holes(0.0, 6).empty());  // no radius kept from a part-measured sync
