@@ -13,8 +13,9 @@
 
 #include "support/fixtures.h"
 
-#include <Eigen/Geometry>
 #include <catch2/catch.hpp>
+
+#include <Eigen/Geometry>
 
 #include <atomic>
 
