@@ -127,7 +127,8 @@ std::vector<ParamField> param_fields(engine::Params& p) {
        "objects settling, then settling and fill rounds while a round adds 5 or more, then insertion by "
        "relaxation", &p.pipeline, 0, 2},
       {"restarts", "with --time-limit or --work-limit: when the stages end by themselves with candidates left "
-       "out and the budget left holds another run as long as the last, run them again from the empty container "
+       "out and the budget left holds the time the last run took to reach its result (its last new high of "
+       "objects at full size), run them again from the empty container "
        "with another seed, at most this many times, and keep the best certified result (report.json 'runs'; "
        "0: never)", &p.restarts, 0, 1000000},
       {"solver-vertices", "an input mesh with more vertices is replaced in the solver's approximations by a "

@@ -48,6 +48,27 @@ class Observer {
   /// A driver stage begins (enter_stage); default does nothing.
   virtual void on_stage(const std::string&) {}
 
+  /// What the engine calls with its progress: notes when the objects at
+  /// full size reach a new high (gain_seconds), then on_progress.
+  void progress(const Progress& p) {
+    if (p.full_size > most_full_size_) {
+      most_full_size_ = p.full_size;
+      gain_seconds_ = seconds();
+      gain_work_ = work();
+    }
+    on_progress(p);
+  }
+  /// Starts watching for gains afresh (a restart's run): the high is 0 and
+  /// the last gain now.
+  void watch_gains() {
+    most_full_size_ = 0;
+    gain_seconds_ = seconds();
+    gain_work_ = work();
+  }
+  /// Clock and work counter when the full-size count last reached a new high.
+  double gain_seconds() const { return gain_seconds_; }
+  long long gain_work() const { return gain_work_; }
+
   /// The driver calls this as each of its stages begins; every Progress
   /// reported until the next call carries `name` as its `within`.
   void enter_stage(const std::string& name) {
@@ -129,6 +150,9 @@ class Observer {
   const volatile std::sig_atomic_t* flag_ = nullptr;
   std::string stage_;
   int round_ = 0;
+  int most_full_size_ = 0;
+  double gain_seconds_ = 0.0;
+  long long gain_work_ = 0;
 };
 
 /// Names for reports: "cancelled", "time-limit", "work-limit"; "" for none.

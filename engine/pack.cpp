@@ -337,7 +337,7 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
   if (result.checkpoints > 0) result.stages.push_back({"checkpoints", result.checkpoint_seconds});
   result.state = std::move(state);
   const Progress done = progress_of(problem, result.state, "done", 0.0, 0, observer);
-  observer.on_progress(done);
+  observer.progress(done);
   return result;
 }
 
@@ -346,7 +346,8 @@ PackResult run_stages(const Problem& problem, const Params& params, Observer& ob
 // 18 s of 600, fig14's at 3 s of 300 — when no stage finds a move that
 // gains. Run again from the empty container with another seed, a run can
 // end elsewhere; the best certified result is kept. A restart starts only
-// when the budget left holds a run as long as the last one.
+// when the budget left holds the time the last run took to reach its result
+// (its last new high of objects at full size).
 std::uint64_t restart_seed(std::uint64_t seed, int restart) {
   return seed ^ (0xd1b54a32d192ed03ull * static_cast<std::uint64_t>(restart));
 }
@@ -377,6 +378,7 @@ void merge_run(PackResult& best, PackResult&& next, const RunRecord& record) {
 PackResult run_with_restarts(const Problem& problem, const Params& params, Observer& observer) {
   double started = observer.seconds();
   long long work_before = observer.work();
+  observer.watch_gains();
   PackResult best = run_stages(problem, params, observer, -1.0);
   best.runs.push_back({params.seed, static_cast<int>(best.state.objects.size()),
                        full_size_coverage(problem, best.state), observer.seconds() - started, true});
@@ -384,15 +386,19 @@ PackResult run_with_restarts(const Problem& problem, const Params& params, Obser
   StopReason stop_reason = best.stop_reason;
   long long work = best.work;
   for (int restart = 1; restart <= params.restarts && !best.state.unplaced.empty(); ++restart) {
-    if (!restart_fits(observer, best.runs.back().seconds, observer.work() - work_before)) break;
+    // Another run fits when the budget left holds what the last one needed
+    // to reach its result: fig10a's first run placed its last bunny at
+    // 52 s and failed on for 144 s more, ending at 196 s of 300.
+    if (!restart_fits(observer, observer.gain_seconds() - started, observer.gain_work() - work_before)) break;
     Params again = params;
     again.seed = restart_seed(params.seed, restart);
     const double best_coverage = full_size_coverage(problem, best.state);
     observer.on_message("restart " + std::to_string(restart) + " (seed " + std::to_string(again.seed) +
                         "): the stages ended with " + std::to_string(best.state.unplaced.size()) +
-                        " candidates left out and the budget left holds another run");
+                        " candidates left out and the budget left holds the time the last run took to reach its result");
     started = observer.seconds();
     work_before = observer.work();
+    observer.watch_gains();
     PackResult next = run_stages(problem, again, observer, best_coverage);
     stop_reason = next.stop_reason;
     work = next.work;

@@ -71,8 +71,8 @@ struct PackResult {
 /// pairs were certified then); the finish certifies every pair, reusing the
 /// last checkpoint only when it did and nothing changed since.
 /// With a budget (time or work limit), when the stages end by themselves
-/// with candidates left out and the budget left holds another run as long as
-/// the last, they run again from the start with another seed (at most
+/// with candidates left out and the budget left holds the time the last run
+/// took to reach its result (its last new high at full size), they run again from the start with another seed (at most
 /// params.restarts times); the result with the most full-size volume is
 /// returned (PackResult::runs lists them all), and a restart's checkpoints
 /// are handed on only when they beat it.

@@ -118,8 +118,8 @@ struct Params {
   /// the scene, 1 growth from small scales (the paper's), 2 fill and settling.
   int pipeline = 0;
   /// With a time or work limit, when the stages end by themselves with
-  /// candidates left out and the budget left holds another run as long as
-  /// the last, they run again from the start with another seed, at most this
+  /// candidates left out and the budget left holds the time the last run
+  /// took to reach its result (Observer::gain_seconds), they run again from the start with another seed, at most this
   /// many times; the best certified result is kept (engine/pack.cpp).
   int restarts = 100;
   std::uint64_t seed = 1;  ///< every random choice derives from it

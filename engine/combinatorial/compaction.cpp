@@ -34,7 +34,7 @@ State compact(const Problem& problem, const State& state, const Vec3& direction,
     char detail[96];
     std::snprintf(detail, sizeof detail, "largest move %.3f radii, %d backed off", moved, gs.backed_off);
     pg.detail = detail;
-    observer.on_progress(pg);
+    observer.progress(pg);
     if (observer.should_stop() || moved < kSettled) break;
   }
   return cur;

@@ -63,7 +63,7 @@ State enlarge_group(const Problem& problem, const State& state, const std::vecto
     Progress pg = progress_of(problem, cur, stage, 0.0, it + 1, observer);
     pg.detail = std::to_string(group.size()) + " objects enlarged, " + std::to_string(gs.grown) + " grown, " +
                 std::to_string(gs.reverted) + " reverted";
-    observer.on_progress(pg);
+    observer.progress(pg);
     if (observer.should_stop() || !grew || all_full) break;
   }
   return cur;

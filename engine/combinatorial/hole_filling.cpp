@@ -327,7 +327,7 @@ State fill_holes(const Problem& problem, const State& state, const Params& param
                     ins.alone_scale, placed_now, newcomer_low, residents_below, resident_low,
                     kept ? ": kept" : ": no gain, round undone");
     pg.detail = detail;
-    observer.on_progress(pg);
+    observer.progress(pg);
     if (kept) {
       failures = 0;
       failed.clear();

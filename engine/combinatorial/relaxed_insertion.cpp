@@ -131,7 +131,7 @@ std::optional<State> relax_and_check(const Problem& problem, const State& before
                 : relaxed.jammed  ? ": overlap left, jammed (a guided round moved it no further)"
                                   : ": overlap left");
   pg.detail = detail;
-  observer.on_progress(pg);
+  observer.progress(pg);
   if (!kept) return std::nullopt;
   return relaxed.state;
 }

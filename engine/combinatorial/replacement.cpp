@@ -127,7 +127,7 @@ State replace_stalled(const Problem& problem, const State& state, const Params& 
     char detail[160];
     std::snprintf(detail, sizeof detail, "object at scale %.3f: ", old_scale);
     pg.detail = detail + outcome;
-    observer.on_progress(pg);
+    observer.progress(pg);
   }
   return cur;
 }

@@ -168,7 +168,7 @@ State swap_objects(const Problem& problem, const State& state, const Params& par
     char detail[128];
     std::snprintf(detail, sizeof detail, "group %d of %d: %d objects changed cells", group + 1, st.groups, moved);
     pg.detail = detail;
-    observer.on_progress(pg);
+    observer.progress(pg);
   }
   return cur;
 }

@@ -493,7 +493,7 @@ State continuous_growth(const Problem& problem, const State& state, const Params
       cur = std::move(next);
       Progress pg = progress_of(problem, cur, "growth", b, it + 1, observer);
       pg.detail = describe(gs);
-      observer.on_progress(pg);
+      observer.progress(pg);
       if (observer.should_stop()) return cur;
       // Deterministic iterations: an unchanged state would repeat itself.
       if (!moved || all_reached()) break;

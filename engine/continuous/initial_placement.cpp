@@ -314,7 +314,7 @@ State initial_placement(const Problem& problem, const Params& params, Observer& 
     stats->shrunk = shrunk;
   }
   const Progress progress = progress_of(problem, state, "initial placement", 0.0, 0, observer);
-  observer.on_progress(progress);
+  observer.progress(progress);
   return state;
 }
 

@@ -100,7 +100,7 @@ State fill_round(const Problem& problem, const State& state, const Params& param
     Progress pg =
         round_progress(problem, observer, name, p.inserted, p.fixed + p.inserted, fixed_volume + p.volume_added);
     pg.detail = std::to_string(p.holes_left) + " holes left, " + std::to_string(p.unplaced) + " candidates left";
-    observer.on_progress(pg);
+    observer.progress(pg);
   };
   FillLayoutResult result = fill_layout(problem, fixed, poses, state.unplaced, fill, params, observer, progress);
   observer.on_message(name + ": " + fill_summary(result));
@@ -117,7 +117,7 @@ State settle_round(const Problem& problem, const State& state, const Params& par
   State out;
   out.unplaced = state.unplaced;
   for (int i = 0; i < scene.size(); ++i) out.objects.push_back(scene.object(i));
-  observer.on_progress(progress_of(problem, out, "settling", 0.0, round, observer));
+  observer.progress(progress_of(problem, out, "settling", 0.0, round, observer));
   return out;
 }
 
@@ -129,7 +129,7 @@ State deposit_round(const Problem& problem, const State& state, const Params& pa
   deposit_params.seed = round_seed(params, round) ^ 0x94d049bb133111ebull;
   const std::string name = round == 1 ? "deposition" : "deposition " + std::to_string(round);
   auto progress = [&](const DepositProgress& p) {
-    observer.on_progress(round_progress(problem, observer, name, p.added, p.placed, p.volume));
+    observer.progress(round_progress(problem, observer, name, p.added, p.placed, p.volume));
   };
   return deposit(problem, state, deposit_params, observer, progress);
 }

@@ -103,7 +103,7 @@ bool relax_apart(Search& s, const State& trial, double ceiling, State* relaxed_o
                 ceiling, best_height, relaxed.evaluations, relaxed.energy, relaxed.deepest,
                 apart ? ": apart" : relaxed.settled ? ": but objects cross exactly" : ": overlap left");
   pg.detail = detail;
-  s.observer.on_progress(pg);
+  s.observer.progress(pg);
   *relaxed_out = relaxed.state;
   return apart;
 }

@@ -54,3 +54,40 @@ TEST_CASE("a stage's share of the work left", "[observer]") {
   CHECK(observer.exhausted(half));
   CHECK_FALSE(observer.should_stop());
 }
+
+TEST_CASE("observer: a gain is a new high of objects at full size, noted with the clock and the work", "[observer]") {
+  Observer observer;
+  observer.watch_gains();
+  Progress p;
+  p.full_size = 3;
+  observer.add_work(5);
+  observer.progress(p);
+  CHECK(observer.gain_work() == 5);
+  const double first = observer.gain_seconds();
+  // Fewer, or as many: no gain.
+  observer.add_work(7);
+  p.full_size = 2;
+  observer.progress(p);
+  p.full_size = 3;
+  observer.progress(p);
+  CHECK(observer.gain_work() == 5);
+  CHECK(observer.gain_seconds() == first);
+  p.full_size = 4;
+  observer.progress(p);
+  CHECK(observer.gain_work() == 12);
+  // A new watch (a restart's run) starts from no object.
+  observer.watch_gains();
+  observer.add_work(1);
+  p.full_size = 1;
+  observer.progress(p);
+  CHECK(observer.gain_work() == 13);
+}
+
+TEST_CASE("observer: progress reaches on_progress", "[observer]") {
+  struct Seen : Observer {
+    int calls = 0;
+    void on_progress(const Progress&) override { ++calls; }
+  } observer;
+  observer.progress(Progress{});
+  CHECK(observer.calls == 1);
+}
